@@ -12,7 +12,7 @@ from . import __version__
 from .io import McapRecorder
 from .outputs import sample_messages
 from .scenario import ScenarioError, load_scenario
-from .scene import build_tether, water_tracker
+from .simulation import Simulation
 
 #: samples stepped per call into the compiled loop (bounded memory, a crash loses little)
 BATCH = 500
@@ -22,7 +22,7 @@ def run_scenario(scenario, out, progress=None):
     """Simulate `scenario` and record it to `out` (a path or a binary stream).
     Returns a summary dict (status, samples, steps, wall time, real-time factor)."""
     wall0 = time.perf_counter()
-    tether = build_tether(scenario)
+    sim = Simulation(scenario)
     n = int(round(scenario.duration * scenario.output.rate))
     times = np.arange(n + 1) / scenario.output.rate
     with McapRecorder(out) as rec:
@@ -31,28 +31,24 @@ def run_scenario(scenario, out, progress=None):
 
         def record(samples):
             for k in range(len(samples)):
-                top, _, _ = tether.top_motion(samples.t[k])
+                top, _, _ = sim.top_motion(samples.t[k])
                 log_ns = int(round(samples.t[k] * 1e9))
                 for topic, type_name, data in sample_messages(samples, k, top):
                     rec.write(topic, type_name, data, log_ns)
             return len(samples)
 
-        written = record(tether.sample_now())
+        written = record(sim.sample_now())
         step_wall = 0.0
-        tracker = water_tracker(scenario)
-        batch = 1 if tracker else BATCH          # tracking: α is set again at every sample
         status = None
         try:
-            for i in range(1, n + 1, batch):
+            for i in range(1, n + 1, BATCH):
                 w0 = time.perf_counter()
-                if tracker:
-                    tracker.update(tether, scenario.water.level)
-                samples = tether.advance(times[i:i + batch])
+                samples = sim.advance(times[i:i + BATCH])
                 step_wall += time.perf_counter() - w0
                 written += record(samples)
                 if progress:
-                    progress(tether.t, scenario.duration)
-                if tether.status != "ok":
+                    progress(sim.t, scenario.duration)
+                if sim.status != "ok":
                     break
                 if _stop_requested:
                     status = "interrupted"
@@ -60,10 +56,10 @@ def run_scenario(scenario, out, progress=None):
         except KeyboardInterrupt:         # Ctrl-C without our handler: keep what was recorded
             status = "interrupted"
         summary = {
-            "status": status or tether.status, "t_end": tether.t, "samples": written,
-            "steps": tether.steps_taken, "wall_s": time.perf_counter() - wall0,
+            "status": status or sim.status, "t_end": sim.t, "samples": written,
+            "steps": sim.steps_taken, "wall_s": time.perf_counter() - wall0,
             "step_wall_s": step_wall,
-            "real_time_factor": tether.t / step_wall if step_wall > 0 else float("inf"),
+            "real_time_factor": sim.t / step_wall if step_wall > 0 else float("inf"),
             "version": __version__,
         }
         rec.add_metadata("run", {k: str(v) for k, v in summary.items()})
