@@ -205,9 +205,7 @@ class Tether:
         The gradient rows are left at rest (exact for a straight line)."""
         if self.n_b == 0:
             return
-        la, lb, alpha = self.body_lengths()
-        j = np.r_[np.arange(self.n_a + 1) * (alpha / self.n_a),
-                  (np.arange(1, self.n_b + 1) - self.n_b) * (-alpha / self.n_b)]
+        j = self._sliding(self.body_lengths()[2])
         self.v[0::2] = self.gradients * j[:, None]
         self.v[1::2] = 0.0
 
@@ -216,10 +214,47 @@ class Tether:
         at L_A = length_a if given, else at the current L_A)."""
         if self.n_b == 0:
             raise ValueError("a single-body tether has no moving boundary")
-        la = self.body_lengths()[0] if length_a is None else float(length_a)
+        la_now, _, alpha_old = self.body_lengths()
+        la = la_now if length_a is None else float(length_a)
+        self._keep_material_velocity(float(alpha) - alpha_old)
         self.sch_t = np.array([self.t])
         self.sch_la = np.array([la])
         self.sch_alpha = np.array([float(alpha)])
+
+    def _sliding(self, dalpha):
+        """Per node: how much faster it slides along the material (m/s per unit r') when α
+        changes by dalpha; l̇ j as in set_material_rest."""
+        return np.r_[np.arange(self.n_a + 1) * (dalpha / self.n_a),
+                     (np.arange(1, self.n_b + 1) - self.n_b) * (-dalpha / self.n_b)]
+
+    def node_curvature(self):
+        """∂²r/∂x² at every node (x the material arc length), the mean of its elements'
+        cubics (the Hermite interpolation of r, r' over each element)."""
+        la, lb, _ = self.body_lengths()
+        lens = np.r_[np.full(self.n_a, la / self.n_a), np.full(self.n_b, lb / self.n_b)]
+        r, d = self.positions, self.gradients
+        l = lens[:, None]
+        left = (-6 * r[:-1] - 4 * l * d[:-1] + 6 * r[1:] - 2 * l * d[1:]) / l ** 2
+        right = (6 * r[:-1] + 2 * l * d[:-1] - 6 * r[1:] + 4 * l * d[1:]) / l ** 2
+        out = np.zeros_like(r)
+        cnt = np.zeros(len(r))
+        out[:-1] += left
+        out[1:] += right
+        cnt[:-1] += 1
+        cnt[1:] += 1
+        return out / cnt[:, None]
+
+    def _keep_material_velocity(self, dalpha):
+        """A change of α changes how fast the nodes slide along the material (node velocity =
+        material velocity + l̇ j r', and for the gradient rows + l̇ j r''): shift the node
+        velocities so that the material's velocity does not jump.  Without this every change
+        of α kicks the line axially (a tracker that changes α at each sample rang the
+        hanging line's tension by ±8 % within 10 s)."""
+        if dalpha == 0.0 or self.n_b == 0 or self.params.vfe != "ale":
+            return
+        j = self._sliding(dalpha)[:, None]
+        self.v[0::2] += j * self.gradients
+        self.v[1::2] += j * self.node_curvature()
 
     def top_motion(self, t):
         out = np.zeros(12)
