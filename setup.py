@@ -44,10 +44,19 @@ setup(
             "ros-jazzy-diagnostic-msgs",
             "ros-jazzy-visualization-msgs",
             "ros-jazzy-builtin-interfaces",
+            "ros-jazzy-rcl-interfaces",
+            "ros-jazzy-ament-index-python",
         ],
         "test": [
             "pytest",
             "rosbags",
+            # `colcon build` of this package, as on a ROS 2 install (the test of `ros2 run`)
+            "colcon-core",
+            "colcon-ros",
+            "colcon-python-setup-py",
+            "colcon-library-path",
+            "colcon-package-information",
+            "ros-jazzy-ament-package",
         ],
     },
     zip_safe=True,
@@ -55,6 +64,9 @@ setup(
         "console_scripts": [
             "vbvfe-sim = vbvfe_ros.runner:main",
             "vbvfe-analyze = vbvfe_ros.analysis.cli:main",
+            "sim_node = vbvfe_ros.node.sim_node:main",
+            "mission_node = vbvfe_ros.node.mission_node:main",
+            "vbvfe-fly = vbvfe_ros.node.fly:main",
         ],
     },
 )

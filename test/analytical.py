@@ -30,3 +30,16 @@ def bounce_beta(tether_mass, payload_mass):
     with a tip mass, ω = β √(E/ρ) / L."""
     ratio = tether_mass / payload_mass
     return brentq(lambda b: b * math.tan(b) - ratio, 1e-12, math.pi / 2 - 1e-12)
+
+
+def hover_top_force(values, top_z, g=9.81):
+    """Static pull on the drone of a vertical line hanging from top_z into still water, the
+    payload fully under water: the weight of the line in air and in water and of the payload,
+    less the buoyancy of the submerged line and payload.  `values`: sim_node parameters.
+    (The line's strain, 3e-3 here, shortens the air part by that fraction: 2e-5 of the pull.)"""
+    area = math.pi * values["tether.diameter"] ** 2 / 4
+    rho, rho_w = values["tether.density"], values["water.density"]
+    length = values["tether.length"]
+    l_air = top_z - values["water.level"]
+    return g * (rho * area * l_air + (rho - rho_w) * area * (length - l_air)
+                + values["bottom.mass"] - rho_w * values["bottom.volume"])

@@ -15,13 +15,17 @@ definitions exactly the way rosbag2 does when it writes an MCAP file (see
 * every dependency is preceded by ``"\\n"``, a line of 80 ``=`` and a line
   ``MSG: pkg/Type`` (the name as it is spelt in the referring field).
 
-To support another message type, add its ``.msg`` text (and those of any new
-nested types) to :data:`MSG_TEXTS`.
+Types that are not embedded are read from an installed ROS 2 package
+(``share/<pkg>/msg/<Type>.msg`` under ``AMENT_PREFIX_PATH`` or this
+interpreter's prefix): the live node always runs where they are installed.
 """
 
 from __future__ import annotations
 
+import json
+import os
 import re
+import sys
 from functools import lru_cache
 
 __all__ = [
@@ -31,6 +35,7 @@ __all__ = [
     "normalize_type_name",
     "schema_text",
     "supported_types",
+    "type_hash",
 ]
 
 #: The delimiter line that precedes each nested definition.
@@ -212,15 +217,51 @@ def supported_types() -> list[str]:
     return sorted(MSG_TEXTS)
 
 
+def _prefixes() -> list[str]:
+    """Install prefixes that may hold ``share/<pkg>/msg``: the ament prefixes, then this
+    interpreter's own prefix (ROS 2 wheels install the interface files there)."""
+    out = [p for p in os.environ.get("AMENT_PREFIX_PATH", "").split(os.pathsep) if p]
+    return out + [sys.prefix]
+
+
+def installed_interface_file(type_name: str, suffix: str) -> str | None:
+    """Path of ``share/<pkg>/msg/<Type><suffix>`` of an installed ROS 2 package, or None."""
+    pkg, _, name = normalize_type_name(type_name).split("/")
+    for prefix in _prefixes():
+        path = os.path.join(prefix, "share", pkg, "msg", name + suffix)
+        if os.path.isfile(path):
+            return path
+    return None
+
+
+@lru_cache(maxsize=None)
+def type_hash(type_name: str) -> str:
+    """The ``RIHS01_…`` type description hash of an installed type ('' if not installed)."""
+    path = installed_interface_file(type_name, ".json")
+    if path is None:
+        return ""
+    with open(path, encoding="utf-8") as f:
+        hashes = json.load(f).get("type_hashes", [])
+    for entry in hashes:
+        if entry.get("type_name") == normalize_type_name(type_name):
+            return entry.get("hash_string", "")
+    return ""
+
+
+@lru_cache(maxsize=None)
 def _msg_text(type_name: str) -> str:
+    """The embedded .msg text, else the installed one (``share/<pkg>/msg/<Type>.msg``)."""
     key = normalize_type_name(type_name)
-    try:
+    if key in MSG_TEXTS:
         return MSG_TEXTS[key]
-    except KeyError:
+    path = installed_interface_file(key, ".msg")
+    if path is None:
         raise KeyError(
-            f"no embedded .msg definition for {type_name!r}; "
-            f"known types: {', '.join(supported_types())}"
-        ) from None
+            f"no .msg definition for {type_name!r}: not embedded "
+            f"({', '.join(supported_types())}) and not installed"
+        )
+    with open(path, encoding="utf-8") as f:
+        return f.read()
 
 
 def dependencies(type_name: str) -> list[str]:

@@ -80,6 +80,7 @@ class McapRecorder:
         *,
         chunk_size: int = DEFAULT_CHUNK_SIZE,
         compression: str | None = None,
+        channel_metadata: Mapping[str, str] | None = None,
     ) -> None:
         compression = default_compression() if compression is None else compression.lower()
         if compression not in _COMPRESSION:
@@ -102,6 +103,8 @@ class McapRecorder:
             self._owns_stream = False
 
         self.compression = compression
+        #: user data of every channel (the ros2 profile's offered_qos_profiles, say)
+        self.channel_metadata = dict(channel_metadata or {})
         self.chunk_size = int(chunk_size)
         self._writer = Writer(
             self._stream,
@@ -176,6 +179,7 @@ class McapRecorder:
             topic=topic,
             message_encoding=MessageEncoding.CDR,
             schema_id=schema_id,
+            metadata=self.channel_metadata,
         )
         self._channels[topic] = (channel_id, full_name)
         self._sequence[channel_id] = 0

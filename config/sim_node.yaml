@@ -1,0 +1,47 @@
+# sim_node parameters (ros2 run vbvfe_ros sim_node --ros-args --params-file config/sim_node.yaml).
+# Scene keys mirror the scenario file's keys (docs/scenario.md). Defaults: the drone_lowering
+# scene (fluorocarbon line 10 m, payload 0.5 kg, drone 12 m above still water at z = 0).
+/**:
+  ros__parameters:
+    gravity: 9.81    # gravitational acceleration along -z (m/s^2)
+    tether.length: 10.0    # unstretched tether length L (m)
+    tether.diameter: 0.001    # tether diameter D (m)
+    tether.density: 1780.0    # tether material density (kg/m^3)
+    tether.youngs_modulus: 1300000000.0    # Young's modulus E (Pa)
+    top.fixed: [0.0, 0.0, 12.0]    # drone (top end) position [x, y, z] in frame_id (m), held until /drone/pose arrives; the model is planar (x-z), y must be 0
+    bottom.type: "payload"    # bottom end: free | payload
+    bottom.mass: 0.5    # payload mass (kg)
+    bottom.volume: 0.0002    # payload displaced volume (m^3)
+    bottom.drag_area: 0.005    # payload frontal area for drag (m^2)
+    bottom.drag_coefficient: 1.0    # payload drag coefficient
+    water.level: 0.0    # initial z of the still water surface (m); /water_level moves it
+    water.density: 1025.0    # water density (kg/m^3)
+    water.drag_normal: 1.2    # Morison normal drag coefficient of the line
+    water.drag_tangential: 0.008    # tangential drag coefficient of the line
+    water.added_mass: 1.0    # added-mass coefficient of the line in water
+    air.density: 0.0    # air density for air drag (kg/m^3); 0: no air drag
+    air.drag_normal: 1.2    # normal drag coefficient of the line in air
+    method.formulation: "vb-vfe"    # vb-vfe | ancf
+    method.elements: [20, 20]    # [N_A, N_B] for vb-vfe, [N] for ancf
+    method.initial_length_a: 0.0    # initial length of body A (m); 0: where the initial shape crosses the water
+    method.alpha: "track"    # boundary speed (m/s), or 'track' to follow the water line
+    method.alpha_max: 0.5    # largest |alpha| of the tracker (m/s)
+    method.track_time: 0.3    # time constant of the tracker (s)
+    method.vfe: "ale"    # ale | paper
+    method.axial: "mean-length"    # mean-length | paper
+    method.integrator: "rk4"    # rk4 | verlet
+    method.dt: "auto"    # initial step (s), or 'auto' (0.8 x the stability limit)
+    method.dimensionless: true    # integrate the dimensionless equations
+    real_time_factor: 1.0    # simulated seconds per wall second; 0: as fast as possible
+    publish_rate: 100.0    # output samples per simulated second (Hz)
+    markers_rate: 10.0    # /tether/markers per simulated second (Hz); 0: none
+    diagnostics_rate: 2.0    # /diagnostics per wall second (Hz)
+    record: ""    # rosbag2 directory to record every stream into (must not exist); empty: no recording
+    frame_id: "world"    # frame of every output and of the inputs
+    sigma_warn: 0.38    # sigma* above which /diagnostics warns
+    lockstep: false    # advance only as /drone/pose arrives, to its stamp (deterministic replay)
+    input.max_speed: 20.0    # a drone pose implying a faster jump than this is rejected (m/s)
+    input.timeout: 1.0    # no pose for this long (simulated s): hold the last one and warn
+    input.max_future: 0.5    # a pose stamped later than now + this is rejected (s)
+    input.smoothing_time: 0.1    # time constant of the filter that turns poses into a smooth top motion (s)
+    water.max_rate: 2.0    # a water level moving faster than this is rejected (m/s)

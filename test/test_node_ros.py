@@ -1,0 +1,240 @@
+"""sim_node over real DDS: another process (this one) publishes inputs and reads every output.
+Each test has its own ROS_DOMAIN_ID; discovery is localhost only."""
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import time
+import warnings
+
+import numpy as np
+import pytest
+
+rclpy = pytest.importorskip("rclpy")
+
+from analytical import hover_top_force  # noqa: E402
+from ros_client import (PARAMS_FILE, ROOT, Client, new_domain, node_env,  # noqa: E402
+                        start_node, stop)
+from vbvfe_ros.node.params import configure  # noqa: E402
+
+#: the scene of these tests: the shipped parameters with the drone 4 m above the water
+HOVER = {"top.fixed": [0.0, 0.0, 4.0]}
+
+
+@pytest.fixture
+def session(tmp_path):
+    """(domain, client, start): start(params) runs sim_node; everything is stopped after."""
+    domain = new_domain()
+    client = Client(domain)
+    procs = []
+
+    def start(params, **kw):
+        proc = start_node(domain, {**HOVER, **params}, log=str(tmp_path / "node.log"), **kw)
+        procs.append(proc)
+        assert client.wait_for_node(90.0), (tmp_path / "node.log").read_text()
+        return proc
+
+    yield domain, client, start
+    for p in procs:
+        stop(p)
+    client.close()
+
+
+def _force_z(msgs):
+    return np.array([-m.wrench.force.z for m in msgs])
+
+
+def test_hover_pose_and_water_level_settle_to_the_static_pull_and_every_topic_arrives(session):
+    _, client, start = session
+    start({"real_time_factor": 2.0})
+    t0 = client.sim_time()
+    while client.sim_time() < t0 + 14.0:       # climb 0.5 m in 4 s, hover; water at rest at 0
+        t = client.sim_time() + 0.02
+        tau = min(t - t0, 4.0) / 4.0
+        client.pose(0.0, 4.0 + 0.25 * (1 - np.cos(np.pi * tau)), stamp=t)
+        client.water(0.0)
+        client.spin(0.02)
+    t_sim = client.sim_time()
+    forces = client.received["/tether/top_force"]
+    stamps = np.array([m.header.stamp.sec + 1e-9 * m.header.stamp.nanosec for m in forces])
+    late = _force_z(forces)[stamps > t_sim - 3.0]
+    expected = hover_top_force(configure(HOVER).values, 4.5)
+    assert abs(late.mean() / expected - 1) < 0.01, (late.mean(), expected)
+    # what is left is the payload's bounce on the elastic line (0.45 s), which water drag
+    # damps only slowly: a few per cent
+    assert np.ptp(late) / expected < 0.1, np.ptp(late)
+    top = client.received["/tether/top_pose"][-1].pose.position
+    assert abs(top.z - 4.5) < 1e-3
+    for topic in Client.OUTPUTS:
+        assert client.received[topic], f"nothing on {topic}"
+    nodes = client.received["/tether/nodes"][-1]
+    assert len(nodes.poses) == 41 and nodes.header.frame_id == "world"
+    assert len(client.received["/tether/tension"][-1].data) == 40
+    la, lb, alpha, sigma, dt = client.received["/tether/boundary"][-1].data
+    assert la == pytest.approx(4.5, abs=0.02) and la + lb == pytest.approx(10.0)
+    markers = client.received["/tether/markers"][-1].markers
+    assert [m.type for m in markers] == [4, 4, 2, 2]      # two line strips, junction, payload
+    diag = client.diagnostics()
+    assert diag["_level"] == 0, diag["_message"]
+    assert float(diag["real_time_factor"]) > 1.0
+
+
+def test_raising_the_water_level_moves_the_junction_up(session):
+    _, client, start = session
+    start({"real_time_factor": 2.0})
+    client.spin(1.0)
+    t0 = client.sim_time()
+    la0 = client.received["/tether/boundary"][-1].data[0]
+    for k in range(60):                        # the water rises 0.6 m at 0.3 m/s
+        client.water(min(0.3 * (client.sim_time() - t0), 0.6))
+        client.spin(0.05)
+    assert client.spin_until(lambda: client.sim_time() > t0 + 6.0, 30)
+    b = np.array([m.data for m in client.received["/tether/boundary"]])
+    assert b[:, 2].min() < -0.2                 # α < 0: body A shortens as the water rises
+    assert b[-1, 0] == pytest.approx(la0 - 0.6, abs=5e-3)
+
+
+def test_bad_inputs_are_rejected_counted_and_the_outputs_stay_finite(session):
+    _, client, start = session
+    start({"real_time_factor": 1.0, "input.timeout": 0.5, "diagnostics_rate": 10.0})
+    client.spin(0.5)
+    t = client.sim_time()
+    client.pose(0.0, 4.0, stamp=t + 0.1)                    # fine
+    client.water(0.0)                                       # fine
+    client.spin(0.3)
+    client.pose(0.0, float("nan"), stamp=t + 0.2)           # NaN
+    client.pose(0.0, 4.0, stamp=t - 0.5)                    # older than the last one
+    client.pose(0.0, 4.0, stamp=t + 1000.0)                 # from the future
+    client.pose(300.0, 4.0, stamp=t + 0.25)                 # 300 m in 0.15 s
+    client.pose(0.0, 1e12, stamp=t + 0.26)                  # absurd
+    client.water(float("nan"))
+    client.water(5.0)                                       # a jump: spread at 2 m/s
+    client.spin(2.0)                                        # and then silence
+    diag = client.diagnostics()
+    counts = {k: int(v) for k, v in diag.items() if k.startswith("input.")}
+    for key in ("pose.non_finite", "pose.out_of_order", "pose.from_future", "pose.too_fast",
+                "pose.absurd", "water_level.non_finite", "water_level.jump", "pose.silent"):
+        assert counts[f"input.{key}"] >= 1, (key, counts)
+    assert counts["input.pose.accepted"] == 1 and counts["input.water_level.accepted"] == 2
+    assert diag["_level"] == 1 and "holding" in diag["_message"]
+    assert diag["model"] == "ok"
+    for m in client.received["/tether/nodes"][-50:]:
+        assert all(np.isfinite([p.position.x, p.position.z]).all() for p in m.poses)
+    assert np.isfinite(_force_z(client.received["/tether/top_force"])).all()
+    assert client.sim_time() > t + 2.0                     # it kept going
+
+
+def _read_bag(path):
+    from pathlib import Path
+
+    from rosbags.highlevel import AnyReader
+    counts = {}
+    with AnyReader([Path(path)]) as reader:
+        for con, _, raw in reader.messages():
+            reader.deserialize(raw, con.msgtype)
+            counts[con.topic] = counts.get(con.topic, 0) + 1
+    return counts
+
+
+def test_sigint_finishes_the_recording_and_rosbags_reads_every_topic(session, tmp_path):
+    _, client, start = session
+    bag = tmp_path / "flight"
+    proc = start({"real_time_factor": 2.0, "record": str(bag)})
+    for _ in range(30):
+        client.pose(0.0, 4.0)
+        client.water(0.0)
+        client.spin(0.05)
+    assert stop(proc, signal.SIGINT) == 0
+    counts = _read_bag(bag)
+    expected = set(Client.OUTPUTS) | {"/drone/pose", "/water_level"}
+    assert set(counts) == expected, counts
+    assert counts["/drone/pose"] >= 25 and counts["/tether/nodes"] > 100
+    import yaml
+    meta = yaml.safe_load((bag / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
+    assert meta["message_count"] == sum(counts.values())
+    hashes = {t["topic_metadata"]["name"]: t["topic_metadata"]["type_description_hash"]
+              for t in meta["topics_with_message_count"]}
+    assert all(h.startswith("RIHS01_") for h in hashes.values()), hashes
+    from vbvfe_ros.io.reader import read_metadata
+    md = read_metadata(bag / "flight_0.mcap")
+    assert "scenario" in md and "parameters" in md
+
+
+def test_sigkill_leaves_a_prefix_that_reads(session, tmp_path):
+    _, client, start = session
+    bag = tmp_path / "killed"
+    proc = start({"real_time_factor": 4.0, "record": str(bag)})
+    client.spin(4.0)                            # a few chunks' worth
+    proc.kill()
+    proc.wait()
+    from vbvfe_ros.io.reader import TruncatedRecordingWarning, tether_arrays
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        arrays = tether_arrays(bag / "killed_0.mcap")
+    assert any(issubclass(w.category, TruncatedRecordingWarning) for w in caught)
+    assert len(arrays["t"]) > 100 and np.isfinite(arrays["nodes"]).all()
+    assert np.all(np.diff(arrays["t"]) > 0)
+
+
+# --- the package as `ros2 run` finds it ---------------------------------------------------
+@pytest.fixture(scope="module")
+def colcon_install(tmp_path_factory):
+    colcon = os.path.join(os.path.dirname(sys.executable), "colcon")
+    if not os.path.exists(colcon):
+        pytest.skip("colcon is not installed (pip install '.[test]')")
+    ws = tmp_path_factory.mktemp("ws")
+    src = ws / "src" / "vbvfe_ros"
+    shutil.copytree(ROOT, src, ignore=shutil.ignore_patterns(
+        ".git", ".venv", "runs", "build", "install", "log", "*.egg-info", "__pycache__"))
+    env = dict(os.environ)
+    listed = subprocess.run([colcon, "list"], cwd=ws, env=env, capture_output=True, text=True)
+    assert "(ros.ament_python)" in listed.stdout, listed.stdout + listed.stderr
+    built = subprocess.run([colcon, "build"], cwd=ws, env=env,
+                           capture_output=True, text=True, timeout=600)
+    assert built.returncode == 0, built.stdout + built.stderr
+    return ws / "install"
+
+
+def _ros2_run_path(install):
+    """What `ros2 run vbvfe_ros sim_node` runs: the ament index gives the package prefix."""
+    code = ("from ament_index_python.packages import get_package_prefix;"
+            "print(get_package_prefix('vbvfe_ros'))")
+    env = dict(os.environ)
+    env["AMENT_PREFIX_PATH"] = os.pathsep.join([str(install / "vbvfe_ros"),
+                                                env.get("AMENT_PREFIX_PATH", sys.prefix)])
+    prefix = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True,
+                            text=True, check=True).stdout.strip()
+    return os.path.join(prefix, "lib", "vbvfe_ros", "sim_node"), env
+
+
+def test_colcon_build_and_the_ament_index_find_sim_node_and_it_runs(colcon_install, tmp_path):
+    exe, env = _ros2_run_path(colcon_install)
+    assert exe.startswith(str(colcon_install)) and os.access(exe, os.X_OK), exe
+    share = colcon_install / "vbvfe_ros" / "share" / "vbvfe_ros" / "config" / "sim_node.yaml"
+    assert share.is_file()
+    domain = new_domain()
+    client = Client(domain)
+    env.update(node_env(domain))
+    # the installed script runs from the installed package (not from the source tree)
+    env["PYTHONPATH"] = os.pathsep.join(
+        str(p) for p in (colcon_install / "vbvfe_ros" / "lib").glob("python3*/site-packages"))
+    proc = subprocess.Popen([exe, "--ros-args", "--params-file", str(share),
+                             "-p", "top.fixed:=[0.0,0.0,4.0]"], env=env, cwd=str(tmp_path),
+                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    try:
+        assert client.wait_for_node(90.0)
+        assert client.spin_until(lambda: len(client.received["/tether/top_force"]) > 20, 30)
+    finally:
+        stop(proc)
+        client.close()
+
+
+def test_a_parameter_file_with_a_wrong_type_is_refused_naming_the_parameter(tmp_path):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("/**:\n  ros__parameters:\n    tether.length: \"ten metres\"\n")
+    domain = new_domain()
+    proc = start_node(domain, params_file=str(bad), log=str(tmp_path / "log"))
+    assert proc.wait(timeout=120) == 2
+    text = (tmp_path / "log").read_text()
+    assert "tether.length" in text and "must be a number" in text, text

@@ -1,0 +1,142 @@
+"""Live inputs -> model inputs, with the checks that keep bad data out.  No ROS here.
+
+* :class:`TopFilter` turns a stream of drone poses into a smooth top motion: a third-order,
+  critically damped follower (triple pole at -1/τ) of the latest pose extrapolated with the
+  drone's velocity.  Its jerk is held constant over short pieces, so the motion handed to the
+  model is a chain of cubics with continuous position, velocity and acceleration.
+* :class:`PoseGate` and :class:`WaterGate` accept or reject each message and say why.
+"""
+import math
+
+import numpy as np
+
+#: reasons an input is rejected (the keys of the counters in /diagnostics)
+POSE_REASONS = ("non_finite", "absurd", "out_of_order", "from_future", "too_fast")
+WATER_REASONS = ("non_finite", "absurd", "jump")   # a jump is slewed, not dropped
+#: coordinates beyond this (m) are absurd for a tethered drone
+ABSURD = 1.0e5
+
+
+class TopFilter:
+    """Smooth planar (x, z) top motion following a target given by poses."""
+
+    def __init__(self, position, smoothing_time, hold_after):
+        self.tau = float(smoothing_time)
+        self.hold_after = float(hold_after)
+        self.x = np.array(position, dtype=float)        # state: position, velocity, acceleration
+        self.v = np.zeros(2)
+        self.a = np.zeros(2)
+        self.target = self.x.copy()                      # last accepted pose, its time, velocity
+        self.target_t = None
+        self.target_v = np.zeros(2)
+
+    def set_target(self, position, t):
+        """An accepted pose at time t (s): the target from now on; its velocity is estimated
+        from the differences of the poses."""
+        p = np.asarray(position, dtype=float)
+        if self.target_t is not None and t - self.target_t > 1e-4:
+            dt = t - self.target_t
+            # a first-order low-pass (time constant τ) of the differences: a jittery stream
+            # (unstamped poses taken at their arrival) would otherwise jerk the top
+            self.target_v += (dt / (dt + self.tau)) * ((p - self.target) / dt - self.target_v)
+        self.target = p.copy()
+        self.target_t = float(t)
+
+    def silent(self, t):
+        """True when no pose came for longer than hold_after (s) before t."""
+        return self.target_t is not None and t - self.target_t > self.hold_after
+
+    def _aim(self, t):
+        """Target position and velocity at t: the last pose carried on at its velocity, or held
+        still once the input is silent."""
+        if self.target_t is None or self.silent(t):
+            return self.target, np.zeros(2)
+        return self.target + self.target_v * (t - self.target_t), self.target_v
+
+    def pieces(self, t0, t1):
+        """Advance the filter from t0 to t1; return (breaks, coefficients (m-1, 4, 2)) of the
+        motion, ascending powers of τ = t − break.  The last piece runs on past t1 by one
+        piece so that evaluations a rounding error beyond t1 stay on the curve."""
+        w = 1.0 / self.tau
+        n = max(1, int(math.ceil((t1 - t0) / (0.2 * self.tau))))   # ω h ≤ 0.2: a stable hold
+        h = (t1 - t0) / n
+        breaks = t0 + h * np.arange(n + 2)
+        coef = np.zeros((n + 1, 4, 2))
+        for i in range(n + 1):
+            pos, vel = self._aim(breaks[i])
+            jerk = w ** 3 * (pos - self.x) + 3 * w ** 2 * (vel - self.v) - 3 * w * self.a
+            coef[i, 0], coef[i, 1], coef[i, 2], coef[i, 3] = self.x, self.v, self.a / 2, jerk / 6
+            if i == n:
+                break                                    # the run-on piece: state stays at t1
+            self.x = self.x + h * (self.v + h * (self.a / 2 + h * jerk / 6))
+            self.v = self.v + h * (self.a + h * jerk / 2)
+            self.a = self.a + h * jerk
+        breaks[-1] = t1 + h
+        return breaks, coef
+
+
+def _finite(values):
+    return all(math.isfinite(v) for v in values)
+
+
+class PoseGate:
+    """Accepts a pose (stamp, position, orientation) or names what is wrong with it."""
+
+    def __init__(self, max_speed, max_future):
+        self.max_speed = float(max_speed)
+        self.max_future = float(max_future)
+        self.last_t = None
+        self.last_p = None
+
+    def check(self, stamp, position, orientation, now):
+        """None if accepted (and remembered), else a reason from POSE_REASONS.  stamp is the
+        header stamp in s (None: unstamped, taken as now)."""
+        if not _finite(list(position) + list(orientation)) or (
+                stamp is not None and not math.isfinite(stamp)):
+            return "non_finite"
+        if max(abs(v) for v in position) > ABSURD:
+            return "absurd"
+        t = now if stamp is None else stamp
+        if stamp is not None and self.last_t is not None and t <= self.last_t:
+            return "out_of_order"
+        if t > now + self.max_future:
+            return "from_future"
+        p = np.asarray(position, dtype=float)
+        if self.last_p is not None:
+            dt = max(t - self.last_t, 1e-3)
+            if np.linalg.norm(p - self.last_p) / dt > self.max_speed:
+                return "too_fast"
+        self.last_t, self.last_p = t, p
+        return None
+
+
+class WaterGate:
+    """Checks water levels and moves the applied level toward the latest one at no more than
+    max_rate (m/s): a jump is counted and spread out, never applied at once."""
+
+    def __init__(self, level, max_rate):
+        self.target = self.applied = float(level)
+        self.max_rate = float(max_rate)
+        self.t = None
+        self.msg_t = 0.0                  # the configured level holds from t = 0
+
+    def check(self, level, now):
+        """None if taken as it is, "jump" if taken but faster than max_rate (it is slewed),
+        else a reason from WATER_REASONS for a rejected level."""
+        if not math.isfinite(level):
+            return "non_finite"
+        if abs(level) > ABSURD:
+            return "absurd"
+        self.level_at(now)
+        change = abs(float(level) - self.target)
+        fast = self.msg_t is not None and change > self.max_rate * max(now - self.msg_t, 1e-3)
+        self.target, self.msg_t = float(level), now
+        return "jump" if fast else None
+
+    def level_at(self, now):
+        """The level to apply at `now` (s)."""
+        if self.t is not None:
+            step = self.max_rate * max(now - self.t, 0.0)
+            self.applied += float(np.clip(self.target - self.applied, -step, step))
+        self.t = now
+        return self.applied

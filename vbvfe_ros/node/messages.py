@@ -1,0 +1,87 @@
+"""The node's own messages (markers, diagnostics, clock) as rclpy objects or CDR bytes."""
+import struct
+
+import numpy as np
+
+from ..io import cdr
+
+
+def clock_cdr(t):
+    """CDR bytes of a rosgraph_msgs/msg/Clock at t (s)."""
+    sec, nsec = cdr.split_stamp(int(round(t * 1e9)))
+    return cdr.ENCAPSULATION_HEADER + struct.pack("<iI", sec, nsec)
+
+
+def _stamp(msg_time_cls, t):
+    sec, nsec = cdr.split_stamp(int(round(t * 1e9)))
+    return msg_time_cls(sec=sec, nanosec=nsec)
+
+
+def split_by_level(points, level):
+    """(air points, water points) of a polyline (n, 3), cut where it crosses z = level."""
+    z = points[:, 2] - level
+    air, water = [], []
+    for k in range(len(points)):
+        (air if z[k] >= 0.0 else water).append(points[k])
+        if k + 1 < len(points) and (z[k] >= 0.0) != (z[k + 1] >= 0.0):
+            f = z[k] / (z[k] - z[k + 1])
+            cut = points[k] + f * (points[k + 1] - points[k])
+            air.append(cut)
+            water.append(cut)
+    return np.array(air).reshape(-1, 3), np.array(water).reshape(-1, 3)
+
+
+def marker_array(t, frame_id, points, level, junction, payload, width):
+    """visualization_msgs/MarkerArray: the line in air (orange) and in water (blue), the
+    junction of bodies A and B (green, if there is one) and the payload (grey, if any)."""
+    from builtin_interfaces.msg import Time
+    from geometry_msgs.msg import Point
+    from std_msgs.msg import ColorRGBA
+    from visualization_msgs.msg import Marker, MarkerArray
+
+    stamp = _stamp(Time, t)
+    out = MarkerArray()
+
+    def marker(mid, kind, color, scale):
+        m = Marker()
+        m.header.stamp = stamp
+        m.header.frame_id = frame_id
+        m.ns = "tether"
+        m.id = mid
+        m.type = kind
+        m.action = Marker.ADD
+        m.pose.orientation.w = 1.0
+        m.scale.x = m.scale.y = m.scale.z = float(scale)
+        m.color = ColorRGBA(r=color[0], g=color[1], b=color[2], a=1.0)
+        return m
+
+    air, water = split_by_level(points, level)
+    for mid, part, color in ((0, air, (1.0, 0.55, 0.1)), (1, water, (0.1, 0.45, 1.0))):
+        m = marker(mid, Marker.LINE_STRIP, color, width)
+        if len(part) < 2:
+            m.action = Marker.DELETE
+        m.points = [Point(x=float(p[0]), y=float(p[1]), z=float(p[2])) for p in part]
+        out.markers.append(m)
+    for mid, where, color, size in ((2, junction, (0.1, 0.8, 0.2), 4 * width),
+                                    (3, payload, (0.6, 0.6, 0.6), 10 * width)):
+        m = marker(mid, Marker.SPHERE, color, size)
+        if where is None:
+            m.action = Marker.DELETE
+        else:
+            m.pose.position = Point(x=float(where[0]), y=float(where[1]), z=float(where[2]))
+        out.markers.append(m)
+    return out
+
+
+def diagnostic_array(t, name, level, message, values):
+    """diagnostic_msgs/DiagnosticArray with one status; level 0 OK, 1 WARN, 2 ERROR."""
+    from builtin_interfaces.msg import Time
+    from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+
+    status = DiagnosticStatus(level=bytes([level]), name=name, message=message,
+                              hardware_id="vbvfe_ros")
+    status.values = [KeyValue(key=str(k), value=str(v)) for k, v in values.items()]
+    out = DiagnosticArray()
+    out.header.stamp = _stamp(Time, t)
+    out.status = [status]
+    return out

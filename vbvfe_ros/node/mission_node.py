@@ -1,0 +1,137 @@
+"""mission_node: flies a scenario's top trajectory through the topics a flight stack would use.
+
+On every /clock (the simulator's time t) it publishes /drone/pose for t + `lead`, stamped with
+that time, and the water level (`water.level` of the scenario, a number or a [[t, z], ...]
+table) on /water_level.  Useful to drive sim_node without a flight stack, and for tests.  It
+exits `linger` s after the trajectory's end.  With sim_node in lockstep the pair runs as fast as
+the simulation can, deterministically.
+"""
+import os
+import sys
+import time
+
+import numpy as np
+from scipy.interpolate import CubicSpline
+
+from ..scenario import ScenarioError, load_scenario
+
+NAME = "mission_node"
+
+
+def default_scenario():
+    """drone_lowering.yaml of the installed package (or of the source tree)."""
+    try:
+        from ament_index_python.packages import get_package_share_directory
+        share = get_package_share_directory("vbvfe_ros")
+        path = os.path.join(share, "config", "scenarios", "drone_lowering.yaml")
+        if os.path.isfile(path):
+            return path
+    except Exception:                          # noqa: BLE001 - not in an ament prefix
+        pass
+    here = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+    return os.path.join(here, "config", "scenarios", "drone_lowering.yaml")
+
+
+class Mission:
+    """Top position (x, y, z) and water level as functions of time, from a scenario."""
+
+    def __init__(self, scenario):
+        top = scenario.top
+        if top.trajectory is not None:
+            tab = np.asarray(top.trajectory, dtype=float)
+            self._spline = CubicSpline(tab[:, 0], tab[:, 1:4], bc_type="clamped", axis=0)
+            self.t_end = float(tab[-1, 0])
+            self._last = tab[-1, 1:4]
+        else:
+            self._spline = None
+            self.t_end = 0.0
+            self._last = np.asarray(top.fixed, dtype=float)
+        water = getattr(scenario, "water", None)
+        level = None if water is None else water.level
+        self._level = None if level is None else np.atleast_2d(np.asarray(level, dtype=float))
+
+    def position(self, t):
+        if self._spline is None or t >= self.t_end:
+            return self._last
+        return self._spline(max(t, 0.0))
+
+    def water_level(self, t):
+        if self._level is None:
+            return None
+        if self._level.shape[1] == 1:
+            return float(self._level[0, 0])
+        return float(np.interp(t, self._level[:, 0], self._level[:, 1]))
+
+
+def main(args=None):
+    import rclpy
+    from rclpy.executors import ExternalShutdownException
+    from rcl_interfaces.msg import ParameterDescriptor
+    from geometry_msgs.msg import PoseStamped
+    from rosgraph_msgs.msg import Clock
+    from std_msgs.msg import Float64
+
+    rclpy.init(args=args)
+    node = rclpy.create_node(NAME)
+    scenario_path = node.declare_parameter(
+        "scenario", default_scenario(),
+        ParameterDescriptor(description="scenario file whose top.trajectory and water.level "
+                                        "are flown")).value
+    lead = node.declare_parameter(
+        "lead", 0.01, ParameterDescriptor(description="each pose is for /clock + lead (s)")).value
+    linger = node.declare_parameter(
+        "linger", 1.0, ParameterDescriptor(description="exit this long after the trajectory "
+                                                       "ends (s); negative: never")).value
+    frame_id = node.declare_parameter("frame_id", "world").value
+    try:
+        mission = Mission(load_scenario(scenario_path))
+    except (ScenarioError, OSError) as exc:
+        print(f"{NAME}: {scenario_path}: {exc}", file=sys.stderr)
+        node.destroy_node()
+        rclpy.try_shutdown()
+        return 2
+    pose_pub = node.create_publisher(PoseStamped, "/drone/pose", 10)
+    water_pub = node.create_publisher(Float64, "/water_level", 10)
+    state = {"last": -1.0, "done": False, "sent": 0.0}
+
+    def on_clock(msg):
+        t = msg.clock.sec + 1e-9 * msg.clock.nanosec
+        if pose_pub.get_subscription_count() == 0 or water_pub.get_subscription_count() == 0:
+            return                              # nobody listens yet: the pose would be lost
+        now = time.monotonic()
+        if t <= state["last"] and now - state["sent"] < 0.5:
+            return                              # a heartbeat of a time just answered
+        state["last"], state["sent"] = max(t, state["last"]), now
+        level = mission.water_level(t)
+        if level is not None:
+            water_pub.publish(Float64(data=level))
+        tp = t + float(lead)
+        pose = PoseStamped()
+        pose.header.frame_id = frame_id
+        sec = int(tp // 1)
+        pose.header.stamp.sec, pose.header.stamp.nanosec = sec, int(round((tp - sec) * 1e9))
+        if pose.header.stamp.nanosec >= 1_000_000_000:
+            pose.header.stamp.sec += 1
+            pose.header.stamp.nanosec -= 1_000_000_000
+        x, y, z = (float(v) for v in mission.position(tp))
+        pose.pose.position.x, pose.pose.position.y, pose.pose.position.z = x, y, z
+        pose.pose.orientation.w = 1.0
+        pose_pub.publish(pose)
+        if 0 <= linger and t > mission.t_end + linger:
+            state["done"] = True
+
+    node.create_subscription(Clock, "/clock", on_clock, 10)
+    node.get_logger().info(f"flying {scenario_path} (trajectory to t = {mission.t_end:g} s)")
+    try:
+        while rclpy.ok() and not state["done"]:
+            rclpy.spin_once(node, timeout_sec=0.1)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    node.get_logger().info(f"mission finished at t = {state['last']:.3f} s")
+    node.destroy_node()
+    rclpy.try_shutdown()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

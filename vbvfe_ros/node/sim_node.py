@@ -1,0 +1,267 @@
+"""sim_node: the live ROS 2 node.  `ros2 run vbvfe_ros sim_node --ros-args --params-file F`.
+
+Subscribes /drone/pose (geometry_msgs/PoseStamped) and /water_level (std_msgs/Float64);
+publishes /tether/nodes, /tether/tension, /tether/top_force, /tether/boundary,
+/tether/top_pose, /tether/markers, /clock and /diagnostics; records every stream (the inputs
+as the bytes received) to a rosbag2 directory when `record` is set.  See README.md.
+"""
+import json
+import sys
+import time
+
+from .. import __version__
+from .core import SimCore
+from .params import PARAMETERS, ParameterError, configure
+
+NAME = "sim_node"
+#: the wall time one stepping callback may take before it hands the executor back (s)
+BUDGET = 0.02
+#: the simulation may trail wall time by this many sample periods before it skips ahead
+MAX_LAG_SAMPLES = 20
+#: rewrite the bag's metadata.yaml this often (wall s), so a crash leaves it nearly current
+METADATA_EVERY = 2.0
+
+OUTPUT_TYPES = {
+    "/tether/nodes": "geometry_msgs/msg/PoseArray",
+    "/tether/tension": "std_msgs/msg/Float64MultiArray",
+    "/tether/top_force": "geometry_msgs/msg/WrenchStamped",
+    "/tether/boundary": "std_msgs/msg/Float64MultiArray",
+    "/tether/top_pose": "geometry_msgs/msg/PoseStamped",
+    "/tether/markers": "visualization_msgs/msg/MarkerArray",
+    "/clock": "rosgraph_msgs/msg/Clock",
+    "/diagnostics": "diagnostic_msgs/msg/DiagnosticArray",
+}
+
+
+def _message_class(type_name):
+    pkg, _, name = type_name.split("/")
+    module = __import__(f"{pkg}.msg", fromlist=[name])
+    return getattr(module, name)
+
+
+def declare_parameters(node):
+    """Declare every parameter (with its description and range); return {name: value}."""
+    from rcl_interfaces.msg import ParameterDescriptor
+    raw = {}
+    for p in PARAMETERS:
+        extra = ""
+        if p.low is not None:
+            extra = f"range [{p.low:g}, {p.high:g}]"
+        elif p.choices:
+            extra = "one of " + ", ".join(p.choices)
+        desc = ParameterDescriptor(description=p.description, additional_constraints=extra,
+                                   dynamic_typing=True, read_only=True)
+        value = node.declare_parameter(p.name, p.default, desc).value
+        raw[p.name] = list(value) if hasattr(value, "tolist") or type(value).__name__ == "array" \
+            else value
+    return raw
+
+
+class SimNode:
+    """The rclpy wiring around SimCore."""
+
+    def __init__(self, node, config):
+        from rclpy.clock import Clock, ClockType
+        self.node = node
+        self.config = config
+        self.rtf = config["real_time_factor"]
+        self.lockstep = config["lockstep"]
+        self.recorder = None
+        if config["record"]:
+            from ..io.rosbag2 import Rosbag2Recorder
+            self.recorder = Rosbag2Recorder(config["record"])
+            self.recorder.add_metadata("scenario", {"yaml": json.dumps(config.scenario.to_dict()),
+                                                    "source": "sim_node parameters"})
+            self.recorder.add_metadata("parameters", {k: json.dumps(v)
+                                                      for k, v in config.values.items()})
+            self.recorder.add_metadata("node", {"version": __version__, "name": NAME})
+        self.pubs = {topic: node.create_publisher(_message_class(t), topic, 10)
+                     for topic, t in OUTPUT_TYPES.items()}
+        self._markers_every = (0 if config["markers_rate"] <= 0
+                               else max(1, round(config["publish_rate"] / config["markers_rate"])))
+        self.log = node.get_logger()
+        self.core = SimCore(config, self._emit, self._log)
+        from geometry_msgs.msg import PoseStamped
+        from std_msgs.msg import Float64
+        self._pose_cls, self._float_cls = PoseStamped, Float64
+        node.create_subscription(PoseStamped, "/drone/pose", self._on_pose, 10, raw=True)
+        node.create_subscription(Float64, "/water_level", self._on_water, 10, raw=True)
+        self.steady = Clock(clock_type=ClockType.STEADY_TIME)
+        period = 0.001 if self.rtf == 0 else min(max(self.core.period / self.rtf, 0.001), 0.1)
+        if not self.lockstep:
+            node.create_timer(period, self._tick, clock=self.steady)
+        node.create_timer(1.0 / config["diagnostics_rate"], self._diagnose, clock=self.steady)
+        self._wall0 = None                           # real time starts with the first tick
+        self._sim0 = self.core.sim.t
+        self._fell_behind = 0                        # times it skipped ahead, in all
+        self._behind_seen = 0                        # ... as of the last /diagnostics
+        self._window = (time.monotonic(), self.core.sim.t)
+        self._rtf_achieved = 0.0
+        self._last_meta = time.monotonic()
+        self._idle_since = time.monotonic()
+        self.log.info(f"{NAME} {__version__}: {config.scenario.method.formulation} "
+                      f"{list(config.scenario.method.elements)}, publish {config['publish_rate']:g} Hz, "
+                      f"real_time_factor {self.rtf:g}{', lockstep' if self.lockstep else ''}"
+                      f"{', recording to ' + config['record'] if self.recorder else ''}")
+
+    # --- plumbing -----------------------------------------------------------------------
+    def _log(self, level, text):
+        {"warn": self.log.warning, "error": self.log.error}.get(level, self.log.info)(text)
+
+    def _emit(self, topic, type_name, data, t):
+        self.pubs[topic].publish(data)
+        self._record(topic, type_name, data, t)
+        if topic == "/clock":
+            self._idle_since = time.monotonic()
+            core = getattr(self, "core", None)
+            if core is not None and self._markers_every and core.k % self._markers_every == 0:
+                self._publish_markers(t)
+
+    def _record(self, topic, type_name, data, t):
+        if self.recorder is not None and not self.recorder.closed:
+            self.recorder.write(topic, type_name, data, int(round(t * 1e9)))
+
+    def _publish_serialized(self, topic, msg, t):
+        from rclpy.serialization import serialize_message
+        data = serialize_message(msg)
+        self.pubs[topic].publish(data)
+        self._record(topic, OUTPUT_TYPES[topic], data, t)
+
+    def _publish_markers(self, t):
+        from .messages import marker_array
+        core = self.core
+        s = core.last
+        points = _to_3d(s.positions[0])
+        na = core.sim.tether.n_a if core.sim.tether.n_b else None
+        junction = None if na is None else points[na]
+        payload = points[-1] if self.config["bottom.type"] == "payload" else None
+        level = core.sim.water_level if core.sim.water_level is not None else -1e9
+        width = max(self.config["tether.diameter"], 0.01)
+        self._publish_serialized("/tether/markers",
+                                 marker_array(t, core.frame_id, points, level, junction, payload,
+                                              width), t)
+
+    # --- inputs -------------------------------------------------------------------------
+    def _on_pose(self, data):
+        from rclpy.serialization import deserialize_message
+        now = self.core.sim.t
+        self._record("/drone/pose", "geometry_msgs/msg/PoseStamped", data, now)
+        try:
+            msg = deserialize_message(data, self._pose_cls)
+        except Exception as exc:                  # noqa: BLE001 - undecodable bytes
+            self.core._reject("pose", "non_finite")
+            self.log.warning(f"pose: undecodable message ({exc})", once=True)
+            return
+        st = msg.header.stamp
+        stamp = None if st.sec == 0 and st.nanosec == 0 else st.sec + 1e-9 * st.nanosec
+        p, o = msg.pose.position, msg.pose.orientation
+        reason = self.core.on_pose(stamp, (p.x, p.y, p.z), (o.x, o.y, o.z, o.w))
+        if self.lockstep and reason is None:
+            target = now + self.core.period if stamp is None else stamp
+            self.core.run_until(target)
+
+    def _on_water(self, data):
+        from rclpy.serialization import deserialize_message
+        self._record("/water_level", "std_msgs/msg/Float64", data, self.core.sim.t)
+        msg = deserialize_message(data, self._float_cls)
+        self.core.on_water_level(float(msg.data))
+
+    # --- stepping -----------------------------------------------------------------------
+    def _tick(self):
+        core = self.core
+        wall = time.monotonic()
+        deadline = wall + BUDGET
+        if self.rtf == 0:
+            core.run_until(float("inf"), deadline=deadline, clock=time.monotonic)
+            return
+        if self._wall0 is None:
+            self._wall0 = wall
+        target = self._sim0 + self.rtf * (wall - self._wall0)
+        lag = target - core.sim.t
+        if lag > MAX_LAG_SAMPLES * core.period:      # cannot keep up: say so, skip ahead
+            self._fell_behind += 1
+            if self._fell_behind == 1:
+                self.log.warning("the simulation cannot keep up with real_time_factor "
+                                 f"{self.rtf:g}; it runs slower (see /diagnostics)")
+            self._wall0 = wall
+            self._sim0 = core.sim.t
+            target = core.sim.t + core.period
+        core.run_until(target, deadline=deadline, clock=time.monotonic)
+
+    def _diagnose(self):
+        from .messages import diagnostic_array
+        core = self.core
+        wall = time.monotonic()
+        w0, s0 = self._window
+        if wall > w0:
+            self._rtf_achieved = (core.sim.t - s0) / (wall - w0)
+        self._window = (wall, core.sim.t)
+        values, sigma, silent = core.status_values()
+        values["real_time_factor"] = f"{self._rtf_achieved:.4g}"
+        values["real_time_factor_target"] = f"{self.rtf:g}"
+        values["fell_behind"] = str(self._fell_behind)
+        behind_now, self._behind_seen = self._fell_behind > self._behind_seen, self._fell_behind
+        level, notes = 0, []
+        if sigma > self.config["sigma_warn"]:
+            level, notes = 1, notes + [f"sigma* {sigma:.3g} above {self.config['sigma_warn']:g}"]
+        if silent:
+            level, notes = 1, notes + ["no drone pose: holding the last one"]
+        if behind_now:
+            level, notes = 1, notes + ["could not keep up with real_time_factor"]
+        if core.stopped:
+            level, notes = 2, [f"model stopped: {core.stopped}"]
+        message = "; ".join(notes) or "ok"
+        self._publish_serialized("/diagnostics",
+                                 diagnostic_array(core.sim.t, f"{NAME}: tether simulation",
+                                                  level, message, values), core.sim.t)
+        if self.lockstep and wall - self._idle_since > 0.5:
+            from .messages import clock_cdr           # heartbeat: who waits for /clock sees it
+            self.pubs["/clock"].publish(clock_cdr(core.sim.t))
+        if self.recorder is not None and wall - self._last_meta > METADATA_EVERY:
+            self.recorder.refresh()
+            self._last_meta = wall
+
+    def close(self):
+        if self.recorder is not None:
+            self.recorder.close()      # (the ROS context may be gone: a signal shut it down)
+            print(f"{NAME}: recording finished: {self.recorder.path} "
+                  f"({self.recorder.message_count} messages)", file=sys.stderr)
+
+
+def _to_3d(xz):
+    from ..outputs import to_3d
+    return to_3d(xz)
+
+
+def main(args=None):
+    import rclpy
+    from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+    from rclpy.exceptions import ParameterException
+
+    rclpy.init(args=args)
+    node = rclpy.create_node(NAME)
+    try:
+        config = configure(declare_parameters(node))
+        sim_node = SimNode(node, config)
+    except (ParameterError, ParameterException, FileExistsError) as exc:
+        print(f"{NAME}: {exc}", file=sys.stderr)
+        node.get_logger().fatal(f"refusing to start: {exc}")
+        node.destroy_node()
+        rclpy.try_shutdown()
+        return 2
+    executor = SingleThreadedExecutor()
+    executor.add_node(node)
+    try:
+        executor.spin()
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        sim_node.close()
+        executor.shutdown()
+        node.destroy_node()
+        rclpy.try_shutdown()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
