@@ -44,4 +44,4 @@
     input.timeout: 1.0    # no pose for this long (simulated s): hold the last one and warn
     input.max_future: 0.5    # a pose stamped later than now + this is rejected (s)
     input.smoothing_time: 0.1    # time constant of the filter that turns poses into a smooth top motion (s)
-    water.max_rate: 2.0    # a water level moving faster than this is rejected (m/s)
+    water.max_rate: 2.0    # a water level that jumps faster than this is moved there at this rate (m/s)

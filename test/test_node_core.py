@@ -197,3 +197,15 @@ def test_raising_the_water_moves_the_junction_up_with_it():
     la1 = core.sim.body_lengths()[0]
     assert alpha < -0.1                      # body A shrinks while the water rises
     assert la1 == pytest.approx(la0 - 0.5, abs=2e-3)
+
+
+def test_the_node_documentation_lists_every_parameter_with_its_default():
+    with open(os.path.join(HERE, "..", "docs", "node.md")) as f:
+        rows = [line for line in f if line.startswith("| `")]
+    documented = {row.split("`")[1]: row.split("|")[2].strip() for row in rows}
+    for p in PARAMETERS:
+        assert p.name in documented, p.name
+        d = p.default
+        text = ("true" if d else "false") if isinstance(d, bool) else (
+            f'"{d}"' if isinstance(d, str) else str(d))
+        assert documented[p.name] == text, (p.name, documented[p.name], text)

@@ -123,6 +123,13 @@ def test_bad_inputs_are_rejected_counted_and_the_outputs_stay_finite(session):
         assert all(np.isfinite([p.position.x, p.position.z]).all() for p in m.poses)
     assert np.isfinite(_force_z(client.received["/tether/top_force"])).all()
     assert client.sim_time() > t + 2.0                     # it kept going
+    for _ in range(20):                                     # the input is back
+        client.pose(0.05, 4.0, stamp=client.sim_time() + 0.02)
+        client.spin(0.05)
+    diag = client.diagnostics()
+    assert int(diag["input.pose.accepted"]) > 10 and diag["_level"] == 0, diag["_message"]
+    assert diag["internal_errors"] == "0"
+    assert abs(client.received["/tether/top_pose"][-1].pose.position.x - 0.05) < 1e-3
 
 
 def _read_bag(path):

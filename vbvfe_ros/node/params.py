@@ -91,7 +91,7 @@ PARAMETERS = (
        0.0, 1e6, scene=False),
     _P("input.smoothing_time", 0.1, "time constant of the filter that turns poses into a smooth "
        "top motion (s)", "float", 1e-3, 100.0, scene=False),
-    _P("water.max_rate", 2.0, "a water level moving faster than this is rejected (m/s)",
+    _P("water.max_rate", 2.0, "a water level that jumps faster than this is moved there at this rate (m/s)",
        "float", 1e-9, 1e6, scene=False),
 )
 BY_NAME = {p.name: p for p in PARAMETERS}

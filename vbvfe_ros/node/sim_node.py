@@ -8,6 +8,7 @@ as the bytes received) to a rosbag2 directory when `record` is set.  See README.
 import json
 import sys
 import time
+import traceback
 
 from .. import __version__
 from .core import SimCore
@@ -57,6 +58,21 @@ def declare_parameters(node):
     return raw
 
 
+def _guarded(method):
+    """A callback that must not take the node down: an unexpected error is logged (once per
+    kind, with its traceback) and counted in /diagnostics, and the node goes on."""
+    def wrapper(self, *args):
+        try:
+            return method(self, *args)
+        except Exception as exc:                  # noqa: BLE001 - the node must go on
+            key = f"{method.__name__}: {type(exc).__name__}"
+            self.errors[key] = self.errors.get(key, 0) + 1
+            if self.errors[key] == 1:
+                self.log.error(f"{key}: {exc}\n{traceback.format_exc()}")
+    wrapper.__name__ = method.__name__
+    return wrapper
+
+
 class SimNode:
     """The rclpy wiring around SimCore."""
 
@@ -67,6 +83,7 @@ class SimNode:
         self.rtf = config["real_time_factor"]
         self.lockstep = config["lockstep"]
         self.recorder = None
+        self.errors = {}                             # unexpected errors in callbacks, by kind
         if config["record"]:
             from ..io.rosbag2 import Rosbag2Recorder
             self.recorder = Rosbag2Recorder(config["record"])
@@ -106,7 +123,13 @@ class SimNode:
 
     # --- plumbing -----------------------------------------------------------------------
     def _log(self, level, text):
-        {"warn": self.log.warning, "error": self.log.error}.get(level, self.log.info)(text)
+        # (one call site per severity: rclpy refuses a call site that changes severity)
+        if level == "warn":
+            self.log.warning(text)
+        elif level == "error":
+            self.log.error(text)
+        else:
+            self.log.info(text)
 
     def _emit(self, topic, type_name, data, t):
         self.pubs[topic].publish(data)
@@ -142,6 +165,7 @@ class SimNode:
                                               width), t)
 
     # --- inputs -------------------------------------------------------------------------
+    @_guarded
     def _on_pose(self, data):
         from rclpy.serialization import deserialize_message
         now = self.core.sim.t
@@ -160,6 +184,7 @@ class SimNode:
             target = now + self.core.period if stamp is None else stamp
             self.core.run_until(target)
 
+    @_guarded
     def _on_water(self, data):
         from rclpy.serialization import deserialize_message
         self._record("/water_level", "std_msgs/msg/Float64", data, self.core.sim.t)
@@ -167,6 +192,7 @@ class SimNode:
         self.core.on_water_level(float(msg.data))
 
     # --- stepping -----------------------------------------------------------------------
+    @_guarded
     def _tick(self):
         core = self.core
         wall = time.monotonic()
@@ -188,6 +214,7 @@ class SimNode:
             target = core.sim.t + core.period
         core.run_until(target, deadline=deadline, clock=time.monotonic)
 
+    @_guarded
     def _diagnose(self):
         from .messages import diagnostic_array
         core = self.core
@@ -200,6 +227,7 @@ class SimNode:
         values["real_time_factor"] = f"{self._rtf_achieved:.4g}"
         values["real_time_factor_target"] = f"{self.rtf:g}"
         values["fell_behind"] = str(self._fell_behind)
+        values["internal_errors"] = str(sum(self.errors.values()))
         behind_now, self._behind_seen = self._fell_behind > self._behind_seen, self._fell_behind
         level, notes = 0, []
         if sigma > self.config["sigma_warn"]:
