@@ -67,6 +67,7 @@ setup(
             "sim_node = vbvfe_ros.node.sim_node:main",
             "mission_node = vbvfe_ros.node.mission_node:main",
             "vbvfe-fly = vbvfe_ros.node.fly:main",
+            "vbvfe-replay = vbvfe_ros.node.replay:main",
         ],
     },
 )

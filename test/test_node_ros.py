@@ -182,6 +182,12 @@ def test_sigkill_leaves_a_prefix_that_reads(session, tmp_path):
     assert any(issubclass(w.category, TruncatedRecordingWarning) for w in caught)
     assert len(arrays["t"]) > 100 and np.isfinite(arrays["nodes"]).all()
     assert np.all(np.diff(arrays["t"]) > 0)
+    # and vbvfe-analyze takes it, up to its end, with a warning
+    from vbvfe_ros.analysis.compare import analyse_recording
+    with pytest.warns(TruncatedRecordingWarning):
+        result = analyse_recording(bag, reference_elements=40)
+    assert result["summary"]["samples"] >= len(arrays["t"]) - 1
+    assert result["summary"]["eps_star_max"] < 0.01       # hovering: VB-VFE = ANCF
 
 
 # --- the package as `ros2 run` finds it ---------------------------------------------------
@@ -245,3 +251,58 @@ def test_a_parameter_file_with_a_wrong_type_is_refused_naming_the_parameter(tmp_
     assert proc.wait(timeout=120) == 2
     text = (tmp_path / "log").read_text()
     assert "tether.length" in text and "must be a number" in text, text
+
+
+MISSION = """\
+duration: 3.0
+tether: {length: 10.0, diameter: 0.001, density: 1780.0, youngs_modulus: 1.3e9}
+top:
+  trajectory: [[0, 0, 0, 4.0], [2, 0.3, 0, 3.5], [3, 0.3, 0, 3.5]]
+bottom: {type: payload, mass: 0.5, volume: 2.0e-4, drag_area: 0.005, drag_coefficient: 1.0}
+initial: {shape: equilibrium}
+water: {level: 0.0}
+method: {formulation: vb-vfe, elements: [20, 20], initial_length_a: 4.0, alpha: track, dt: auto}
+output: {rate: 100}
+"""
+
+
+def _run(cmd, domain, timeout=300):
+    return subprocess.run(cmd, env=node_env(domain), timeout=timeout, capture_output=True,
+                          text=True)
+
+
+def test_a_lockstep_replay_reproduces_the_recording_bit_for_bit(tmp_path):
+    """mission_node flies a node in lockstep (recording A); vbvfe-replay sends A's inputs to
+    a fresh node in lockstep (recording B): every output message of B equals A's, byte for
+    byte."""
+    from vbvfe_ros.io.reader import raw_messages
+    mission = tmp_path / "mission.yaml"
+    mission.write_text(MISSION)
+    exe = os.path.join(os.path.dirname(sys.executable), "{}")
+    lockstep = {**HOVER, "lockstep": True, "real_time_factor": 0.0}
+    bags = []
+    for name in ("a", "b"):
+        domain = new_domain()
+        bag = tmp_path / name
+        node = start_node(domain, {**lockstep, "record": str(bag)}, log=str(tmp_path / f"{name}.log"))
+        if name == "a":
+            done = _run([exe.format("mission_node"), "--ros-args", "-p", f"scenario:={mission}",
+                         "-p", "linger:=0.5"], domain)
+        else:
+            done = _run([exe.format("vbvfe-replay"), str(bags[0]), "--lockstep"], domain)
+        assert done.returncode == 0, done.stdout + done.stderr
+        assert stop(node) == 0
+        bags.append(bag)
+    outputs = ["/tether/nodes", "/tether/tension", "/tether/top_force", "/tether/boundary",
+               "/tether/top_pose"]
+    a, b = (raw_messages(bag, outputs) for bag in bags)
+    assert len(a) > 5 * 300                       # 3.5 s at 100 Hz, five topics
+    assert a == b[:len(a)]                        # B may have run on a sample further
+    inputs_a = raw_messages(bags[0], ["/drone/pose", "/water_level"])
+    inputs_b = raw_messages(bags[1], ["/drone/pose", "/water_level"])
+    assert [m[1:] for m in inputs_a] == [m[1:] for m in inputs_b]
+    # a node's recording analyses like a runner's: the applied top from /tether/top_pose
+    from vbvfe_ros.analysis.compare import analyse_recording
+    summary = analyse_recording(bags[0])["summary"]
+    assert summary["eps_star_max"] < 0.05, summary      # % of L, against ANCF 80
+    assert summary["top_force_error_max"] < 0.05 * 3.0, summary

@@ -7,6 +7,7 @@ import warnings
 import numpy as np
 
 from ..io import McapRecorder, pose_track, read_metadata, tether_arrays
+from ..io.reader import mcap_file
 from ..outputs import sample_messages
 from ..model.remesh import field_at
 from ..scenario import parse_scenario
@@ -33,9 +34,12 @@ def _reference_scenario(scenario, top, elements, dt):
 
 
 def _top_from_recording(path, t_end):
-    """The top as applied, from the recording's /drone/pose: a table [t, x, y, z] up to
-    t_end, or None if it never moved (the scenario's fixed top then stands)."""
-    log_ns, pose = pose_track(path)
+    """The top as applied: a table [t, x, y, z] up to t_end from /tether/top_pose (a node's
+    recording: the filtered drone pose) or else /drone/pose (the runner's), or None if it
+    never moved (the scenario's fixed top then stands)."""
+    log_ns, pose = pose_track(path, "/tether/top_pose")
+    if len(log_ns) == 0:
+        log_ns, pose = pose_track(path)
     t = log_ns * 1e-9
     keep = t <= t_end + 1e-12
     t, pose = t[keep], pose[keep]
@@ -49,6 +53,7 @@ def analyse_recording(path, reference_elements=None, reference_dt=None, progress
     """Everything vbvfe-analyze reports, as arrays and a summary dict.  With save_reference
     (a path), the reference run is recorded too, on the same topics."""
     wall0 = time.perf_counter()
+    path = mcap_file(path)                      # a node's rosbag2 directory: its .mcap
     meta = read_metadata(path)
     if "scenario" not in meta:
         raise ValueError(f"{path}: no scenario metadata record; not a vbvfe_ros recording")

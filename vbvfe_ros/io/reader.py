@@ -348,3 +348,25 @@ def pose_track(path: str | os.PathLike, topic: str = "/drone/pose"):
         return np.zeros(0, dtype=np.int64), np.zeros((0, 3))
     return (np.array([r[0] for r in rows], dtype=np.int64), np.array([r[1] for r in rows]))
 
+
+
+def mcap_file(path: str | os.PathLike) -> str:
+    """The MCAP file of a recording: the path itself, or the (first) .mcap of a rosbag2
+    directory."""
+    path = os.fspath(path)
+    if os.path.isdir(path):
+        files = sorted(f for f in os.listdir(path) if f.endswith(".mcap"))
+        if not files:
+            raise FileNotFoundError(f"{path}: a directory without an .mcap file")
+        return os.path.join(path, files[0])
+    return path
+
+
+def raw_messages(
+    path: str | os.PathLike, topics: list[str] | tuple[str, ...] | set[str] | None = None
+) -> list[tuple[int, str, bytes]]:
+    """``[(log_time_ns, topic, cdr_bytes), ...]`` in file order (the order they were written,
+    for a node's inputs the order they were received) from a ``.mcap`` or a rosbag2 directory."""
+    wanted = None if topics is None else set(topics)
+    return [(m.log_time, c.topic, bytes(m.data))
+            for c, _, m in _iter_raw(mcap_file(path), wanted)]

@@ -1,0 +1,111 @@
+"""vbvfe-replay: republish a recording's inputs (/drone/pose, /water_level) to a live sim_node.
+
+The bytes go out exactly as they were received, in the order they were received.  Without
+--lockstep they are paced by their log times (simulated time) at --rate × wall time.  With
+--lockstep (for a node started with `lockstep: true`) each pose is followed by a wait for the
+node's /clock to reach the pose's stamp, and each water level by a short pause, so the node
+sees the same inputs in the same order at the same simulated times: its outputs repeat the
+recorded ones bit for bit.
+"""
+import argparse
+import os
+import sys
+import time
+
+from ..io.reader import raw_messages
+
+INPUTS = {"/drone/pose": ("geometry_msgs.msg", "PoseStamped"),
+          "/water_level": ("std_msgs.msg", "Float64")}
+
+
+def _cls(module, name):
+    return getattr(__import__(module, fromlist=[name]), name)
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(prog="vbvfe-replay", description=__doc__)
+    parser.add_argument("recording", help="a rosbag2 directory or .mcap written by sim_node")
+    parser.add_argument("--rate", type=float, default=1.0,
+                        help="simulated seconds of the recording per wall second (0: no pacing)")
+    parser.add_argument("--lockstep", action="store_true",
+                        help="the node runs in lockstep: wait for it after every pose")
+    parser.add_argument("--timeout", type=float, default=60.0,
+                        help="give up when no node shows up for this long (s)")
+    parser.add_argument("--pose-wait", type=float, default=1.0,
+                        help="--lockstep: go on when a pose has not moved the node's clock "
+                             "after this long (s): the node rejected it")
+    args = parser.parse_args(argv)
+    try:
+        inputs = raw_messages(args.recording, set(INPUTS))
+    except (OSError, ValueError) as exc:
+        print(f"vbvfe-replay: {args.recording}: {exc}", file=sys.stderr)
+        return 2
+    if not inputs:
+        print(f"vbvfe-replay: {args.recording}: no /drone/pose or /water_level", file=sys.stderr)
+        return 2
+
+    import rclpy
+    from rclpy.serialization import deserialize_message
+    from rosgraph_msgs.msg import Clock
+
+    rclpy.init(args=None)
+    node = rclpy.create_node("vbvfe_replay")
+    pubs = {t: node.create_publisher(_cls(*mt), t, 50) for t, mt in INPUTS.items()}
+    pose_cls = _cls(*INPUTS["/drone/pose"])
+    clock = {"t": None}
+
+    def on_clock(msg):
+        clock["t"] = msg.clock.sec + 1e-9 * msg.clock.nanosec
+
+    node.create_subscription(Clock, "/clock", on_clock, 50)
+
+    def spin_until(pred, timeout):
+        end = time.monotonic() + timeout
+        while not pred():
+            if time.monotonic() > end:
+                return False
+            rclpy.spin_once(node, timeout_sec=0.005)
+        return True
+
+    code = 0
+    try:
+        used = {t for _, t, _ in inputs}
+        if not spin_until(lambda: clock["t"] is not None and all(
+                pubs[t].get_subscription_count() > 0 for t in used), args.timeout):
+            print("vbvfe-replay: no sim_node answers (/clock and the input topics)",
+                  file=sys.stderr)
+            return 3
+        spin_until(lambda: False, 0.5)        # both ends of each topic have matched by now
+        t0, wall0 = inputs[0][0], time.monotonic()
+        unanswered = 0
+        for log_ns, topic, data in inputs:
+            if args.rate > 0 and not args.lockstep:
+                wait = wall0 + (log_ns - t0) * 1e-9 / args.rate - time.monotonic()
+                if wait > 0:
+                    spin_until(lambda: False, wait)
+            pubs[topic].publish(data)
+            if not args.lockstep:
+                continue
+            if topic == "/water_level":
+                spin_until(lambda: False, 0.02)          # delivered before the next pose
+                continue
+            st = deserialize_message(data, pose_cls).header.stamp
+            stamp = st.sec + 1e-9 * st.nanosec
+            before = clock["t"]
+            target = (lambda: clock["t"] > before) if stamp == 0 else (
+                lambda: clock["t"] >= stamp - 1e-9)
+            if not spin_until(target, args.pose_wait):
+                unanswered += 1                  # rejected by the node (as recorded), or lost
+        print(f"vbvfe-replay: {len(inputs)} inputs sent from {os.fspath(args.recording)}"
+              + (f"; {unanswered} poses did not move the node's clock (rejected)"
+                 if unanswered else ""))
+    except KeyboardInterrupt:
+        code = 130
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown()
+    return code
+
+
+if __name__ == "__main__":
+    sys.exit(main())
