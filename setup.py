@@ -57,6 +57,11 @@ setup(
             "colcon-library-path",
             "colcon-package-information",
             "ros-jazzy-ament-package",
+            "distributed",
+        ],
+        # sweeps on a Dask cluster (vbvfe-analyze sweep --scheduler ADDRESS)
+        "dask": [
+            "distributed",
         ],
     },
     zip_safe=True,

@@ -94,3 +94,17 @@ def test_sweep_returns_the_fit_and_the_papers_check_as_data(tmp_path):
     for t in (0.5, 1.0):
         assert sig[(0.2, t)] / sig[(0.1, t)] == pytest.approx(4.0, rel=0.05)     # σ* ∝ α²
         assert eps[(0.2, t)] / eps[(0.1, t)] == pytest.approx(2.0, rel=0.15)     # ε* ∝ α
+
+
+def test_the_sweep_on_a_dask_cluster_gives_what_the_local_pool_gives():
+    """The same small grid on a Dask cluster (a local one: a scheduler and two worker
+    processes on this machine, reached by its address, as a remote one would be)."""
+    distributed = pytest.importorskip("distributed")
+    from vbvfe_ros.analysis.sweep import run_sweep
+    grid = ([0.2], [0.3])
+    local = run_sweep(*grid, workers=1)
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                  dashboard_address=None) as cluster:
+        remote = run_sweep(*grid, scheduler=cluster.scheduler_address)
+    assert [p["eps_star"] for p in remote["points"]] == [p["eps_star"] for p in local["points"]]
+    assert remote["slope"] == local["slope"]

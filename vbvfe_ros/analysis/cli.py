@@ -3,6 +3,7 @@
     vbvfe-analyze RECORDING.mcap [--out DIR] [--reference-elements N] [--reference-dt DT]
                   [--save-reference REF.mcap]
     vbvfe-analyze sweep [--alphas A ...] [--times T ...] [--axial FORM] [--workers N]
+                        [--scheduler tcp://HOST:8786]
 
 Writes DIR/summary.json, PNG plots and DIR/report.md (DIR defaults to RECORDING's name with
 `_analysis`)."""
@@ -107,11 +108,13 @@ def sweep_main(argv):
     ap.add_argument("--vfe", choices=["paper", "ale"], default="paper",
                     help="VFE kinetic energy of the swept model (the paper's study: paper)")
     ap.add_argument("--workers", type=int, help="processes (default: one per core)")
+    ap.add_argument("--scheduler", help="run on a Dask cluster: its scheduler's address "
+                                        "(tcp://host:8786); needs the package `distributed`")
     ap.add_argument("--out", default="sweep", help="output folder")
     args = ap.parse_args(argv)
     os.makedirs(args.out, exist_ok=True)
     result = run_sweep(args.alphas, args.times, axial=args.axial, workers=args.workers,
-                       vfe=args.vfe)
+                       vfe=args.vfe, scheduler=args.scheduler)
     with open(os.path.join(args.out, "sweep.json"), "w") as f:
         json.dump(result, f, indent=2)
     import matplotlib

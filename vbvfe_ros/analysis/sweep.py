@@ -30,14 +30,30 @@ def _tip_track(args):
     return out.positions[:, -1], out.boundary[:, 3]
 
 
-def run_sweep(alphas, times, axial="mean-length", dt=1e-5, workers=None, vfe="paper"):
+def _on_dask(scheduler, jobs):
+    """The jobs on a Dask cluster (the package must be importable on its workers)."""
+    from distributed import Client
+    client = scheduler if isinstance(scheduler, Client) else Client(scheduler)
+    try:
+        return client.gather(client.map(_tip_track, jobs, pure=False))
+    finally:
+        if client is not scheduler:
+            client.close()
+
+
+def run_sweep(alphas, times, axial="mean-length", dt=1e-5, workers=None, vfe="paper",
+              scheduler=None):
     """ε* (tip, % of L) and σ* at every (α, t) of the grid; the least-squares line
-    ε* = slope σ* + intercept; and the paper's check σ* < 0.38 ⇒ ε* < 5 %, as data."""
+    ε* = slope σ* + intercept; and the paper's check σ* < 0.38 ⇒ ε* < 5 %, as data.
+    The runs go to a process pool on this machine, or with `scheduler` (a Dask scheduler's
+    address, e.g. tcp://host:8786, or a distributed.Client) to a Dask cluster."""
     times = sorted(float(x) for x in times)
     jobs = [((40,), 0.0, axial, dt, times, vfe)] + [((20, 20), float(a), axial, dt, times, vfe)
                                                      for a in alphas]
     workers = workers or min(len(jobs), os.cpu_count() or 1)
-    if workers > 1:
+    if scheduler is not None:
+        results = _on_dask(scheduler, jobs)
+    elif workers > 1:
         with ProcessPoolExecutor(max_workers=workers) as pool:
             results = list(pool.map(_tip_track, jobs))
     else:
