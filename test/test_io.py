@@ -196,7 +196,20 @@ def test_schema_text_layout_matches_rosbag2():
     assert dependencies("geometry_msgs/msg/Wrench") == ["geometry_msgs/Vector3"]
     assert {"geometry_msgs/msg/PoseArray", "std_msgs/msg/Float64"} <= set(supported_types())
     with pytest.raises(KeyError):
-        schema_text("sensor_msgs/msg/Image")
+        schema_text("nosuch_msgs/msg/Nothing")      # neither embedded nor installed
+
+
+def test_schema_of_an_installed_type_that_is_not_embedded_parses():
+    """MarkerArray (the node's markers) comes from the installed interface files."""
+    from mcap_ros2._dynamic import generate_dynamic
+    from vbvfe_ros.io.msgdefs import installed_interface_file, type_hash
+    if installed_interface_file("visualization_msgs/msg/MarkerArray", ".msg") is None:
+        pytest.skip("visualization_msgs is not installed")
+    text = schema_text("visualization_msgs/msg/MarkerArray")
+    assert "MSG: visualization_msgs/Marker\n" in text
+    assert "visualization_msgs/msg/MarkerArray" in generate_dynamic(
+        "visualization_msgs/msg/MarkerArray", text)
+    assert type_hash("visualization_msgs/msg/MarkerArray").startswith("RIHS01_")
 
 
 def test_schema_texts_parse_with_mcap_ros2():
@@ -395,7 +408,7 @@ def test_recorder_behaviour(tmp_path):
     with pytest.raises(ValueError):
         rec.write("/x", "geometry_msgs/msg/PoseStamped", cdr.pose_stamped(0, "", [0, 0, 0]), 30)
     with pytest.raises(KeyError):
-        rec.write("/y", "sensor_msgs/msg/Image", b"\x00\x01\x00\x00", 30)
+        rec.write("/y", "nosuch_msgs/msg/Nothing", b"\x00\x01\x00\x00", 30)
     with pytest.raises(ValueError):
         rec.write("/x", "std_msgs/msg/Float64", cdr.float64(3.0), -1)
     rec.flush()

@@ -47,14 +47,16 @@ def _force_z(msgs):
 
 def test_hover_pose_and_water_level_settle_to_the_static_pull_and_every_topic_arrives(session):
     _, client, start = session
-    start({"real_time_factor": 2.0})
+    # lockstep: the node steps as the poses come, so the run does not depend on the load
+    start({"lockstep": True})
     t0 = client.sim_time()
-    while client.sim_time() < t0 + 14.0:       # climb 0.5 m in 4 s, hover; water at rest at 0
-        t = client.sim_time() + 0.02
+    for k in range(1, 701):                    # climb 0.5 m in 4 s, hover; water at rest at 0
+        t = t0 + 0.02 * k
         tau = min(t - t0, 4.0) / 4.0
-        client.pose(0.0, 4.0 + 0.25 * (1 - np.cos(np.pi * tau)), stamp=t)
         client.water(0.0)
-        client.spin(0.02)
+        client.pose(0.0, 4.0 + 0.25 * (1 - np.cos(np.pi * tau)), stamp=t)
+        assert client.spin_until(lambda: client.sim_time() >= t - 1e-9, 10.0)
+    client.spin(0.6)                           # the last markers and diagnostics
     t_sim = client.sim_time()
     forces = client.received["/tether/top_force"]
     stamps = np.array([m.header.stamp.sec + 1e-9 * m.header.stamp.nanosec for m in forces])
@@ -77,7 +79,7 @@ def test_hover_pose_and_water_level_settle_to_the_static_pull_and_every_topic_ar
     assert [m.type for m in markers] == [4, 4, 2, 2]      # two line strips, junction, payload
     diag = client.diagnostics()
     assert diag["_level"] == 0, diag["_message"]
-    assert float(diag["real_time_factor"]) > 1.0
+    assert int(diag["input.pose.accepted"]) == 700
 
 
 def test_raising_the_water_level_moves_the_junction_up(session):
