@@ -252,6 +252,8 @@ ROUND_TRIP_CASES = [
                   water={"level": 0.5, "density": 1000.0, "drag_normal": 1.1,
                          "drag_tangential": 0.01, "added_mass": 0.7},
                   air={"density": 1.225, "drag_normal": 1.0, "drag_tangential": 0.001}),
+    scenario_dict(top={"fixed": [0, 0, 5]}, bottom={"type": "payload", "mass": 0.5},
+                  water={"level": [[0, 0.0], [2.0, 0.5], [4.0, -0.25]]}),
 ]
 
 
@@ -264,6 +266,19 @@ def test_to_dict_round_trips_through_json(mapping):
     assert again == s
     assert again.to_dict() == d
     assert hash(again) == hash(s)
+
+
+def test_water_level_table_is_piecewise_linear_and_held_beyond_its_ends(tmp_path):
+    path = write(tmp_path, BASE_YAML + "water:\n  level:\n    - [0, 0.0]\n    - [2, 0.5]\n"
+                                       "    - [4, -0.25]\n")
+    water = load_scenario(path).water
+    assert isinstance(water.level, np.ndarray) and not water.level.flags.writeable
+    assert water.level.shape == (3, 2) and water.level.dtype == np.float64
+    for t, z in ((0.0, 0.0), (1.0, 0.25), (2.0, 0.5), (3.0, 0.125), (4.0, -0.25), (9.0, -0.25)):
+        assert water.level_at(t) == pytest.approx(z, abs=1e-15)
+    assert parse_scenario(scenario_dict(water={"level": 1.5})).water.level_at(7.0) == 1.5
+    again = load_scenario(write(tmp_path, yaml.safe_dump(load_scenario(path).to_dict()), "b.yaml"))
+    assert again.water == water
 
 
 def test_to_dict_round_trips_through_a_yaml_file(tmp_path):
@@ -406,8 +421,23 @@ BAD = {
     # water, air and the payload's environment keys
     "water level as a string": (scenario_dict(water={"level": "0.0"}), "water.level",
                                 "without quotes"),
-    "water level as a time table": (scenario_dict(water={"level": [[0, 0]]}), "water.level",
-                                    "a time table of the water level is not supported yet"),
+    "water level table not from 0": (scenario_dict(water={"level": [[1.0, 0.0], [2.0, 0.5]]}),
+                                     "water.level[0][0]", "first time must be 0"),
+    "water level table times not increasing": (
+        scenario_dict(water={"level": [[0, 0.0], [2.0, 0.5], [2.0, 0.6]]}),
+        "water.level[2][0]", "strictly increasing"),
+    "water level table row too short": (scenario_dict(water={"level": [[0, 0.0], [1.0]]}),
+                                        "water.level[1]", "2 numbers [t, z]"),
+    "water level table of numbers": (scenario_dict(water={"level": [0.0, 0.5]}),
+                                     "water.level[0]", "2 numbers [t, z]"),
+    "water level table with a string": (scenario_dict(water={"level": [[0, "0.0"]]}),
+                                        "water.level[0][1]", "string"),
+    "water level table with nan": (scenario_dict(water={"level": [[0, 0.0], [1, float("nan")]]}),
+                                   "water.level[1][1]", "finite"),
+    "empty water level table": (scenario_dict(water={"level": []}), "water.level",
+                                "at least 1 rows [t, z]"),
+    "water level as a word": (scenario_dict(water={"level": "high tide"}), "water.level",
+                              "must be a number, not a string"),
     "water level as a bool": (scenario_dict(water={"level": False}), "water.level",
                               "must be a number"),
     "water level nan": (scenario_dict(water={"level": float("nan")}), "water.level", "finite"),
@@ -469,8 +499,9 @@ def test_bad_input_names_the_key(case):
     (BASE_YAML + "output: {rate: 1000, rat: 10}\n", "output.rat", "did you mean 'rate'"),
     (BASE_YAML + 'water: {level: "0.0"}\n', "water.level", "string"),
     (BASE_YAML + "water: {level: .nan}\n", "water.level", "finite"),
-    (BASE_YAML + "water:\n  level:\n    - [0, 0.0]\n    - [1, 0.5]\n", "water.level",
-     "time table"),
+    (BASE_YAML + "water:\n  level:\n    - [0, 0.0]\n    - [0, 0.5]\n", "water.level[1][0]",
+     "strictly increasing"),
+    (BASE_YAML + "water: {level: [[0, 0.0], [1, 0.5m]]}\n", "water.level[1][1]", "string"),
     (BASE_YAML + "bottom: {type: payload, mass: 1, volume: -1e-4}\n", "bottom.volume", ">= 0"),
 ])
 def test_bad_yaml_values_name_the_key(tmp_path, text, key, fragment):

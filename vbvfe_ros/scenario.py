@@ -210,18 +210,28 @@ class OutputSpec:
         return dataclasses.asdict(self)
 
 
-@dataclass(frozen=True)
-class WaterSpec:
+@dataclass(frozen=True, eq=False)
+class WaterSpec(_ArrayFields):
     """Still water below z = level.  With water, body A is the part of the tether in air and
-    body B the part in water."""
-    level: float                    # m, z of the still water surface
+    body B the part in water.  ``level`` is one number or a read-only table of rows (t, z),
+    piecewise linear in t and held beyond its last row."""
+    level: Union[float, np.ndarray]  # m, z of the still water surface, or rows (t, z)
     density: float = 1025.0         # kg/m^3
     drag_normal: float = 1.2        # Morison normal drag coefficient C_dn
     drag_tangential: float = 0.008  # tangential (skin) drag coefficient C_dt
     added_mass: float = 1.0         # added-mass coefficient C_a
 
+    def level_at(self, t: float) -> float:
+        """The water level (m) at time t."""
+        if isinstance(self.level, np.ndarray):
+            return float(np.interp(t, self.level[:, 0], self.level[:, 1]))
+        return float(self.level)
+
     def to_dict(self) -> dict:
-        return dataclasses.asdict(self)
+        d = dataclasses.asdict(self)
+        if isinstance(self.level, np.ndarray):
+            d["level"] = self.level.tolist()
+        return d
 
 
 @dataclass(frozen=True)
@@ -599,12 +609,13 @@ def _parse_water(root: Mapping, method: MethodSpec) -> Optional[WaterSpec]:
     node = _section(root, path, "", ("level", "density", "drag_normal", "drag_tangential",
                                      "added_mass"))
     level = _get(node, "level", path, _REQUIRED)
+    where = _join(path, "level")
     if _is_sequence(level):
-        raise ScenarioError(_join(path, "level"), "a time table of the water level is not "
-                                                  "supported yet; give one number (the z of "
-                                                  f"the still water surface) (got {_show(level)})")
+        level = _time_table(level, where, "t, z", min_rows=1)
+    else:
+        level = _number(level, where)
     return WaterSpec(
-        level=_number(level, _join(path, "level")),
+        level=level,
         density=_float(node, "density", path, default=1025.0, gt=0.0),
         drag_normal=_float(node, "drag_normal", path, default=1.2, ge=0.0),
         drag_tangential=_float(node, "drag_tangential", path, default=0.008, ge=0.0),

@@ -18,7 +18,7 @@ class Simulation:
         self.tether = build_tether(scenario)
         self.tracker = water_tracker(scenario)
         water = getattr(scenario, "water", None)
-        self.water_level = None if water is None else float(water.level)
+        self._has_water = water is not None
 
     # --- state --------------------------------------------------------------------------
     @property
@@ -64,12 +64,17 @@ class Simulation:
         self.tether.tr_t = np.ascontiguousarray(breaks, dtype=float)
         self.tether.tr_c = np.ascontiguousarray(coefficients, dtype=float)
 
+    @property
+    def water_level(self):
+        """The z of the water surface now (m), or None without water."""
+        return self.tether.water_level_at(self.t) if self._has_water else None
+
     def set_water_level(self, level):
-        """The z of the still water surface from now on (m)."""
-        if self.water_level is None:
+        """The z of the still water surface from now on (m): a number, or a table
+        [[t, z], ...] (piecewise linear in t, held beyond its ends)."""
+        if not self._has_water:
             raise ValueError("this scene has no water")
-        self.water_level = float(level)
-        self.tether.P[K.P_HW] = self.water_level
+        self.tether.set_water_level(level)
 
     # --- stepping -----------------------------------------------------------------------
     def sample_now(self) -> Samples:
@@ -82,7 +87,7 @@ class Simulation:
             return self.tether.advance(sample_times)
         parts = []
         for t in np.atleast_1d(np.asarray(sample_times, dtype=float)):
-            self.tracker.update(self.tether, self.water_level)
+            self.tracker.update(self.tether, self.tether.P[K.P_HW])
             parts.append(self.tether.advance(np.array([t])))
             if self.tether.status != "ok":
                 break

@@ -22,6 +22,8 @@ from .element import CONV_A, CONV_B
 
 # float parameter slots
 P_EA, P_EI, P_RHOA, P_G, P_L, P_MP, P_BX, P_BZ, P_TRF, P_DTSTAR, P_DT0, P_TR0, P_ALS0, P_LA0 = range(14)
+# the shortest element length at which the step is P_DT0 (STEP_COURANT)
+P_LC = 14
 # P[P_J:P_J+13]: unit-length junction data of _mass_solve: S̄_A (00, 01, 11), S̄_B (00, 01, 11),
 # γ = eᵀM̄⁻¹e, ζ = eᵀZ (2), the top-position row of M̄_A (4)
 P_J = 16
@@ -37,7 +39,7 @@ I_NA, I_NB, I_AXIAL, I_BOTTOM, I_STEP, I_JA, I_WATER, I_INTEGRATOR, I_VFE = rang
 NP_INT = 10
 AXIAL_MEAN_LENGTH, AXIAL_PAPER = 0, 1
 BOTTOM_FREE, BOTTOM_PINNED, BOTTOM_PAYLOAD = 0, 1, 2
-STEP_FIXED, STEP_REANCHORED, STEP_GLOBAL = 0, 1, 2
+STEP_FIXED, STEP_REANCHORED, STEP_GLOBAL, STEP_COURANT = 0, 1, 2, 3
 RK4, VERLET = 0, 1
 # VFE kinetic energy: the paper's ½ m ėᵀM̄ė, or the material's (ALE: nodes slide along it)
 VFE_PAPER, VFE_ALE = 0, 1
@@ -738,6 +740,9 @@ def _nominal_dt(t, P, I, W):
     mode = I[I_STEP]
     if mode == STEP_FIXED or I[I_NB] == 0:
         return P[P_DT0]
+    if mode == STEP_COURANT:
+        # a constant Courant number: the step follows the shortest element of either body
+        return P[P_DT0] * min(W[0], W[1]) / P[P_LC]
     la = W[4]
     lb = W[5]
     alpha = W[6]
@@ -858,10 +863,30 @@ def _diverged(q, limit):
 
 
 @njit(cache=True, error_model="numpy")
+def _level_at(t, lv_t, lv_z):
+    """The water level at t from a table (piecewise linear, held beyond its ends)."""
+    m = lv_t.shape[0]
+    if t <= lv_t[0]:
+        return lv_z[0]
+    if t >= lv_t[m - 1]:
+        return lv_z[m - 1]
+    j = 0
+    for i in range(m - 1):
+        if lv_t[i] <= t:
+            j = i
+    u = (t - lv_t[j]) / (lv_t[j + 1] - lv_t[j])
+    return lv_z[j] + u * (lv_z[j + 1] - lv_z[j])
+
+
+@njit(cache=True, error_model="numpy")
 def _advance(t, q, v, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work, tension,
-             react, wq, wv, ka, sq, sa, sample_t, out_pos, out_tan, out_ten, out_top, out_bnd):
+             react, wq, wv, ka, sq, sa, sample_t, out_pos, out_tan, out_ten, out_top, out_bnd,
+             lv_t, lv_z):
     """Step from t through every time in sample_t (increasing, > t), writing one output row per
-    sample.  Returns (status, t, samples written, steps taken)."""
+    sample.  Returns (status, t, samples written, steps taken).  With a water-level table
+    (lv_t, lv_z of more than one row) P[P_HW] is set from it at the start of every step and
+    at every sample (the level is held over a step)."""
+    table = lv_t.shape[0] > 1
     ne = I[I_NA] + I[I_NB]
     nd = q.shape[1]
     limit = 1.0e6 * (P[P_L] + 1.0)
@@ -877,6 +902,8 @@ def _advance(t, q, v, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work,
             _body_lengths(t, P, I, sch_t, sch_la, sch_alpha, W)
             if W[4] <= 0.0 or (I[I_NB] > 0 and W[5] <= 0.0):
                 return STATUS_BODY_VANISHED, t, s, nsteps
+            if table:
+                P[P_HW] = _level_at(t, lv_t, lv_z)
             hn = _nominal_dt(t, P, I, W)
             if hn <= 0.0:
                 return STATUS_BODY_VANISHED, t, s, nsteps
@@ -895,6 +922,8 @@ def _advance(t, q, v, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work,
             nsteps += 1
             if _diverged(q, limit):
                 return STATUS_DIVERGED, t, s, nsteps
+        if table:
+            P[P_HW] = _level_at(t, lv_t, lv_z)
         _accel(t, q, v, ka, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work,
                tension, react)
         for k in range(ne + 1):

@@ -17,7 +17,8 @@ ND = 2  # directions of the planar model: x, z
 
 AXIAL_FORMS = {"mean-length": K.AXIAL_MEAN_LENGTH, "paper": K.AXIAL_PAPER}
 BOTTOMS = {"free": K.BOTTOM_FREE, "pinned": K.BOTTOM_PINNED, "payload": K.BOTTOM_PAYLOAD}
-STEPS = {"fixed": K.STEP_FIXED, "reanchored": K.STEP_REANCHORED, "global": K.STEP_GLOBAL}
+STEPS = {"fixed": K.STEP_FIXED, "reanchored": K.STEP_REANCHORED, "global": K.STEP_GLOBAL,
+         "courant": K.STEP_COURANT}
 INTEGRATORS = {"rk4": K.RK4, "verlet": K.VERLET}
 VFE_FORMS = {"paper": K.VFE_PAPER, "ale": K.VFE_ALE}
 #: stability limit ω_max Δt of each integrator (RK4: 2√2 on the imaginary axis; Verlet: 2)
@@ -35,7 +36,11 @@ class TetherParams:
     top: a point (x, z) or a trajectory [[t, x, z], ...] (clamped cubic spline, at rest at the
     ends, held after the last row).
     step: 'fixed' (Δt = dt), 'reanchored' (constant Δt* = dt / T_R(0), re-anchored every step,
-    DESIGN §2.3) or 'global' (the one time map t = T_R0 t*/(1 − α_s* t*) from t = 0).
+    DESIGN §2.3), 'global' (the one time map t = T_R0 t*/(1 − α_s* t*) from t = 0) or
+    'courant' (Δt = dt × the shortest element now / the shortest element at t = 0: a constant
+    Courant number, what the air–water bodies use when elements move between them).
+    water_level: z of the water surface, a number or a table [[t, z], ...] (piecewise linear,
+    held beyond its ends); None: no water.
     """
     length: float
     diameter: float
@@ -55,7 +60,7 @@ class TetherParams:
     integrator: str = "rk4"
     vfe: str = "ale"                  # "paper": Eq. (16) as printed, without the convective terms
     # media (DESIGN §2.6): with a water level, body B is in water and body A in air
-    water_level: float | None = None
+    water_level: object = None
     water_density: float = 1025.0
     water_drag_normal: float = 1.2
     water_drag_tangential: float = 0.008
@@ -156,7 +161,7 @@ class Tether:
         I[K.I_WATER] = (K.WATER_SPLIT if nb == 0 else K.WATER_BODY_B) if water else K.WATER_NONE
         P[K.P_RHOA_B] = p.mass_per_length + (p.added_mass * p.water_density * p.area if water else 0.0)
         P[K.P_RHOW] = p.water_density if water else 0.0
-        P[K.P_HW] = p.water_level if water else 0.0
+        self.set_water_level(p.water_level if water else 0.0)
         P[K.P_WCDN], P[K.P_WCDT] = p.water_drag_normal, p.water_drag_tangential
         P[K.P_AIR_RHO] = p.air_density
         P[K.P_ACDN], P[K.P_ACDT] = p.air_drag_normal, p.air_drag_tangential
@@ -177,6 +182,7 @@ class Tether:
             P[K.P_TR0] = ls0 * P[K.P_TRF]
             P[K.P_ALS0] = als0 * P[K.P_TRF]
             P[K.P_DTSTAR] = p.dt / P[K.P_TR0]   # Δt* from the initial dimensional step
+        P[K.P_LC] = min(la0 / na, (p.length - la0) / nb) if nb else p.length / na
         self.set_top(p.top)
 
         self.t = 0.0
@@ -198,6 +204,19 @@ class Tether:
     def set_top(self, top):
         """A fixed point (x, z) or a trajectory [[t, x, z], ...]."""
         self.tr_t, self.tr_c = trajectory_pieces(top)
+
+    def set_water_level(self, level):
+        """The water level from now on: a number, or a table [[t, z], ...] (piecewise linear in
+        t, held beyond its ends).  Only a tether built with a water level has water."""
+        if np.ndim(level) == 0:
+            self.lv_t, self.lv_z = np.zeros(1), np.array([float(level)])
+        else:
+            tab = np.asarray(level, dtype=float).reshape(-1, 2)
+            self.lv_t, self.lv_z = tab[:, 0].copy(), tab[:, 1].copy()
+        self.P[K.P_HW] = self.water_level_at(getattr(self, "t", 0.0))
+
+    def water_level_at(self, t):
+        return float(np.interp(t, self.lv_t, self.lv_z))
 
     def set_material_rest(self):
         """Node velocities of a material at rest: with α ≠ 0 the VFE nodes slide along the
@@ -275,7 +294,7 @@ class Tether:
             self.t, self.q, self.v, self.P, self.I, self.sch_t, self.sch_la, self.sch_alpha,
             self.tr_t, self.tr_c, self.W, self.mass, self.work, self.tension, self.react,
             *self._scratch, ts, out.positions, out.gradients, out.tension, out.top_force,
-            out.boundary)
+            out.boundary, self.lv_t, self.lv_z)
         self.t = t
         self.steps_taken += nsteps
         self.status = STATUS[status]
