@@ -46,3 +46,139 @@ def test_water_level_table_moves_the_surface_and_the_pull_follows():
     for a in (10.0, 15.0, 20.0, 25.0):
         window = (ts > a) & (ts <= a + 5.0)
         assert abs(err[window].mean()) < 1e-3, (a, err[window].mean())
+
+
+# --------------------------------------------------------------------------- the mapping
+
+def _tracking_scene(level, top_z=4.0, elements=(32, 8), duration=20.0, rate=100):
+    return parse_scenario({
+        "duration": duration, "tether": LINE, "top": {"fixed": [0, 0, top_z]},
+        "bottom": PAYLOAD, "initial": {"shape": "equilibrium"}, "water": {"level": level},
+        "method": {"formulation": "vb-vfe", "elements": list(elements),
+                   "initial_length_a": 5.0, "alpha": "track", "alpha_max": 0.5,
+                   "dt": "auto"},
+        "output": {"rate": rate}})
+
+
+def _compare(old, new):
+    """Max |Δr| / L and |Δv| (material velocities) on a fine set of material points, and the
+    relative change of the material's kinetic energy."""
+    from vbvfe_ros.model.remesh import kinetic_energy, material_field, material_points
+    length = old.params.length
+    s = np.unique(np.r_[material_points(old, 8)[0], material_points(new, 8)[0],
+                        np.linspace(0.0, length, 2001)])
+    a, b = material_field(old, s), material_field(new, s)
+    ke0, ke1 = kinetic_energy(old), kinetic_energy(new)
+    return (np.abs(a[0] - b[0]).max() / length, np.abs(a[3] - b[3]).max(),
+            np.abs(a[3]).max(), abs(ke1 - ke0) / ke0)
+
+
+def test_a_birth_is_an_exact_split_at_a_node():
+    """One body, moving (the drone drifts at 0.3 m/s, the payload swings): the split at a
+    node keeps every node, element length and velocity, so the state is the same field."""
+    from vbvfe_ros.model.topology import split
+    sim = Simulation(_tracking_scene(-100.0))        # all in air: one body
+    sim.set_top([[0.0, 0.0, 4.0], [2.0, 0.6, 4.0], [4.0, 1.2, 4.0]])
+    sim.advance(np.arange(1, 301) / 100)
+    one = sim.tether
+    assert one.n_b == 0
+    two = split(one, 33)
+    assert (two.n_a, two.n_b) == (33, 7) and two.body_lengths()[2] == 0.0
+    dr, dv, vmax, dke = _compare(one, two)
+    assert vmax > 0.1                                # a moving state
+    assert dr < 1e-14 and dv < 1e-14 * vmax and dke < 1e-14
+
+
+def test_changing_alpha_keeps_the_material_velocity():
+    """The tracker changes α every control step: the nodes change their speed along the
+    material, the material keeps its velocity (at the nodes exactly)."""
+    from vbvfe_ros.model.remesh import material_field
+    sim = Simulation(_tracking_scene(0.0))
+    sim.advance(np.arange(1, 201) / 100)             # two bodies, α moving the junction
+    t = sim.tether
+    s = t.node_arclength()
+    before = material_field(t, s)[3]
+    t.set_alpha(t.body_lengths()[2] + 0.3)
+    after = material_field(t, s)[3]
+    assert np.abs(after - before).max() < 1e-12
+
+
+@pytest.fixture(scope="module")
+def scene_changes():
+    """Every change of topology of the drone lowering scene, as (kind, old, new) states."""
+    import copy
+    from pathlib import Path
+    from vbvfe_ros.model import topology
+    from vbvfe_ros.scenario import load_scenario
+    pairs = []
+    original = topology.AirWaterTether._change
+
+    def keep(self, kind, new):
+        pairs.append((kind, copy.deepcopy(self.tether), copy.deepcopy(new)))
+        original(self, kind, new)
+
+    topology.AirWaterTether._change = keep
+    try:
+        scenario = load_scenario(Path(__file__).resolve().parents[1] / "config" / "scenarios"
+                                 / "drone_lowering.yaml")
+        sim = Simulation(scenario)
+        sim.advance(np.arange(1, int(scenario.duration * 100) + 1) / 100)
+    finally:
+        topology.AirWaterTether._change = original
+    assert sim.status == "ok"
+    return pairs
+
+
+def test_every_change_of_the_drone_scene_maps_the_state(scene_changes, capsys):
+    """Birth, moves and absorption of the drone lowering scene, each on the state it met:
+    material-point positions within 1e-6 L and the kinetic energy within 1e-4 (issue 3).
+    The material velocities agree to 1e-6 of L (per second) at a birth only: elsewhere the
+    old field's velocity, whose slope jumps at the old nodes while they slide (α ≠ 0), is not
+    a field of the new mesh; measured 1e-4 to 4e-3 m/s, 0.03–0.8 % of the top speed."""
+    kinds = [k for k, _, _ in scene_changes]
+    assert kinds[0] == "birth" and kinds[-1] == "absorption" and "move" in kinds
+    rows = []
+    for kind, old, new in scene_changes:
+        dr, dv, vmax, dke = _compare(old, new)
+        rows.append((old.t, kind, dr, dv, vmax, dke))
+    with capsys.disabled():
+        print("\nt, change, |Δr|/L, |Δv| (m/s), max |v|, |ΔKE|/KE")
+        for row in rows:
+            print("  %.3f %-10s %.2e %.2e %.2f %.2e" % row)
+    for t, kind, dr, dv, vmax, dke in rows:
+        assert dr < 1e-6, (t, kind, dr)
+        assert dke < 1e-4, (t, kind, dke)
+        if kind == "birth":
+            assert dv < 1e-6 * 10.0, (t, kind, dv)
+        else:
+            assert dv < 1e-2 * vmax, (t, kind, dv)
+
+
+# --------------------------------------------------------------------------- vanish, return
+
+def test_a_rising_and_falling_water_line_makes_the_bodies_vanish_and_return():
+    """Payload hanging from a fixed top at z = 4 (it hangs at z ≈ -6): the water stands below
+    it, rises until the whole tether is under (z = 5), falls back below the payload, and
+    rises to half-way.  The bodies go: one dry -> two (B born) -> one wet (A absorbed) -> two
+    (A born) -> one dry (B absorbed) -> two (B born again), without the run failing, the
+    junction on the water line while there are two bodies, and L_A = 0 under water."""
+    table = [[0, -7.0], [4, -7.0], [12, 5.0], [14, 5.0], [24, -7.0], [26, -7.0], [30, -1.0]]
+    sim = Simulation(_tracking_scene(table, duration=34.0))
+    assert sim.elements == (40, 0)
+    out = sim.advance(np.arange(1, 3401) / 100)
+    assert sim.status == "ok"
+    kinds = [(e[1], e[3]) for e in sim.events if e[1] != "move"]
+    assert [k for k, _ in kinds] == ["birth", "absorption", "birth", "absorption", "birth"]
+    assert kinds[1][1] == (0, 40) and kinds[3][1] == (40, 0)          # wet, then dry
+    wet = (out.bodies[:, 0] == 0)
+    assert wet.any() and np.all(out.boundary[wet, 0] == 0.0)
+    np.testing.assert_allclose(out.boundary[wet, 1], 10.0)
+    two = (out.bodies[:, 0] > 0) & (out.bodies[:, 1] > 0)
+    level = np.interp(out.t, *np.array(table).T)
+    zj = out.positions[np.arange(len(out)), out.bodies[:, 0], 1]
+    # the water moves at up to 1.5 m/s along the line: the junction within 2 cm of it, and
+    # within 1 mm where it holds still, once caught up
+    settled = two & (np.abs(np.gradient(level, out.t)) == 0) & (out.t > 27.0)
+    assert np.abs(zj - level)[two].max() < 0.02 + 0.0, np.abs(zj - level)[two].max()
+    assert np.abs(zj - level)[settled].max() < 1e-3 if settled.any() else True
+    assert np.all(np.isfinite(out.top_force)) and np.abs(out.top_force).max() < 20.0

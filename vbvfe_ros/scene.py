@@ -4,7 +4,10 @@ import dataclasses
 import numpy as np
 
 from .model import Tether, TetherParams, initial, solve_equilibrium
-from .model.tracking import WaterLineTracker
+from .model.tracking import WaterLineTracker, crossing_arclength
+
+#: a tracking scenario starts with two bodies when both parts are this many elements long
+BIRTH = 1.5
 
 
 def _xz(point):
@@ -16,6 +19,17 @@ def _alpha(method):
     if isinstance(method.alpha, str):       # "track": the runner sets α as it goes
         return 0.0
     return np.asarray(method.alpha) if np.ndim(method.alpha) else float(method.alpha)
+
+
+def topology_options(scenario):
+    """Keyword arguments of model.topology.AirWaterTether for a tracking scenario (the
+    defaults: birth at 1.5 and absorption below 0.5 element lengths, element lengths within a
+    ratio 2, control every 5 ms)."""
+    return {}
+
+
+def _tracking(scenario):
+    return isinstance(scenario.method.alpha, str) and getattr(scenario, "water", None) is not None
 
 
 def water_tracker(scenario):
@@ -36,7 +50,8 @@ def tether_params(scenario) -> TetherParams:
         top = _xz(scenario.top.fixed)
     vbvfe = m.formulation == "vb-vfe"
     if vbvfe and m.dimensionless:
-        step = m.time_map
+        # with tracking, elements move between the bodies: the step keeps its Courant number
+        step = "courant" if _tracking(scenario) else m.time_map
     else:
         step = "fixed"
     return TetherParams(
@@ -56,7 +71,8 @@ def _media(scenario):
     out = {}
     water = getattr(scenario, "water", None)
     if water is not None:
-        out.update(water_level=water.level, water_density=water.density,
+        level = water.level.tolist() if isinstance(water.level, np.ndarray) else water.level
+        out.update(water_level=level, water_density=water.density,
                    water_drag_normal=water.drag_normal,
                    water_drag_tangential=water.drag_tangential, added_mass=water.added_mass)
     air = getattr(scenario, "air", None)
@@ -79,11 +95,28 @@ def build_tether(scenario) -> Tether:
     """The tether of a scenario in its initial state (t = 0).  With method.dt: auto the first
     step is 0.8 × the stability limit of the integrator at the initial state (ω_max by power
     iteration); the dimensionless step then follows the short body from there."""
-    tether = _initial_state(Tether(tether_params(scenario)), scenario)
+    params = _initial_topology(tether_params(scenario), scenario)
+    tether = _initial_state(Tether(params), scenario)
     if scenario.method.dt == "auto":
         params = dataclasses.replace(tether.params, dt=tether.stable_step(AUTO_SAFETY))
         tether = _initial_state(Tether(params), scenario)
     return tether
+
+
+def _initial_topology(params, scenario):
+    """With tracking: the scenario's two bodies if the tether starts across the water with
+    both parts at least BIRTH element lengths long (on the straight hanging guess), else one
+    body of N_A + N_B elements (initial_length_a is then not used)."""
+    if not _tracking(scenario) or scenario.initial.shape == "sine":
+        return params
+    n = sum(params.elements)
+    one = dataclasses.replace(params, elements=(n,), length_a=None, alpha=0.0)
+    guess = Tether(one)
+    initial.straight(guess, scenario.initial.angle_deg or 0.0)
+    sc = crossing_arclength(guess, guess.water_level_at(0.0))
+    if min(sc, params.length - sc) >= BIRTH * params.length / n:
+        return params
+    return one
 
 
 def _initial_state(tether, scenario):

@@ -2,12 +2,14 @@
 
 The headless runner and the live node both drive the model through a ``Simulation``: they set
 the inputs (top motion, water level) and ask for samples at given times.  Pure numerics, no ROS
-and no files."""
+and no files.  With ``method.alpha: track`` the model is a ``model.topology.AirWaterTether``:
+one body or two as the water line asks, changed inside ``advance``; the node and element
+counts stay fixed for the run."""
 import numpy as np
 
 from .model import Samples
-from .model import _kernels as K
-from .scene import build_tether, water_tracker
+from .model.topology import AirWaterTether
+from .scene import build_tether, topology_options, water_tracker
 
 
 class Simulation:
@@ -15,10 +17,18 @@ class Simulation:
 
     def __init__(self, scenario):
         self.scenario = scenario
-        self.tether = build_tether(scenario)
-        self.tracker = water_tracker(scenario)
-        water = getattr(scenario, "water", None)
-        self._has_water = water is not None
+        tether = build_tether(scenario)
+        tracker = water_tracker(scenario)
+        self.model = None if tracker is None else AirWaterTether(tether, tracker,
+                                                                 **topology_options(scenario))
+        self._tether = tether
+        self.tracker = tracker
+        self._has_water = getattr(scenario, "water", None) is not None
+
+    @property
+    def tether(self):
+        """The model's tether now (replaced at every change of topology)."""
+        return self._tether if self.model is None else self.model.tether
 
     # --- state --------------------------------------------------------------------------
     @property
@@ -44,16 +54,33 @@ class Simulation:
     @property
     def dt(self):
         """The step size in use now (s)."""
-        return float(self.tether.sample_now().boundary[0, 4])
+        return self.tether.nominal_step()
+
+    @property
+    def elements(self):
+        """(N_A, N_B) now; (N, 0) for one body in air, (0, N) for one body under water.  The
+        junction is node N_A when both are > 0."""
+        if self.model is not None:
+            return self.model.elements
+        return (self.tether.n_a, self.tether.n_b)
+
+    @property
+    def events(self):
+        """Changes of topology so far: (t, 'birth' | 'absorption' | 'move', (N_A, N_B) before,
+        after)."""
+        return [] if self.model is None else list(self.model.events)
 
     def body_lengths(self):
+        """(L_A, L_B, alpha); L_B = 0 for one body in air, L_A = 0 for one body under water."""
+        if self.model is not None:
+            return self.model.body_lengths()
         return self.tether.body_lengths()
 
     def top_motion(self, t):
         """(position, velocity, acceleration) of the top at t, each (x, z)."""
         return self.tether.top_motion(t)
 
-    # --- inputs -------------------------------------------------------------------------
+    # --- inputs (they stay with the model through every change of topology) ------------
     def set_top(self, top):
         """A fixed point (x, z) or a trajectory [[t, x, z], ...] (see ``TetherParams.top``)."""
         self.tether.set_top(top)
@@ -78,17 +105,14 @@ class Simulation:
 
     # --- stepping -----------------------------------------------------------------------
     def sample_now(self) -> Samples:
+        if self.model is not None:
+            return self.model.sample_now()
         return self.tether.sample_now()
 
     def advance(self, sample_times) -> Samples:
         """Step through the given times (> now, increasing); the samples reached.  With
-        water-line tracking, α is set again before every sample interval."""
-        if self.tracker is None:
+        water-line tracking, the level, the topology and α are updated at every sample and at
+        least every 5 ms in between."""
+        if self.model is None:
             return self.tether.advance(sample_times)
-        parts = []
-        for t in np.atleast_1d(np.asarray(sample_times, dtype=float)):
-            self.tracker.update(self.tether, self.tether.P[K.P_HW])
-            parts.append(self.tether.advance(np.array([t])))
-            if self.tether.status != "ok":
-                break
-        return Samples.concat(parts)
+        return self.model.advance(sample_times)

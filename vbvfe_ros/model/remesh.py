@@ -78,3 +78,152 @@ def rebalanced(tether, ratio=2.0):
     n = tether.n_elements
     na = int(min(max(round(n * la / tether.params.length), 1), n - 1))
     return tether if na == tether.n_a else remeshed(tether, na)
+
+
+# --- the material field (ALE convention) and the state mapping at a change of topology -----
+
+def mesh_speed(tether, s):
+    """ṡ of the mesh point at material coordinate s: the nodes of a VFE body slide along the
+    material as the body stretches (α s / L_A in A, α (L − s) / L_B in B, both α at the
+    junction); 0 on a single body (the nodes are material points)."""
+    s = np.asarray(s, dtype=float)
+    if tether.n_b == 0:
+        return np.zeros_like(s)
+    la, lb, alpha = tether.body_lengths()
+    length = tether.params.length
+    return np.where(s <= la, alpha * s / la, alpha * (length - s) / lb)
+
+
+def _element_eval(tether, s, k):
+    """r, r_s, r_ss, v, v_s at the material points s on elements k, where v is the material
+    velocity (the velocity of the material point, not of the mesh point: DESIGN §2.2 with the
+    ALE kinetic energy, see _kernels._ale_terms) and v_s = ∂v/∂s."""
+    la, lb, alpha = tether.body_lengths()
+    nodes = tether.node_arclength()
+    in_a = k < tether.n_a
+    l = np.where(in_a, la / tether.n_a, lb / max(tether.n_b, 1))
+    ld = np.where(in_a, alpha / tether.n_a, -alpha / max(tether.n_b, 1))
+    xi = (s - nodes[k]) / l
+    q, v = tether.q, tether.v
+    i0 = 2 * k
+    sl = l[:, None]
+    e = np.stack([q[i0], sl * q[i0 + 1], q[i0 + 2], sl * q[i0 + 3]], axis=1)
+    ed = np.stack([v[i0], ld[:, None] * q[i0 + 1] + sl * v[i0 + 1], v[i0 + 2],
+                   ld[:, None] * q[i0 + 3] + sl * v[i0 + 3]], axis=1)
+    sh = element.shape(xi)[:, :, None]
+    d1 = element.shape_d1(xi)[:, :, None]
+    d2 = element.shape_d2(xi)[:, :, None]
+    r = np.sum(sh * e, axis=1)
+    rs = np.sum(d1 * e, axis=1) / sl
+    rss = np.sum(d2 * e, axis=1) / sl ** 2
+    c = mesh_speed(tether, s)[:, None]
+    vel = np.sum(sh * ed, axis=1) - c * rs
+    vs = np.sum(d1 * ed, axis=1) / sl - (ld / l)[:, None] * rs - c * rss
+    return r, rs, rss, vel, vs
+
+
+def material_field(tether, s):
+    """r, ∂r/∂s, ∂²r/∂s², the material velocity v and ∂v/∂s (each (len(s), 2)) of the current
+    state at the material points s.  Where s is an interior node, ∂²r/∂s² and ∂v/∂s (which
+    jump there) are the means of the two elements' values."""
+    s = np.asarray(s, dtype=float)
+    nodes = tether.node_arclength()
+    ne = tether.n_elements
+    k = np.clip(np.searchsorted(nodes, s, side="right") - 1, 0, ne - 1)
+    out = _element_eval(tether, s, k)
+    tol = 1e-12 * tether.params.length
+    at_node = (k > 0) & (np.abs(s - nodes[k]) <= tol)
+    if at_node.any():
+        left = _element_eval(tether, s[at_node], k[at_node] - 1)
+        for i in (2, 4):
+            out[i][at_node] = 0.5 * (out[i][at_node] + left[i])
+    return out
+
+
+def map_state(old, new):
+    """Set new's nodes (positions, gradients and their rates) from old's material field at
+    new's material points, in new's velocity convention: the node of a VFE body moves along
+    the material at ṡ (mesh_speed), so its velocity is v + ṡ r_s and its gradient's rate
+    ∂v/∂s + ṡ r_ss.  Material velocities are mapped, not node velocities."""
+    s = new.node_arclength()
+    r, rs, rss, vel, vs = material_field(old, s)
+    c = mesh_speed(new, s)[:, None]
+    new.q[0::2], new.q[1::2] = r, rs
+    new.v[0::2], new.v[1::2] = vel + c * rs, vs + c * rss
+
+
+def material_points(tether, per_element=4):
+    """Material points s (and Gauss weights w, Σw = L) for integrals over the line: 4-point
+    Gauss on every element of the tether's mesh."""
+    nodes = tether.node_arclength()
+    x, w = np.polynomial.legendre.leggauss(per_element)
+    a, b = nodes[:-1, None], nodes[1:, None]
+    return (a + (b - a) * 0.5 * (x + 1)).ravel(), ((b - a) * 0.5 * w).ravel()
+
+
+def kinetic_energy(tether, s=None, w=None):
+    """Kinetic energy of the material (J): ½ ∫ ρA |v|² ds over the line (its own mass; added
+    mass left out: it belongs to the medium, not the mapping) + ½ m_p |v_bottom|², by Gauss
+    quadrature on the given points (default: 4 points on each of the tether's elements,
+    exact for its cubic velocity field)."""
+    if s is None:
+        s, w = material_points(tether)
+    vel = material_field(tether, s)[3]
+    ke = 0.5 * tether.params.mass_per_length * np.sum(w * np.sum(vel ** 2, axis=1))
+    if tether.params.bottom == "payload":
+        ke += 0.5 * tether.params.payload_mass * np.sum(tether.v[-2] ** 2)
+    return float(ke)
+
+
+def _stretch_points(tether, s, samples=64):
+    """For material points s, the ξ on their element at which the element's own curve has
+    covered the same share of its geometric length as s of its material length: where each
+    element's stretch is spread evenly.  In the mean-length axial form only an element's mean
+    stretch has stiffness, so the stretch may wiggle inside it (the cubic's |r_s| by a few
+    per cent at the element scale); sampled at its ξ, that wiggle becomes the strain of the
+    new elements (tension noise at EA × a few per cent), sampled at this ξ it does not."""
+    nodes = tether.node_arclength()
+    ne = tether.n_elements
+    k = np.clip(np.searchsorted(nodes, s, side="right") - 1, 0, ne - 1)
+    u = np.clip((s - nodes[k]) / (nodes[k + 1] - nodes[k]), 0.0, 1.0)
+    la, lb, _ = tether.body_lengths()
+    xi = np.linspace(0.0, 1.0, samples + 1)
+    d1 = element.shape_d1(xi)                                   # (m, 4)
+    q = tether.q
+    xis = np.empty_like(u)
+    for kk in np.unique(k):
+        l = la / tether.n_a if kk < tether.n_a else lb / tether.n_b
+        i0 = 2 * kk
+        e = np.stack([q[i0], l * q[i0 + 1], q[i0 + 2], l * q[i0 + 3]])   # (4, 2)
+        speed = np.linalg.norm(d1 @ e, axis=1)                   # |r_ξ| at the samples
+        arc = np.r_[0.0, np.cumsum(0.5 * (speed[1:] + speed[:-1]))]
+        sel = k == kk
+        xis[sel] = np.interp(u[sel] * arc[-1], arc, xi)
+    return k, xis
+
+
+def map_state_by_stretch(old, new):
+    """As map_state, but each new node sits where the old curve has covered the share of its
+    element's geometric length that the node has of the element's material length
+    (_stretch_points), its gradient along the old curve there with the old element's mean
+    stretch, its velocity the old material velocity there.  So every new element has the
+    length and strain of the material it covers (to the variation of the strain over one
+    old element), whatever the old elements' inner stretch wiggles."""
+    s = new.node_arclength()
+    k, xi = _stretch_points(old, s)
+    nodes = old.node_arclength()
+    sp = nodes[k] + xi * (nodes[k + 1] - nodes[k])               # the old points used
+    r, rs, rss, vel, vs = _element_eval(old, sp, k)
+    # the old element's mean stretch (the mean length over its unstretched length)
+    l = nodes[k + 1] - nodes[k]
+    i0 = 2 * k
+    sl = l[:, None]
+    e = np.stack([old.q[i0], sl * old.q[i0 + 1], old.q[i0 + 2], sl * old.q[i0 + 3]], axis=1)
+    mean = np.sqrt(np.einsum("nac,ab,nbc->n", e, element.K_AXIAL, e)) / l
+    # exact at the old nodes (both sides of a node agree), by element elsewhere
+    at_node = np.isclose(xi, 0.0, atol=1e-12) | np.isclose(xi, 1.0, atol=1e-12)
+    tangent = rs / np.linalg.norm(rs, axis=1)[:, None]
+    grad = np.where(at_node[:, None], rs, tangent * mean[:, None])
+    c = mesh_speed(new, s)[:, None]
+    new.q[0::2], new.q[1::2] = r, grad
+    new.v[0::2], new.v[1::2] = vel + c * rs, vs + c * rss

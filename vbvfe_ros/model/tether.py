@@ -225,20 +225,50 @@ class Tether:
         if self.n_b == 0:
             return
         la, lb, alpha = self.body_lengths()
-        j = np.r_[np.arange(self.n_a + 1) * (alpha / self.n_a),
-                  (np.arange(1, self.n_b + 1) - self.n_b) * (-alpha / self.n_b)]
+        j = self._node_speeds(alpha)
         self.v[0::2] = self.gradients * j[:, None]
         self.v[1::2] = 0.0
 
-    def set_alpha(self, alpha, length_a=None):
+    def set_alpha(self, alpha, length_a=None, keep_material=True):
         """Boundary speed α from now on (the α schedule is re-anchored at the current time,
-        at L_A = length_a if given, else at the current L_A)."""
+        at L_A = length_a if given, else at the current L_A).
+
+        keep_material: the material keeps its velocity (DESIGN §2.2, ALE convention): node k
+        slides along the material at ṡ_k = (l̇ j)_k, so when α changes by Δα its velocity
+        changes by Δṡ_k r'_k and its gradient's rate by Δṡ_k r''_k (r'' the mean of the two
+        elements' at the node).  Holding the node velocities instead would kick the material
+        by −Δṡ r' at every change of α (a tracker changes α every control step)."""
         if self.n_b == 0:
             raise ValueError("a single-body tether has no moving boundary")
-        la = self.body_lengths()[0] if length_a is None else float(length_a)
+        la_now, _, alpha_now = self.body_lengths()
+        la = la_now if length_a is None else float(length_a)
         self.sch_t = np.array([self.t])
         self.sch_la = np.array([la])
         self.sch_alpha = np.array([float(alpha)])
+        if keep_material and length_a is None and float(alpha) != alpha_now:
+            self._slide(float(alpha) - alpha_now)
+
+    def _node_speeds(self, alpha):
+        """ṡ of every node for the boundary speed α (0 at the top and the bottom)."""
+        return np.r_[np.arange(self.n_a + 1) * (alpha / self.n_a),
+                     (np.arange(1, self.n_b + 1) - self.n_b) * (-alpha / self.n_b)]
+
+    def _slide(self, dalpha):
+        """Node velocities for a change dalpha of α at the same material velocities."""
+        la, lb, _ = self.body_lengths()
+        ds = self._node_speeds(dalpha)[:, None]
+        r, g = self.q[0::2], self.q[1::2]
+        n = self.n_elements
+        l = np.r_[np.full(self.n_a, la / self.n_a), np.full(self.n_b, lb / self.n_b)][:, None]
+        dr = r[1:] - r[:-1]
+        # r'' of each element at its two ends (cubic Hermite): ξ = 0 and ξ = 1
+        c0 = (6.0 * dr - l * (4.0 * g[:-1] + 2.0 * g[1:])) / l ** 2
+        c1 = (-6.0 * dr + l * (2.0 * g[:-1] + 4.0 * g[1:])) / l ** 2
+        rss = np.zeros_like(r)
+        rss[0], rss[n] = c0[0], c1[n - 1]
+        rss[1:n] = 0.5 * (c1[:-1] + c0[1:])
+        self.v[0::2] += ds * g
+        self.v[1::2] += ds * rss
 
     def top_motion(self, t):
         out = np.zeros(12)
@@ -299,6 +329,7 @@ class Tether:
         self.steps_taken += nsteps
         self.status = STATUS[status]
         out.t = ts
+        out.bodies[:] = (self.n_a, self.n_b)
         return out.head(done)
 
     def run(self, duration, rate):
@@ -311,6 +342,12 @@ class Tether:
     def sample_now(self):
         """One sample of the current state without stepping."""
         return self.advance(np.array([self.t]))
+
+    def nominal_step(self):
+        """The step (s) the integrator takes from now (before it is fitted to the samples)."""
+        w = np.zeros(64)
+        K._body_lengths(self.t, self.P, self.I, self.sch_t, self.sch_la, self.sch_alpha, w)
+        return float(K._nominal_dt(self.t, self.P, self.I, w))
 
     def highest_frequency(self, iterations=60):
         """ω_max (rad/s) of the current state: power iteration on −∂q̈/∂q, by differences of
@@ -421,24 +458,30 @@ class Samples:
     tension: np.ndarray
     top_force: np.ndarray
     boundary: np.ndarray
+    bodies: np.ndarray = None      # (ns, 2) int: (N_A, N_B) of the sample (see model.topology)
 
     BOUNDARY_LABELS = ("L_A", "L_B", "alpha", "sigma_star", "dt")
 
     @classmethod
     def empty(cls, ns, nn, ne):
         return cls(np.zeros(ns), np.zeros((ns, nn, ND)), np.zeros((ns, nn, ND)),
-                   np.zeros((ns, ne)), np.zeros((ns, ND)), np.zeros((ns, 5)))
+                   np.zeros((ns, ne)), np.zeros((ns, ND)), np.zeros((ns, 5)),
+                   np.zeros((ns, 2), dtype=np.int64))
 
     def head(self, n):
-        return Samples(*(getattr(self, f)[:n] for f in self._fields()))
+        return Samples(*(None if getattr(self, f) is None else getattr(self, f)[:n]
+                         for f in self._fields()))
 
     @classmethod
     def concat(cls, parts):
-        return cls(*(np.concatenate([getattr(p, f) for p in parts]) for f in cls._fields()))
+        def cat(f):
+            arrays = [getattr(p, f) for p in parts]
+            return None if any(a is None for a in arrays) else np.concatenate(arrays)
+        return cls(*(cat(f) for f in cls._fields()))
 
     @staticmethod
     def _fields():
-        return ("t", "positions", "gradients", "tension", "top_force", "boundary")
+        return ("t", "positions", "gradients", "tension", "top_force", "boundary", "bodies")
 
     def __len__(self):
         return len(self.t)

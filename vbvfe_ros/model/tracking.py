@@ -26,21 +26,26 @@ class WaterLineTracker:
     top (quasi-static).  That comes from the smooth top motion; the crossing's own speed,
     from differences of s_c or the velocity there, carries the line's axial vibration and
     rang it through the VFE inertia terms (1–3 cm), and so did a bang-bang α.  Without a
-    feed-forward a steady descent at u lags by u τ.  Each body keeps at least `min_fraction` of L (a body that vanishes is not
-    handled yet: the junction stops at that limit)."""
+    feed-forward a steady descent at u lags by u τ.  Each body keeps at least `min_length` (m;
+    default `min_fraction` of L): the junction stops there.  With bodies that vanish
+    (model.topology) the limit lies below the absorption length, so a body whose water line
+    leaves the tether is absorbed before it gets there."""
 
-    def __init__(self, alpha_max, time_constant=0.3, slew=1.0, min_fraction=0.02):
+    def __init__(self, alpha_max, time_constant=0.3, slew=1.0, min_fraction=0.02,
+                 min_length=None):
         self.alpha_max = float(alpha_max)
         self.time_constant = float(time_constant)
         self.slew = float(slew)
         self.min_fraction = float(min_fraction)
+        self.min_length = min_length
         self._last = None
 
     def update(self, tether, level):
         """Set the tether's α from now on; returns (α, s_c)."""
         la, _, alpha_now = tether.body_lengths()
         length = tether.params.length
-        lo, hi = self.min_fraction * length, (1.0 - self.min_fraction) * length
+        lo = self.min_fraction * length if self.min_length is None else float(self.min_length)
+        hi = length - lo
         sc = crossing_arclength(tether, level)
         # feed-forward: the line carried by the top (quasi-static), ṡ_c = −ż_top / (∂z/∂s)
         rate = 0.0

@@ -1,0 +1,218 @@
+"""Bodies that vanish and return (DESIGN §2.7): the tether in the air–water scene as one
+object whose topology follows the water line, changed inside ``advance``.
+
+Forms, with the total element count N and the node count fixed for the whole run:
+
+* one body (conventional ANCF, nodes fixed in the material, elements of length L/N): the
+  crossing lies within ``birth`` element lengths of an end, or off the tether.  The element
+  that reaches the water gets its buoyancy, drag and added mass by quadrature split at the
+  crossing (DESIGN §2.5).  "Dry" while most of it is in air (reported L_B = 0), "wet"
+  otherwise (reported L_A = 0).
+* two bodies (VB-VFE): A in air from the top, B in water to the bottom, the junction on the
+  water line (``tracking.WaterLineTracker``), the step at a constant Courant number of the
+  shortest element (step 'courant').
+
+Changes, each checked at every control point (every ``control_period`` s and every sample):
+
+* birth (one -> two): when both the dry and the wet part are at least ``birth`` × L/N long,
+  the body is split at its node nearest the crossing, at α = 0.  The nodes and the element
+  lengths stay as they are, so the state is carried over exactly (an identity map); the
+  tracker then moves the junction the rest of the way (under half an element) onto the water.
+* absorption (two -> one): when a body is shorter than ``absorb`` × L/N, the two bodies become
+  the one uniform body again; its nodes are new material points, and the state is mapped onto
+  them from the material field (``remesh.map_state``: positions, gradients and the material
+  velocities, not the node velocities).  birth > absorb + 1 gives a hysteresis of one element
+  length of crossing motion, so a water line that wavers does not make it chatter.
+* moving elements (two -> two): when l_A / l_B leaves [1/ratio, ratio], N_A becomes
+  round(N L_A / L), at the same junction and α, mapped the same way.  So no element is ever
+  shorter than about L/(ratio N) except the single element of a body about to be absorbed
+  (down to absorb × L/N), and the Courant step is bounded below by that.
+"""
+import dataclasses
+
+import numpy as np
+
+from . import _kernels as K
+from .remesh import map_state
+from .tether import Samples, Tether
+from .tracking import crossing_arclength
+
+ONE_DRY, ONE_WET, TWO = "one body (dry)", "one body (wet)", "two bodies"
+
+
+def rebuilt(old, elements, length_a=None, alpha=0.0):
+    """A tether like old (parameters, inputs, time, step per element) with another topology:
+    elements (N,) or (N_A, N_B) of the same N, L_A = length_a; the state is NOT set."""
+    n = old.n_elements
+    two = len(elements) == 2
+    lmin = min(length_a / elements[0], (old.params.length - length_a) / elements[1]) if two \
+        else old.params.length / n
+    dt = old.courant_dt * lmin / old.courant_length
+    p = dataclasses.replace(old.params, elements=tuple(int(e) for e in elements),
+                            length_a=float(length_a) if two else None,
+                            alpha=float(alpha) if two else 0.0, dt=dt,
+                            step="courant" if old.params.step in ("courant", "reanchored")
+                            else old.params.step)
+    new = Tether(p)
+    new.t = old.t
+    new.tr_t, new.tr_c = old.tr_t, old.tr_c
+    new.lv_t, new.lv_z = old.lv_t, old.lv_z
+    new.P[K.P_HW] = old.P[K.P_HW]
+    new.courant_dt, new.courant_length = old.courant_dt, old.courant_length
+    new.steps_taken = old.steps_taken
+    if two:
+        new.set_alpha(alpha, length_a=length_a)
+    return new
+
+
+def split(one, k):
+    """The single body split at its node k: bodies A (elements 0..k-1) and B (k..N-1), α = 0,
+    in the same state (nodes, element lengths and velocities unchanged: exact)."""
+    if one.n_b != 0 or not 1 <= k <= one.n_elements - 1:
+        raise ValueError(f"need one body and 1 <= k <= {one.n_elements - 1}, got {k}")
+    l0 = one.params.length / one.n_elements
+    new = rebuilt(one, (k, one.n_elements - k), length_a=k * l0, alpha=0.0)
+    new.q[:] = one.q
+    new.v[:] = one.v
+    return new
+
+
+def merged(two):
+    """The two bodies as one uniform body (N elements), in the mapped state."""
+    new = rebuilt(two, (two.n_elements,))
+    map_state(two, new)
+    return new
+
+
+def moved(two, elements_a):
+    """The two bodies with N_A = elements_a, at the same junction and α, in the mapped state."""
+    la, _, alpha = two.body_lengths()
+    new = rebuilt(two, (elements_a, two.n_elements - elements_a), length_a=la, alpha=alpha)
+    new.P[K.P_LA0] = two.P[K.P_LA0]
+    map_state(two, new)
+    return new
+
+
+class AirWaterTether:
+    """The tether of the air–water scene: one or two bodies as the water line asks, the
+    junction on the water line while there are two.  Its ``tether`` is the current form (it is
+    replaced at every change); ``advance`` steps through sample times and makes the changes.
+
+    events: (t, kind, (N_A, N_B) before, (N_A, N_B) after) of every change, kind 'birth',
+    'absorption' or 'move'."""
+
+    def __init__(self, tether, tracker, birth=1.5, absorb=0.5, ratio=2.0,
+                 control_period=0.005):
+        if not birth >= absorb + 1.0 > 1.0:
+            raise ValueError("need birth >= absorb + 1 and absorb > 0 (hysteresis)")
+        self.tether = tether
+        self.tracker = tracker
+        self.birth, self.absorb, self.ratio = float(birth), float(absorb), float(ratio)
+        self.control_period = float(control_period)
+        self.n_elements = tether.n_elements
+        self.n_nodes = tether.n_nodes
+        self.element_length = tether.params.length / tether.n_elements
+        # the tracker never drives a body below half the absorption length: absorbed first
+        tracker.min_length = 0.5 * self.absorb * self.element_length
+        self.events = []
+        self._wet = False
+        if tether.n_b == 0:
+            sc = crossing_arclength(tether, tether.P[K.P_HW])
+            self._wet = sc < 0.5 * tether.params.length
+
+    @property
+    def form(self):
+        if self.tether.n_b:
+            return TWO
+        return ONE_WET if self._wet else ONE_DRY
+
+    def body_lengths(self):
+        """(L_A, L_B, α): L_B = 0 for one body in air, L_A = 0 for one body in water."""
+        la, lb, alpha = self.tether.body_lengths()
+        if self.tether.n_b == 0:
+            length = self.tether.params.length
+            return (0.0, length, 0.0) if self._wet else (length, 0.0, 0.0)
+        return la, lb, alpha
+
+    @property
+    def elements(self):
+        """(N_A, N_B) now: (N, 0) for one body in air, (0, N) for one body in water."""
+        t = self.tether
+        if t.n_b == 0:
+            return (0, t.n_elements) if self._wet else (t.n_elements, 0)
+        return (t.n_a, t.n_b)
+
+    # --- the changes --------------------------------------------------------------------
+    def _change(self, kind, new):
+        before = self.elements
+        self.tether = new
+        self.events.append((new.t, kind, before, self.elements))
+
+    def update_topology(self):
+        """Make the change the current state asks for (at most one); returns its kind or None."""
+        t = self.tether
+        length = t.params.length
+        l0 = self.element_length
+        level = t.water_level_at(t.t)
+        t.P[K.P_HW] = level
+        if t.n_b == 0:
+            sc = crossing_arclength(t, level)
+            if min(sc, length - sc) >= self.birth * l0:
+                k = int(np.clip(round(sc / l0), 1, self.n_elements - 1))
+                self._change("birth", split(t, k))
+                self.tracker._last = t.t          # α ramps from 0 at the slew rate
+                return "birth"
+            self._wet = sc < 0.5 * length
+            return None
+        la, lb, _ = t.body_lengths()
+        if min(la, lb) < self.absorb * l0:
+            self._wet = la < lb
+            self._change("absorption", merged(t))
+            return "absorption"
+        rel = (la / t.n_a) / (lb / t.n_b)
+        if not 1.0 / self.ratio <= rel <= self.ratio:
+            na = int(np.clip(round(self.n_elements * la / length), 1, self.n_elements - 1))
+            if na != t.n_a:
+                self._change("move", moved(t, na))
+                return "move"
+        return None
+
+    def control(self):
+        """One control point: the water level now, the topology, then α (two bodies)."""
+        self.update_topology()
+        if self.tether.n_b:
+            self.tracker.update(self.tether, self.tether.P[K.P_HW])
+
+    # --- stepping -----------------------------------------------------------------------
+    def _post(self, out):
+        """Samples of the current form in the scene's convention (see body_lengths)."""
+        la, lb, alpha = self.body_lengths()
+        if self.tether.n_b == 0:
+            out.boundary[:, 0] = la
+            out.boundary[:, 1] = lb
+        out.bodies[:] = self.elements
+        return out
+
+    def sample_now(self):
+        return self._post(self.tether.sample_now())
+
+    def advance(self, sample_times):
+        """Step through the given times (> now, increasing): at every sample and at least every
+        control_period in between, the control (level, topology, α).  On divergence stops and
+        returns the samples reached."""
+        parts = []
+        for ts in np.atleast_1d(np.asarray(sample_times, dtype=float)):
+            while True:
+                self.control()
+                now = self.tether.t
+                end = ts if ts - now <= self.control_period * (1.0 + 1e-9) \
+                    else now + self.control_period
+                out = self.tether.advance(np.array([end]))
+                if self.tether.status != "ok":
+                    return Samples.concat(parts) if parts else self._post(out)
+                if end == ts:
+                    parts.append(self._post(out))
+                    break
+        if not parts:
+            return self._post(self.tether.sample_now().head(0))
+        return Samples.concat(parts)
