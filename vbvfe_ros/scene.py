@@ -37,7 +37,8 @@ def water_tracker(scenario):
     m = scenario.method
     if not isinstance(m.alpha, str):
         return None
-    return WaterLineTracker(alpha_max=m.alpha_max, time_constant=m.track_time)
+    return WaterLineTracker(alpha_max=m.alpha_max, time_constant=m.track_time,
+                            integral_time=4.0 * m.track_time)
 
 
 def tether_params(scenario) -> TetherParams:

@@ -218,6 +218,14 @@ class Tether:
     def water_level_at(self, t):
         return float(np.interp(t, self.lv_t, self.lv_z))
 
+    def water_level_rate(self, t):
+        """dh/dt of the water-level table at t (the slope of the piece that starts at or
+        before t; 0 outside the table)."""
+        if len(self.lv_t) < 2 or t < self.lv_t[0] or t >= self.lv_t[-1]:
+            return 0.0
+        j = int(np.searchsorted(self.lv_t, t, side="right")) - 1
+        return float((self.lv_z[j + 1] - self.lv_z[j]) / (self.lv_t[j + 1] - self.lv_t[j]))
+
     def set_material_rest(self):
         """Node velocities of a material at rest: with α ≠ 0 the VFE nodes slide along the
         material, node k of a body at l̇ j_k along r' (j_k counted from the body's fixed end).

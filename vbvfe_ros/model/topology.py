@@ -161,6 +161,7 @@ class AirWaterTether:
                 k = int(np.clip(round(sc / l0), 1, self.n_elements - 1))
                 self._change("birth", split(t, k))
                 self.tracker._last = t.t          # α ramps from 0 at the slew rate
+                self.tracker._integral = 0.0
                 return "birth"
             self._wet = sc < 0.5 * length
             return None
@@ -181,7 +182,8 @@ class AirWaterTether:
         """One control point: the water level now, the topology, then α (two bodies)."""
         self.update_topology()
         if self.tether.n_b:
-            self.tracker.update(self.tether, self.tether.P[K.P_HW])
+            t = self.tether
+            self.tracker.update(t, t.P[K.P_HW], t.water_level_rate(t.t))
 
     # --- stepping -----------------------------------------------------------------------
     def _post(self, out):

@@ -26,13 +26,19 @@ class WaterLineTracker:
     top (quasi-static).  That comes from the smooth top motion; the crossing's own speed,
     from differences of s_c or the velocity there, carries the line's axial vibration and
     rang it through the VFE inertia terms (1–3 cm), and so did a bang-bang α.  Without a
-    feed-forward a steady descent at u lags by u τ.  Each body keeps at least `min_length` (m;
+    feed-forward a steady descent at u lags by u τ.  With `integral_time` τ_i (s) an integral
+    term ∫(s_c − L_A) dt / (τ τ_i) takes out the lag that the feed-forward leaves (the line
+    does not move quite with its top: drag, stretch, drift); τ_i = 4 τ is critically damped.
+    It integrates only while α is at no limit and the junction within `band` of the crossing.  Each body keeps at least `min_length` (m;
     default `min_fraction` of L): the junction stops there.  With bodies that vanish
     (model.topology) the limit lies below the absorption length, so a body whose water line
     leaves the tether is absorbed before it gets there."""
 
     def __init__(self, alpha_max, time_constant=0.3, slew=1.0, min_fraction=0.02,
-                 min_length=None):
+                 min_length=None, integral_time=None):
+        self.integral_time = None if integral_time is None else float(integral_time)
+        self.band = 0.02                 # m: the integral acts within this of the crossing
+        self._integral = 0.0
         self.alpha_max = float(alpha_max)
         self.time_constant = float(time_constant)
         self.slew = float(slew)
@@ -40,8 +46,9 @@ class WaterLineTracker:
         self.min_length = min_length
         self._last = None
 
-    def update(self, tether, level):
-        """Set the tether's α from now on; returns (α, s_c)."""
+    def update(self, tether, level, level_rate=0.0):
+        """Set the tether's α from now on; returns (α, s_c).  level_rate: dh/dt of the water
+        (m/s), fed forward with the top's motion."""
         la, _, alpha_now = tether.body_lengths()
         length = tether.params.length
         lo = self.min_fraction * length if self.min_length is None else float(self.min_length)
@@ -56,13 +63,21 @@ class WaterLineTracker:
             s = tether.node_arclength()
             dzds = (z[k] - z[k - 1]) / (s[k] - s[k - 1])
             if dzds < 0.0:
-                rate = -top_velocity[1] / dzds
+                rate = (level_rate - top_velocity[1]) / dzds
         sc = min(max(sc, lo), hi)
-        alpha = float(np.clip(rate + (sc - la) / self.time_constant,
-                              -self.alpha_max, self.alpha_max))
+        err = sc - la
+        wanted = rate + err / self.time_constant
+        if self.integral_time is not None:
+            wanted += self._integral / (self.time_constant * self.integral_time)
+        alpha = float(np.clip(wanted, -self.alpha_max, self.alpha_max))
         if self._last is not None:
-            step = self.slew * max(tether.t - self._last, 0.0)
+            dt = max(tether.t - self._last, 0.0)
+            step = self.slew * dt
             alpha = float(np.clip(alpha, alpha_now - step, alpha_now + step))
+            # integral action, only while α is not held by a limit and the junction is near
+            # the crossing (no wind-up in a catch-up)
+            if self.integral_time is not None and alpha == wanted and abs(err) < self.band:
+                self._integral += err * dt
         self._last = tether.t
         tether.set_alpha(alpha)
         return alpha, sc
