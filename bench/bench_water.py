@@ -5,8 +5,14 @@ conventional reference.
 
     python bench/bench_water.py [--quick] [--out bench/results_water.md]
 
-Scene: a 0.5 kg payload (0.2 L) under water on 10 m of fluorocarbon line; the top drifts
+Scene 1: a 0.5 kg payload (0.2 L) under water on 10 m of fluorocarbon line; the top drifts
 sideways at 0.05 m/s and descends 1 m at 0.2 m/s, then holds.  RTF = simulated s per wall s.
+
+Scene 2, drone_lowering (config/scenarios/drone_lowering.yaml): the payload goes into the water
+and out again, so VB-VFE's bodies are born, exchange elements and are absorbed.  Through the
+Simulation (what the runner and the node use), at dt: auto: VB-VFE with tracking (elements
+moving between the bodies, and without moving them), the conventional ANCF at equal N and at
+smaller N, all against the conventional ANCF with 2N elements.
 """
 import argparse
 import os
@@ -21,6 +27,10 @@ sys.path.insert(0, os.path.join(HERE, ".."))
 sys.path.insert(0, HERE)
 
 from common import MODEL_ONE_LINE, write_report  # noqa: E402
+import dataclasses  # noqa: E402
+import vbvfe_ros.simulation as simulation  # noqa: E402
+from vbvfe_ros.model.remesh import field_at  # noqa: E402
+from vbvfe_ros.scenario import load_scenario  # noqa: E402
 from vbvfe_ros.model import Samples, Tether, TetherParams, initial, solve_equilibrium  # noqa
 from vbvfe_ros.model.tracking import WaterLineTracker, crossing_arclength  # noqa: E402
 
@@ -66,11 +76,103 @@ def run(tether, duration, rate, track):
     return Samples.concat(parts), duration / wall
 
 
+DRONE = os.path.join(HERE, "..", "config", "scenarios", "drone_lowering.yaml")
+
+
+def drone_run(elements=None, topology=None):
+    """The drone scene through a Simulation: VB-VFE as shipped (elements=None), or the
+    conventional ANCF with `elements`; topology: AirWaterTether options.  Returns the samples,
+    RTF (stepping), steps, the simulation."""
+    scenario = load_scenario(DRONE)
+    if elements is not None:
+        method = dataclasses.replace(scenario.method, formulation="ancf", elements=(elements,),
+                                     initial_length_a=None, alpha=0.0, alpha_max=None,
+                                     track_time=None)
+        scenario = dataclasses.replace(scenario, method=method)
+    saved = simulation.topology_options
+    if topology is not None:
+        simulation.topology_options = lambda sc: dict(topology)
+    try:
+        sim = simulation.Simulation(scenario)
+    finally:
+        simulation.topology_options = saved
+    rate = scenario.output.rate
+    times = np.arange(1, int(round(scenario.duration * rate)) + 1) / rate
+    w0 = time.perf_counter()
+    out = sim.advance(times)
+    wall = time.perf_counter() - w0
+    assert sim.status == "ok", sim.status
+    return Samples.concat([out]), sim.t / wall, sim.steps_taken, sim
+
+
+def drone_section():
+    scenario = load_scenario(DRONE)
+    n = sum(scenario.method.elements)
+    ref, ref_rtf, ref_steps, ref_sim = drone_run(elements=2 * n)
+    # the reference re-run at the VB-VFE material points is not needed for the tip and force
+    z = ref.positions[:, -1, 1]
+    wet = z < scenario.water.level_at(0.0)
+    touch = ref.t[np.argmax(wet)]
+    leave = ref.t[len(wet) - np.argmax(wet[::-1])]
+    transient = ((ref.t >= touch) & (ref.t <= touch + 2.0)) | (np.abs(ref.t - leave) <= 1.0)
+    rows = []
+    cases = [(f"VB-VFE {n}, tracking, elements move (ratio 1.5)", None, None),
+             (f"VB-VFE {n}, tracking, no element moves", None, {"ratio": 1e9}),
+             (f"conventional ANCF {n}", n, None),
+             (f"conventional ANCF {n * 2 // 3}", n * 2 // 3, None),
+             (f"conventional ANCF {n // 2}", n // 2, None)]
+    for name, elements, topo in cases:
+        out, rtf, steps, sim = drone_run(elements, topo)
+        eps = 100 * np.linalg.norm(out.positions[:, -1] - ref.positions[:, -1], axis=1) / 10.0
+        err = (np.linalg.norm(out.top_force - ref.top_force, axis=1)
+               / np.linalg.norm(ref.top_force, axis=1))
+        changes = len(sim.events)
+        born = [e[3][1] for e in sim.events if e[1] == "birth"]
+        rows.append((name, rtf, steps, eps.max(), 100 * err[~transient].max(),
+                     100 * err[transient].max(), changes, born[0] if born else 0))
+        print(f"{name:44s} RTF {rtf:6.2f} steps {steps:7d} eps* {eps.max():.2e} % force "
+              f"{100 * err[~transient].max():.3f} % / {100 * err[transient].max():.3f} % "
+              f"changes {changes}", flush=True)
+    lines = [
+        "",
+        "## drone_lowering (bodies born, moved and absorbed)",
+        "",
+        f"`config/scenarios/drone_lowering.yaml`, {scenario.duration:g} s simulated, through "
+        "the Simulation (runner/node path), dt: auto (0.8 × the RK4 limit at the start; VB-VFE "
+        "then keeps that Courant number on its shortest element). Reference: conventional ANCF "
+        f"with {2 * n} elements (RTF {ref_rtf:.2f}, {ref_steps} steps). Tip ε* (Eq. 25) max; "
+        "top force error max outside / inside the transients (entry: 2 s from the payload's "
+        f"touching the water at {touch:.2f} s; exit: ±1 s around its leaving at {leave:.2f} s); "
+        "changes of topology (births, moves, absorptions).",
+        "",
+        "| model | RTF | steps | tip ε* max (% of L) | top force error max (%), outside | inside transients | changes |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    lines += [f"| {a} | {b:.2f} | {c} | {d:.2e} | {e:.3f} | {f:.3f} | {g} |"
+              for a, b, c, d, e, f, g, _ in rows]
+    vb, fixed, conv = rows[0], rows[1], rows[2]
+    lines += [
+        "",
+        f"At equal N = {n}: VB-VFE runs {vb[1] / conv[1]:.2f}× the conventional ANCF's speed "
+        f"({vb[2] / conv[2]:.2f}× its steps). Without moving elements, body B keeps the "
+        f"{fixed[7]} elements it was born with while it grows to 6 m, and body A's elements "
+        f"shrink with it, so the Courant step shrinks: {fixed[2] / vb[2]:.2f}× the steps, "
+        f"and force error {fixed[4]:.2f} % against {vb[4]:.2f} % (outside the transients).",
+        "",
+    ]
+    return lines
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--quick", action="store_true")
     ap.add_argument("--out", default=os.path.join(HERE, "results_water.md"))
+    ap.add_argument("--drone-only", action="store_true")
     args = ap.parse_args()
+    drone = drone_section()
+    if args.drone_only:
+        write_report(args.out, ["# Air–water scene benchmark"] + drone)
+        return
     duration = 2.0 if args.quick else 8.0
     rate, dt = 50, 1e-5
     ref_tether = conventional(80, dt)
@@ -109,7 +211,7 @@ def main():
         lines.append(f"N = {n}: VB-VFE runs {vb[2] / cv[2]:.2f}× the conventional reference's "
                      "speed.")
     lines.append("")
-    write_report(args.out, lines)
+    write_report(args.out, lines + drone)
 
 
 if __name__ == "__main__":

@@ -114,7 +114,7 @@ def test_bodies_vanish_and_return_and_the_junction_follows_the_water(runs):
     gap = np.abs(out.positions[np.arange(len(out)), k, 1] - scenario.water.level_at(0.0))
     born = out.t[np.argmax(two)]
     caught = two & (out.t > born + 1.5)
-    speed_changes = np.array([0.5, 16.5, 21.5, 37.5])      # the ramp centres (scene file)
+    speed_changes = np.array([0.5, 16.5, 22.5, 38.5])      # the ramp centres (scene file)
     steady = (caught & (out.t > born + 5.0)
               & np.all(np.abs(out.t[:, None] - speed_changes) > 3.0, axis=1))
     print(f"\njunction: max |z_J - h_w| {1e3 * gap[caught].max():.2f} mm after catching up, "

@@ -74,6 +74,7 @@ def test_the_paper_cases_are_all_shipped():
         "model1_ancf.yaml", "model1_vbvfe_alpha0.1.yaml", "model1_vbvfe_alpha0.2.yaml",
         "model2_ancf.yaml", "model2_vbvfe_alpha0.01.yaml", "model2_vbvfe_alpha0.02.yaml",
         "fig5_dimensional.yaml", "fig5_dimensionless.yaml", "hanging_payload_tracking.yaml",
+        "drone_lowering.yaml",
     }
 
 
@@ -85,6 +86,10 @@ def test_every_shipped_scenario_loads_and_says_where_it_comes_from(path):
 
 
 EXPECTED = {
+    "drone_lowering.yaml": {"tether.length": 10.0, "tether.youngs_modulus": 1.3e9,
+                            "bottom.mass": 0.5, "water.level": 0.0, "method.alpha": "track",
+                            "method.dt": "auto", "initial.shape": "equilibrium",
+                            "duration": 41.0},
     "hanging_payload_tracking.yaml": {"method.alpha": "track", "method.alpha_max": 0.5,
                                       "water.level": 0.0, "bottom.volume": 2.0e-4,
                                       "initial.shape": "equilibrium"},

@@ -197,3 +197,28 @@ def test_a_rising_and_falling_water_line_makes_the_bodies_vanish_and_return():
     assert gap[caught].max() < 1e-3 * 10.0, gap[caught].max()
     assert still.any() and gap[still].max() < 1e-3, gap[still].max()
     assert np.all(np.isfinite(out.top_force)) and np.abs(out.top_force).max() < 20.0
+
+
+def test_the_top_input_and_the_water_level_survive_every_change():
+    """The node streams the drone's motion as cubic pieces (set_top_pieces) and may set the
+    water level at any time: both stay with the model through a birth and element moves."""
+    sim = Simulation(_tracking_scene([[0, -7.0], [1, -7.0], [5, -3.0]], duration=6.0,
+                                     alpha_max=1.0))
+    breaks = np.array([0.0, 2.0, 6.0])
+    coeffs = np.zeros((2, 4, 2))
+    coeffs[0, 0] = [0.0, 4.0]
+    coeffs[0, 2] = [0.05, 0.0]                  # x = 0.05 t² on [0, 2]
+    coeffs[1, 0] = [0.2, 4.0]
+    coeffs[1, 1] = [0.2, 0.0]                   # then 0.2 m/s
+    sim.set_top_pieces(breaks, coeffs)
+    out = sim.advance(np.arange(1, 401) / 100)
+    assert sim.status == "ok" and [e[1] for e in sim.events][0] == "birth"
+    assert len(sim.events) >= 2
+    x_top = np.where(out.t < 2, 0.05 * out.t ** 2, 0.2 + 0.2 * (out.t - 2))
+    np.testing.assert_allclose(out.positions[:, 0, 0], x_top, atol=1e-12)
+    assert sim.top_motion(3.0)[1][0] == pytest.approx(0.2)
+    sim.set_water_level(-2.5)                   # a constant level from now on
+    out = sim.advance(4.0 + np.arange(1, 501) / 100)     # 5 s to catch up with the jump
+    assert sim.status == "ok" and sim.water_level == -2.5
+    junction = out.positions[-1, out.bodies[-1, 0], 1]
+    assert abs(junction + 2.5) < 1e-2, junction

@@ -24,7 +24,7 @@ def _alpha(method):
 def topology_options(scenario):
     """Keyword arguments of model.topology.AirWaterTether for a tracking scenario (the
     defaults: birth at 1.5 and absorption below 0.5 element lengths, element lengths within a
-    ratio 2, control every 5 ms)."""
+    ratio 1.5, control every 5 ms)."""
     return {}
 
 

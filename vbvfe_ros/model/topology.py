@@ -101,7 +101,7 @@ class AirWaterTether:
     events: (t, kind, (N_A, N_B) before, (N_A, N_B) after) of every change, kind 'birth',
     'absorption' or 'move'."""
 
-    def __init__(self, tether, tracker, birth=1.5, absorb=0.5, ratio=2.0,
+    def __init__(self, tether, tracker, birth=1.5, absorb=0.5, ratio=1.5,
                  control_period=0.005):
         if not birth >= absorb + 1.0 > 1.0:
             raise ValueError("need birth >= absorb + 1 and absorb > 0 (hysteresis)")

@@ -37,7 +37,7 @@ class WaterLineTracker:
     def __init__(self, alpha_max, time_constant=0.3, slew=1.0, min_fraction=0.02,
                  min_length=None, integral_time=None):
         self.integral_time = None if integral_time is None else float(integral_time)
-        self.band = 0.02                 # m: the integral acts within this of the crossing
+        self.band = 0.005                # m: the integral acts within this of the crossing
         self._integral = 0.0
         self.alpha_max = float(alpha_max)
         self.time_constant = float(time_constant)
