@@ -135,7 +135,7 @@ def test_every_change_of_the_drone_scene_maps_the_state(scene_changes, capsys):
     material-point positions within 1e-6 L and the kinetic energy within 1e-4 (issue 3).
     The material velocities agree to 1e-6 of L (per second) at a birth only (an identity):
     elsewhere the old field's velocity, whose slope jumps at the old nodes while they slide
-    (α ≠ 0), is not a field of the new mesh; measured 1e-4 to 6e-3 m/s, up to 1.2 % of the
+    (α ≠ 0), is not a field of the new mesh; measured 4e-4 to 1.8e-3 m/s, up to 0.4 % of the
     top speed (see the xfail test below for the issue's bar)."""
     kinds = [k for k, _, _ in scene_changes]
     assert kinds[0] == "birth" and kinds[-1] == "absorption" and "move" in kinds
