@@ -151,13 +151,22 @@ def drone_section():
     lines += [f"| {a} | {b:.2f} | {c} | {d:.2e} | {e:.3f} | {f:.3f} | {g} |"
               for a, b, c, d, e, f, g, _ in rows]
     vb, fixed, conv = rows[0], rows[1], rows[2]
+    us = [41.0 / r[1] / r[2] * 1e6 for r in rows]
     lines += [
         "",
         f"At equal N = {n}: VB-VFE runs {vb[1] / conv[1]:.2f}× the conventional ANCF's speed "
-        f"({vb[2] / conv[2]:.2f}× its steps). Without moving elements, body B keeps the "
-        f"{fixed[7]} elements it was born with while it grows to 6 m, and body A's elements "
-        f"shrink with it, so the Courant step shrinks: {fixed[2] / vb[2]:.2f}× the steps, "
-        f"and force error {fixed[4]:.2f} % against {vb[4]:.2f} % (outside the transients).",
+        f"({vb[2] / conv[2]:.2f}× its steps, {us[0]:.1f} against {us[2]:.1f} µs a step: the "
+        "VFE/ALE inertia terms cost more than the split element's refactorisation of the "
+        "banded mass matrix that they avoid). The conventional ANCF at N/2 is more accurate "
+        "than VB-VFE at N against this (conventional) reference.",
+        "",
+        f"Moving elements: without it, body B keeps the {fixed[7]} elements it was born with "
+        "while it grows to 6 m and body A's elements shrink with L_A, so the step shrinks: "
+        f"{fixed[2] / vb[2]:.2f}× the steps; but a step costs less ({us[1]:.1f} µs: the drag "
+        f"on B is evaluated per element), so it runs {fixed[1] / vb[1]:.2f}× as fast here, with "
+        f"a force error of {fixed[4]:.2f} % against {vb[4]:.2f} %. The step bound is what the "
+        "moves buy: it matters when a body gets short (here L_A only goes down to 4 m, "
+        "l_A to 0.07 m without moves).",
         "",
     ]
     return lines

@@ -29,8 +29,9 @@ class WaterLineTracker:
     feed-forward a steady descent at u lags by u τ.  With `integral_time` τ_i (s) an integral
     term ∫(s_c − L_A) dt / (τ τ_i) takes out the lag that the feed-forward leaves (the line
     does not move quite with its top: drag, stretch, drift); τ_i = 4 τ is critically damped.
-    It integrates only while α is at no limit and the junction within `band` of the crossing.  Each body keeps at least `min_length` (m;
-    default `min_fraction` of L): the junction stops there.  With bodies that vanish
+    It integrates only while α is at no limit and the junction within `band` of the crossing.
+    Each body keeps at least `min_length` (m; default `min_fraction` of L): the junction stops
+    there.  With bodies that vanish
     (model.topology) the limit lies below the absorption length, so a body whose water line
     leaves the tether is absorbed before it gets there."""
 
