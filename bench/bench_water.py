@@ -162,9 +162,10 @@ def drone_section():
         "",
         f"Moving elements: without it, body B keeps the {fixed[7]} elements it was born with "
         "while it grows to 6 m and body A's elements shrink with L_A, so the step shrinks: "
-        f"{fixed[2] / vb[2]:.2f}× the steps; but a step costs less ({us[1]:.1f} µs: the drag "
-        f"on B is evaluated per element), so it runs {fixed[1] / vb[1]:.2f}× as fast here, with "
-        f"a force error of {fixed[4]:.2f} % against {vb[4]:.2f} %. The step bound is what the "
+        f"{fixed[2] / vb[2]:.2f}× the steps, at {us[1]:.1f} µs a step (the drag on B is "
+        f"evaluated per element, so a short B costs less a step): {fixed[1] / vb[1]:.2f}× the "
+        f"speed, with a force error of {fixed[4]:.2f} % against {vb[4]:.2f} %. (Step times "
+        "vary by ±20 % from run to run on this machine.) The step bound is what the "
         "moves buy: it matters when a body gets short (here L_A only goes down to 4 m, "
         "l_A to 0.07 m without moves).",
         "",

@@ -130,6 +130,7 @@ def scene_changes():
     return pairs
 
 
+@pytest.mark.slow
 def test_every_change_of_the_drone_scene_maps_the_state(scene_changes, capsys):
     """Birth, moves and absorption of the drone lowering scene, each on the state it met:
     material-point positions within 1e-6 L and the kinetic energy within 1e-4 (issue 3).
@@ -158,6 +159,7 @@ def test_every_change_of_the_drone_scene_maps_the_state(scene_changes, capsys):
 
 @pytest.mark.xfail(strict=True, reason="material velocities are mapped to ~1e-3 m/s, not "
                                        "1e-6 L/s, at a move or an absorption (see above)")
+@pytest.mark.slow
 def test_moves_and_absorption_map_material_velocities_to_the_issue_bar(scene_changes):
     worst = max(_compare(old, new)[1] for kind, old, new in scene_changes if kind != "birth")
     assert worst < 1e-6 * 10.0, worst
