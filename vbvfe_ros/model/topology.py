@@ -47,7 +47,9 @@ def rebuilt(old, elements, length_a=None, alpha=0.0):
     two = len(elements) == 2
     lmin = min(length_a / elements[0], (old.params.length - length_a) / elements[1]) if two \
         else old.params.length / n
-    dt = old.courant_dt * lmin / old.courant_length
+    # the step per shortest element of the run's first step (a fixed step stays fixed)
+    dt = old.params.dt if old.params.step == "fixed" else \
+        old.courant_dt * lmin / old.courant_length
     p = dataclasses.replace(old.params, elements=tuple(int(e) for e in elements),
                             length_a=float(length_a) if two else None,
                             alpha=float(alpha) if two else 0.0, dt=dt,
