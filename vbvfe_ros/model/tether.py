@@ -17,7 +17,8 @@ ND = 2  # directions of the planar model: x, z
 
 AXIAL_FORMS = {"mean-length": K.AXIAL_MEAN_LENGTH, "paper": K.AXIAL_PAPER}
 BOTTOMS = {"free": K.BOTTOM_FREE, "pinned": K.BOTTOM_PINNED, "payload": K.BOTTOM_PAYLOAD}
-STEPS = {"fixed": K.STEP_FIXED, "reanchored": K.STEP_REANCHORED, "global": K.STEP_GLOBAL}
+STEPS = {"fixed": K.STEP_FIXED, "reanchored": K.STEP_REANCHORED, "global": K.STEP_GLOBAL,
+         "courant": K.STEP_COURANT}
 INTEGRATORS = {"rk4": K.RK4, "verlet": K.VERLET}
 VFE_FORMS = {"paper": K.VFE_PAPER, "ale": K.VFE_ALE}
 #: stability limit ω_max Δt of each integrator (RK4: 2√2 on the imaginary axis; Verlet: 2)
@@ -35,7 +36,11 @@ class TetherParams:
     top: a point (x, z) or a trajectory [[t, x, z], ...] (clamped cubic spline, at rest at the
     ends, held after the last row).
     step: 'fixed' (Δt = dt), 'reanchored' (constant Δt* = dt / T_R(0), re-anchored every step,
-    DESIGN §2.3) or 'global' (the one time map t = T_R0 t*/(1 − α_s* t*) from t = 0).
+    DESIGN §2.3), 'global' (the one time map t = T_R0 t*/(1 − α_s* t*) from t = 0) or
+    'courant' (Δt = dt × the shortest element now / the shortest element at t = 0: a constant
+    Courant number, what the air–water bodies use when elements move between them).
+    water_level: z of the water surface, a number or a table [[t, z], ...] (piecewise linear,
+    held beyond its ends); None: no water.
     """
     length: float
     diameter: float
@@ -55,7 +60,7 @@ class TetherParams:
     integrator: str = "rk4"
     vfe: str = "ale"                  # "paper": Eq. (16) as printed, without the convective terms
     # media (DESIGN §2.6): with a water level, body B is in water and body A in air
-    water_level: float | None = None
+    water_level: object = None
     water_density: float = 1025.0
     water_drag_normal: float = 1.2
     water_drag_tangential: float = 0.008
@@ -156,7 +161,7 @@ class Tether:
         I[K.I_WATER] = (K.WATER_SPLIT if nb == 0 else K.WATER_BODY_B) if water else K.WATER_NONE
         P[K.P_RHOA_B] = p.mass_per_length + (p.added_mass * p.water_density * p.area if water else 0.0)
         P[K.P_RHOW] = p.water_density if water else 0.0
-        P[K.P_HW] = p.water_level if water else 0.0
+        self.set_water_level(p.water_level if water else 0.0)
         P[K.P_WCDN], P[K.P_WCDT] = p.water_drag_normal, p.water_drag_tangential
         P[K.P_AIR_RHO] = p.air_density
         P[K.P_ACDN], P[K.P_ACDT] = p.air_drag_normal, p.air_drag_tangential
@@ -177,6 +182,7 @@ class Tether:
             P[K.P_TR0] = ls0 * P[K.P_TRF]
             P[K.P_ALS0] = als0 * P[K.P_TRF]
             P[K.P_DTSTAR] = p.dt / P[K.P_TR0]   # Δt* from the initial dimensional step
+        P[K.P_LC] = min(la0 / na, (p.length - la0) / nb) if nb else p.length / na
         self.set_top(p.top)
 
         self.t = 0.0
@@ -199,62 +205,78 @@ class Tether:
         """A fixed point (x, z) or a trajectory [[t, x, z], ...]."""
         self.tr_t, self.tr_c = trajectory_pieces(top)
 
+    def set_water_level(self, level):
+        """The water level from now on: a number, or a table [[t, z], ...] (piecewise linear in
+        t, held beyond its ends).  Only a tether built with a water level has water."""
+        if np.ndim(level) == 0:
+            self.lv_t, self.lv_z = np.zeros(1), np.array([float(level)])
+        else:
+            tab = np.asarray(level, dtype=float).reshape(-1, 2)
+            self.lv_t, self.lv_z = tab[:, 0].copy(), tab[:, 1].copy()
+        self.P[K.P_HW] = self.water_level_at(getattr(self, "t", 0.0))
+
+    def water_level_at(self, t):
+        return float(np.interp(t, self.lv_t, self.lv_z))
+
+    def water_level_rate(self, t):
+        """dh/dt of the water-level table at t (the slope of the piece that starts at or
+        before t; 0 outside the table)."""
+        if len(self.lv_t) < 2 or t < self.lv_t[0] or t >= self.lv_t[-1]:
+            return 0.0
+        j = int(np.searchsorted(self.lv_t, t, side="right")) - 1
+        return float((self.lv_z[j + 1] - self.lv_z[j]) / (self.lv_t[j + 1] - self.lv_t[j]))
+
     def set_material_rest(self):
         """Node velocities of a material at rest: with α ≠ 0 the VFE nodes slide along the
         material, node k of a body at l̇ j_k along r' (j_k counted from the body's fixed end).
         The gradient rows are left at rest (exact for a straight line)."""
         if self.n_b == 0:
             return
-        j = self._sliding(self.body_lengths()[2])
+        la, lb, alpha = self.body_lengths()
+        j = self._node_speeds(alpha)
         self.v[0::2] = self.gradients * j[:, None]
         self.v[1::2] = 0.0
 
-    def set_alpha(self, alpha, length_a=None):
+    def set_alpha(self, alpha, length_a=None, keep_material=True):
         """Boundary speed α from now on (the α schedule is re-anchored at the current time,
-        at L_A = length_a if given, else at the current L_A)."""
+        at L_A = length_a if given, else at the current L_A).
+
+        keep_material: the material keeps its velocity (DESIGN §2.2, ALE convention): node k
+        slides along the material at ṡ_k = (l̇ j)_k, so when α changes by Δα its velocity
+        changes by Δṡ_k r'_k and its gradient's rate by Δṡ_k r''_k (r'' the mean of the two
+        elements' at the node).  Holding the node velocities instead would kick the material
+        by −Δṡ r' at every change of α (a tracker changes α every control step)."""
         if self.n_b == 0:
             raise ValueError("a single-body tether has no moving boundary")
-        la_now, _, alpha_old = self.body_lengths()
+        la_now, _, alpha_now = self.body_lengths()
         la = la_now if length_a is None else float(length_a)
-        self._keep_material_velocity(float(alpha) - alpha_old)
         self.sch_t = np.array([self.t])
         self.sch_la = np.array([la])
         self.sch_alpha = np.array([float(alpha)])
+        if keep_material and length_a is None and float(alpha) != alpha_now:
+            self._slide(float(alpha) - alpha_now)
 
-    def _sliding(self, dalpha):
-        """Per node: how much faster it slides along the material (m/s per unit r') when α
-        changes by dalpha; l̇ j as in set_material_rest."""
-        return np.r_[np.arange(self.n_a + 1) * (dalpha / self.n_a),
-                     (np.arange(1, self.n_b + 1) - self.n_b) * (-dalpha / self.n_b)]
+    def _node_speeds(self, alpha):
+        """ṡ of every node for the boundary speed α (0 at the top and the bottom)."""
+        return np.r_[np.arange(self.n_a + 1) * (alpha / self.n_a),
+                     (np.arange(1, self.n_b + 1) - self.n_b) * (-alpha / self.n_b)]
 
-    def node_curvature(self):
-        """∂²r/∂x² at every node (x the material arc length), the mean of its elements'
-        cubics (the Hermite interpolation of r, r' over each element)."""
+    def _slide(self, dalpha):
+        """Node velocities for a change dalpha of α at the same material velocities."""
         la, lb, _ = self.body_lengths()
-        lens = np.r_[np.full(self.n_a, la / self.n_a), np.full(self.n_b, lb / self.n_b)]
-        r, d = self.positions, self.gradients
-        l = lens[:, None]
-        left = (-6 * r[:-1] - 4 * l * d[:-1] + 6 * r[1:] - 2 * l * d[1:]) / l ** 2
-        right = (6 * r[:-1] + 2 * l * d[:-1] - 6 * r[1:] + 4 * l * d[1:]) / l ** 2
-        out = np.zeros_like(r)
-        cnt = np.zeros(len(r))
-        out[:-1] += left
-        out[1:] += right
-        cnt[:-1] += 1
-        cnt[1:] += 1
-        return out / cnt[:, None]
-
-    def _keep_material_velocity(self, dalpha):
-        """A change of α changes how fast the nodes slide along the material (node velocity =
-        material velocity + l̇ j r', and for the gradient rows + l̇ j r''): shift the node
-        velocities so that the material's velocity does not jump.  Without this every change
-        of α kicks the line axially (a tracker that changes α at each sample rang the
-        hanging line's tension by ±8 % within 10 s)."""
-        if dalpha == 0.0 or self.n_b == 0 or self.params.vfe != "ale":
-            return
-        j = self._sliding(dalpha)[:, None]
-        self.v[0::2] += j * self.gradients
-        self.v[1::2] += j * self.node_curvature()
+        ds = self._node_speeds(dalpha)[:, None]
+        r, g = self.q[0::2], self.q[1::2]
+        n = self.n_elements
+        l = np.r_[np.full(self.n_a, la / self.n_a), np.full(self.n_b, lb / self.n_b)][:, None]
+        dr = r[1:] - r[:-1]
+        # r'' of each element at its two ends (cubic Hermite): ξ = 0 and ξ = 1
+        c0 = (6.0 * dr - l * (4.0 * g[:-1] + 2.0 * g[1:])) / l ** 2
+        c1 = (-6.0 * dr + l * (2.0 * g[:-1] + 4.0 * g[1:])) / l ** 2
+        rss = np.zeros_like(r)
+        rss[0], rss[n] = c0[0], c1[n - 1]
+        rss[1:n] = 0.5 * (c1[:-1] + c0[1:])
+        self.v[0::2] += ds * g
+        self.v[1::2] += ds * rss
 
     def top_motion(self, t):
         out = np.zeros(12)
@@ -310,11 +332,12 @@ class Tether:
             self.t, self.q, self.v, self.P, self.I, self.sch_t, self.sch_la, self.sch_alpha,
             self.tr_t, self.tr_c, self.W, self.mass, self.work, self.tension, self.react,
             *self._scratch, ts, out.positions, out.gradients, out.tension, out.top_force,
-            out.boundary)
+            out.boundary, self.lv_t, self.lv_z)
         self.t = t
         self.steps_taken += nsteps
         self.status = STATUS[status]
         out.t = ts
+        out.bodies[:] = (self.n_a, self.n_b)
         return out.head(done)
 
     def run(self, duration, rate):
@@ -327,6 +350,12 @@ class Tether:
     def sample_now(self):
         """One sample of the current state without stepping."""
         return self.advance(np.array([self.t]))
+
+    def nominal_step(self):
+        """The step (s) the integrator takes from now (before it is fitted to the samples)."""
+        w = np.zeros(64)
+        K._body_lengths(self.t, self.P, self.I, self.sch_t, self.sch_la, self.sch_alpha, w)
+        return float(K._nominal_dt(self.t, self.P, self.I, w))
 
     def highest_frequency(self, iterations=60):
         """ω_max (rad/s) of the current state: power iteration on −∂q̈/∂q, by differences of
@@ -437,24 +466,30 @@ class Samples:
     tension: np.ndarray
     top_force: np.ndarray
     boundary: np.ndarray
+    bodies: np.ndarray = None      # (ns, 2) int: (N_A, N_B) of the sample (see model.topology)
 
     BOUNDARY_LABELS = ("L_A", "L_B", "alpha", "sigma_star", "dt")
 
     @classmethod
     def empty(cls, ns, nn, ne):
         return cls(np.zeros(ns), np.zeros((ns, nn, ND)), np.zeros((ns, nn, ND)),
-                   np.zeros((ns, ne)), np.zeros((ns, ND)), np.zeros((ns, 5)))
+                   np.zeros((ns, ne)), np.zeros((ns, ND)), np.zeros((ns, 5)),
+                   np.zeros((ns, 2), dtype=np.int64))
 
     def head(self, n):
-        return Samples(*(getattr(self, f)[:n] for f in self._fields()))
+        return Samples(*(None if getattr(self, f) is None else getattr(self, f)[:n]
+                         for f in self._fields()))
 
     @classmethod
     def concat(cls, parts):
-        return cls(*(np.concatenate([getattr(p, f) for p in parts]) for f in cls._fields()))
+        def cat(f):
+            arrays = [getattr(p, f) for p in parts]
+            return None if any(a is None for a in arrays) else np.concatenate(arrays)
+        return cls(*(cat(f) for f in cls._fields()))
 
     @staticmethod
     def _fields():
-        return ("t", "positions", "gradients", "tension", "top_force", "boundary")
+        return ("t", "positions", "gradients", "tension", "top_force", "boundary", "bodies")
 
     def __len__(self):
         return len(self.t)
