@@ -25,7 +25,7 @@
     method.elements: [20, 20]    # [N_A, N_B] for vb-vfe, [N] for ancf
     method.initial_length_a: 0.0    # initial length of body A (m); 0: where the initial shape crosses the water
     method.alpha: "track"    # boundary speed (m/s), or 'track' to follow the water line
-    method.alpha_max: 0.5    # largest |alpha| of the tracker (m/s)
+    method.alpha_max: 1.0    # largest |alpha| of the tracker (m/s)
     method.track_time: 0.3    # time constant of the tracker (s)
     method.vfe: "ale"    # ale | paper
     method.axial: "mean-length"    # mean-length | paper

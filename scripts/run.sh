@@ -1,13 +1,13 @@
 #!/usr/bin/env bash
-# Set up everything needed and run one headless simulation.
-# Usage: scripts/run.sh [scenario.yaml] [output.mcap]
+# Set up everything needed and run the main job: sim_node and mission_node fly the default
+# scene (config/scenarios/drone_lowering.yaml) through the ROS 2 topics, recorded to a
+# rosbag2 directory under runs/; prints where it is and a one-line summary.
+# Usage: scripts/run.sh [vbvfe-fly options]   e.g. scripts/run.sh --out runs/my-flight
+#        (vbvfe-fly --help lists them; the headless runner is .venv/bin/vbvfe-sim)
 set -euo pipefail
 
 # shellcheck source=scripts/setup_env.sh
 . "$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)/setup_env.sh"
 
-scenario="${1:-config/scenarios/model1_vbvfe_alpha0.1.yaml}"
-out="${2:-runs/default.mcap}"
-mkdir -p runs "$(dirname "$out")"
-
-exec "$(dirname "$VENV_PYTHON")/vbvfe-sim" run "$scenario" --out "$out"
+mkdir -p runs
+exec "$(dirname "$VENV_PYTHON")/vbvfe-fly" "$@"

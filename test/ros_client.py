@@ -70,6 +70,7 @@ class Client:
         "/tether/tension": ("std_msgs.msg", "Float64MultiArray"),
         "/tether/top_force": ("geometry_msgs.msg", "WrenchStamped"),
         "/tether/boundary": ("std_msgs.msg", "Float64MultiArray"),
+        "/tether/bodies": ("std_msgs.msg", "Float64MultiArray"),
         "/tether/top_pose": ("geometry_msgs.msg", "PoseStamped"),
         "/tether/markers": ("visualization_msgs.msg", "MarkerArray"),
         "/clock": ("rosgraph_msgs.msg", "Clock"),

@@ -1,5 +1,6 @@
 """vbvfe-analyze: ε* and σ* of a recording against a fine conventional reference."""
 import json
+import os
 
 import numpy as np
 import pytest
@@ -10,6 +11,8 @@ from vbvfe_ros import runner
 from vbvfe_ros.analysis import analyse_recording
 from vbvfe_ros.analysis.cli import main as analyze
 from vbvfe_ros.scenario import load_scenario
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 
 def _record(tmp_path, name, alpha, duration):
@@ -108,3 +111,22 @@ def test_the_sweep_on_a_dask_cluster_gives_what_the_local_pool_gives():
         remote = run_sweep(*grid, scheduler=cluster.scheduler_address)
     assert [p["eps_star"] for p in remote["points"]] == [p["eps_star"] for p in local["points"]]
     assert remote["slope"] == local["slope"]
+
+
+def test_a_recording_through_the_birth_of_body_b_analyses_against_the_reference(tmp_path):
+    """The drone scene to 8 s, past the payload's entry (one body of 60, then 51 + 9): each
+    node is compared at its own material point, from the element counts of /tether/bodies;
+    the recording ends mid-descent, so the reference's top must not brake at the end."""
+    from vbvfe_ros.analysis.compare import analyse_recording
+    from vbvfe_ros.io.reader import tether_arrays
+    from vbvfe_ros.runner import run_scenario
+    from vbvfe_ros.scenario import load_scenario, parse_scenario
+    d = load_scenario(os.path.join(ROOT, "config", "scenarios", "drone_lowering.yaml")).to_dict()
+    d["duration"] = 8.0
+    rec = tmp_path / "dl.mcap"
+    assert run_scenario(parse_scenario(d), rec)["status"] == "ok"
+    bodies = tether_arrays(rec)["bodies"]
+    assert tuple(bodies[0]) == (60, 0) and bodies[-1, 1] > 0
+    s = analyse_recording(rec, reference_elements=60)["summary"]
+    assert s["eps_star_worst_node_max"] < 0.01, s          # % of L
+    assert s["top_force_error_max"] < 0.01 * 2.4, s        # 1 % of the pull

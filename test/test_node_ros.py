@@ -308,3 +308,26 @@ def test_a_lockstep_replay_reproduces_the_recording_bit_for_bit(tmp_path):
     summary = analyse_recording(bags[0])["summary"]
     assert summary["eps_star_max"] < 0.05, summary      # % of L, against ANCF 80
     assert summary["top_force_error_max"] < 0.05 * 3.0, summary
+
+
+def test_lowering_the_drone_into_the_water_makes_body_b_appear(session):
+    """The shipped scene: the drone 12 m above the water, the payload 2 m above it (one body
+    in air).  A client lowers the drone at 0.5 m/s to 6 m (in lockstep): body B is born at
+    the bottom when the payload enters, and the junction then follows the water line."""
+    _, client, start = session
+    start({"lockstep": True, "top.fixed": [0.0, 0.0, 12.0]})
+    t0 = client.sim_time()
+    for k in range(1, 751):                    # 12 m -> 6 m at 0.5 m/s, then 3 s of hover
+        t = t0 + 0.02 * k
+        client.pose(0.0, max(12.0 - 0.5 * (t - t0), 6.0), stamp=t)
+        assert client.spin_until(lambda: client.sim_time() >= t - 1e-9, 10.0)
+    client.spin(0.6)
+    b = np.array([m.data for m in client.received["/tether/boundary"]])
+    assert b[0, 1] == 0.0 and b[0, 0] == pytest.approx(10.0)      # one body, all in air
+    born = np.nonzero(b[:, 1] > 0)[0]
+    assert len(born) and np.all(b[born[0]:, 1] > 0)              # born once, and it stays
+    la, lb = b[-1, :2]
+    assert la == pytest.approx(6.0, abs=0.03) and la + lb == pytest.approx(10.0)
+    junction = [m for m in client.received["/tether/markers"][-1].markers if m.id == 2][0]
+    assert junction.action == 0 and abs(junction.pose.position.z) < 0.01
+    assert np.isfinite(_force_z(client.received["/tether/top_force"])).all()

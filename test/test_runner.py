@@ -18,6 +18,7 @@ TOPICS = {"/tether/nodes": "geometry_msgs/msg/PoseArray",
           "/tether/tension": "std_msgs/msg/Float64MultiArray",
           "/tether/top_force": "geometry_msgs/msg/WrenchStamped",
           "/tether/boundary": "std_msgs/msg/Float64MultiArray",
+          "/tether/bodies": "std_msgs/msg/Float64MultiArray",
           "/drone/pose": "geometry_msgs/msg/PoseStamped"}
 
 

@@ -13,6 +13,7 @@ TOPICS = {
     "/tether/tension": "std_msgs/msg/Float64MultiArray",
     "/tether/top_force": "geometry_msgs/msg/WrenchStamped",
     "/tether/boundary": "std_msgs/msg/Float64MultiArray",
+    "/tether/bodies": "std_msgs/msg/Float64MultiArray",
     "/drone/pose": "geometry_msgs/msg/PoseStamped",
 }
 
@@ -50,6 +51,8 @@ def sample_messages(samples: Samples, i: int, top_position, frame_id=FRAME_ID):
          cdr.wrench_stamped(stamp, frame_id, to_3d(samples.top_force[i]))),
         ("/tether/boundary", TOPICS["/tether/boundary"],
          cdr.float64_multiarray(samples.boundary[i], label=list(Samples.BOUNDARY_LABELS))),
+        ("/tether/bodies", TOPICS["/tether/bodies"],
+         cdr.float64_multiarray(samples.bodies[i], label=["N_A", "N_B"])),
         ("/drone/pose", TOPICS["/drone/pose"],
          cdr.pose_stamped(stamp, frame_id, to_3d(top_position))),
     ]

@@ -55,7 +55,7 @@ def _plots(result, out):
         ax.plot(nodes[i, :, 0], nodes[i, :, 1], lw=1)
     scenario = result["scenario"]
     if scenario.water is not None:
-        ax.axhline(scenario.water.level, color="C0", ls=":", label="water line")
+        ax.axhline(scenario.water.level_at(0.0), color="C0", ls=":", label="water line")
         ax.legend()
     ax.set_aspect("equal")
     ax.set_xlabel("x (m)")

@@ -45,7 +45,13 @@ def _top_from_recording(path, t_end):
     t, pose = t[keep], pose[keep]
     if len(t) < 2 or np.ptp(pose, axis=0).max() == 0.0:
         return None
-    return np.c_[t, pose]
+    # the model's top spline is at rest at its last row: run the table on past t_end along
+    # its last slope, so that the stop falls outside the compared span (a recording that
+    # ends mid-motion otherwise gets a reference that brakes hard in its last interval)
+    h = t[-1] - t[-2]
+    slope = (pose[-1] - pose[-2]) / h
+    k = np.arange(1, 6)[:, None]
+    return np.r_[np.c_[t, pose], np.c_[t[-1] + k[:, 0] * h, pose[-1] + k * h * slope]]
 
 
 def analyse_recording(path, reference_elements=None, reference_dt=None, progress=None,
@@ -79,8 +85,9 @@ def analyse_recording(path, reference_elements=None, reference_dt=None, progress
     top = _top_from_recording(path, t[-1])
     ref = build_tether(_reference_scenario(scenario, top, n_ref, dt_ref))
     length = scenario.tether.length
-    n_a, n_b = (scenario.method.elements + (0,))[:2] if len(scenario.method.elements) == 2 \
+    n_a0, n_b0 = (scenario.method.elements + (0,))[:2] if len(scenario.method.elements) == 2 \
         else (scenario.method.elements[0], 0)
+    bodies = arr["bodies"][keep]                 # (N_A, N_B) per sample, if recorded
     eps_tip, eps_worst, ref_force, ref_tip = [], [], [], []
     recorder = McapRecorder(save_reference) if save_reference else None
     for i, ti in enumerate(t):
@@ -92,6 +99,11 @@ def analyse_recording(path, reference_elements=None, reference_dt=None, progress
         if ref.status != "ok":
             raise RuntimeError(f"the reference stopped at t = {ref.t:.6g} s ({ref.status})")
         # the recording's nodes are material points s_k(t): from L_A(t) of /tether/boundary
+        # and the element counts of /tether/bodies (which change with the topology)
+        n_a, n_b = (n_a0, n_b0) if np.isnan(bodies[i, 0]) else (int(bodies[i, 0]),
+                                                                 int(bodies[i, 1]))
+        if n_a == 0:                              # one body, all under water
+            n_a, n_b = n_b, 0
         la = boundary[i, 0] if n_b else length
         s = (np.linspace(0.0, la, n_a + 1) if not n_b else
              np.r_[np.linspace(0.0, la, n_a + 1), la + np.linspace(0.0, length - la, n_b + 1)[1:]])

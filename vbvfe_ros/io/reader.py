@@ -39,6 +39,7 @@ TETHER_TOPICS = {
     "tension": "/tether/tension",
     "top_force": "/tether/top_force",
     "boundary": "/tether/boundary",
+    "bodies": "/tether/bodies",
 }
 
 _BOUNDARY_WIDTH = 5
@@ -253,6 +254,7 @@ _FAST = {
     "top_force": ("geometry_msgs/msg/WrenchStamped", _fast_wrench_force,
                   lambda m: (m.wrench.force.x, m.wrench.force.y, m.wrench.force.z)),
     "boundary": ("std_msgs/msg/Float64MultiArray", _fast_f64_multiarray, lambda m: m.data),
+    "bodies": ("std_msgs/msg/Float64MultiArray", _fast_f64_multiarray, lambda m: m.data),
 }
 
 
@@ -270,6 +272,8 @@ def tether_arrays(path: str | os.PathLike) -> dict[str, Any]:
         * ``tension`` (n, n_el) from ``/tether/tension`` (Float64MultiArray);
         * ``top_force`` (n, 3) from ``/tether/top_force`` (WrenchStamped force);
         * ``boundary`` (n, 5) from ``/tether/boundary`` (Float64MultiArray);
+        * ``bodies`` (n, 2) from ``/tether/bodies``: element counts (N_A, N_B), which change
+          when a body vanishes, returns or takes elements (NaN where not recorded);
         * ``boundary_labels`` / ``tension_labels``: the first layout
           dimension's label split at commas (empty list if none).
     """
@@ -325,6 +329,7 @@ def tether_arrays(path: str | os.PathLike) -> dict[str, Any]:
         "tension": fill("tension", 0),
         "top_force": fill("top_force", 3),
         "boundary": fill("boundary", _BOUNDARY_WIDTH),
+        "bodies": fill("bodies", 2),               # (N_A, N_B); NaN in older recordings
         "boundary_labels": labels["boundary"],
         "tension_labels": labels["tension"],
     }

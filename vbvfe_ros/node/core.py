@@ -90,8 +90,10 @@ class SimCore:
             self.counts["pose.silent"] += 1
             self.log("warn", f"pose: nothing for {self.config['input.timeout']:g} s; holding "
                              "the last pose")
-        if self.sim.water_level is not None:
-            self.sim.set_water_level(self.water_gate.level_at(t0))
+        if self.sim.water_level is not None:      # the level over this sample, as a ramp
+            w0 = self.water_gate.level_at(t0)
+            w1 = self.water_gate.predict(t1)
+            self.sim.set_water_level(w0 if w1 == w0 else [[t0, w0], [t1, w1]])
         breaks, coef = self.filter.pieces(t0, t1)
         self.sim.set_top_pieces(breaks, coef)
         samples = self.sim.advance(np.array([t1]))

@@ -133,6 +133,13 @@ class WaterGate:
         self.target, self.msg_t = float(level), now
         return "jump" if fast else None
 
+    def predict(self, t):
+        """The level level_at(t) will give, without moving there yet."""
+        if self.t is None:
+            return self.applied
+        step = self.max_rate * max(t - self.t, 0.0)
+        return self.applied + float(np.clip(self.target - self.applied, -step, step))
+
     def level_at(self, now):
         """The level to apply at `now` (s)."""
         if self.t is not None:

@@ -58,7 +58,7 @@ PARAMETERS = (
        0.0, 1e5),
     _P("method.alpha", "track", "boundary speed (m/s), or 'track' to follow the water line",
        "float_or_str"),
-    _P("method.alpha_max", 0.5, "largest |alpha| of the tracker (m/s)", "float", 1e-9, 1e3),
+    _P("method.alpha_max", 1.0, "largest |alpha| of the tracker (m/s)", "float", 1e-9, 1e3),
     _P("method.track_time", 0.3, "time constant of the tracker (s)", "float", 1e-6, 1e3),
     _P("method.vfe", "ale", "ale | paper", "str", choices=("ale", "paper")),
     _P("method.axial", "mean-length", "mean-length | paper", "str",

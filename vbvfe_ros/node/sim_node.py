@@ -27,6 +27,7 @@ OUTPUT_TYPES = {
     "/tether/tension": "std_msgs/msg/Float64MultiArray",
     "/tether/top_force": "geometry_msgs/msg/WrenchStamped",
     "/tether/boundary": "std_msgs/msg/Float64MultiArray",
+    "/tether/bodies": "std_msgs/msg/Float64MultiArray",
     "/tether/top_pose": "geometry_msgs/msg/PoseStamped",
     "/tether/markers": "visualization_msgs/msg/MarkerArray",
     "/clock": "rosgraph_msgs/msg/Clock",
@@ -155,8 +156,8 @@ class SimNode:
         core = self.core
         s = core.last
         points = _to_3d(s.positions[0])
-        na = core.sim.tether.n_a if core.sim.tether.n_b else None
-        junction = None if na is None else points[na]
+        na, nb = core.sim.elements                 # (N_A, 0) or (0, N_B): one body
+        junction = points[na] if na and nb else None
         payload = points[-1] if self.config["bottom.type"] == "payload" else None
         level = core.sim.water_level if core.sim.water_level is not None else -1e9
         width = max(self.config["tether.diameter"], 0.01)
