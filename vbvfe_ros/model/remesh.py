@@ -14,22 +14,32 @@ from . import element
 from .tether import Tether
 
 
-def field_at(tether, s):
-    """r, r', ṙ, ṙ' (each (len(s), 2)) of the current state at the material points s."""
-    s = np.asarray(s, dtype=float)
+def _element_dofs(tether, s, k):
+    """(ξ of s on element k, its length l and rate l̇ (n,), e and ė (n, 4, 2)): the coordinates
+    with the slopes scaled by l (Eq. 4), and their rates with l̇ (the element grows at
+    l̇ = α/N_A in A, −α/N_B in B)."""
     la, lb, alpha = tether.body_lengths()
     nodes = tether.node_arclength()
-    k = np.clip(np.searchsorted(nodes, s, side="right") - 1, 0, tether.n_elements - 1)
     in_a = k < tether.n_a
     l = np.where(in_a, la / tether.n_a, lb / max(tether.n_b, 1))
     ld = np.where(in_a, alpha / tether.n_a, -alpha / max(tether.n_b, 1))
-    xi = np.clip((s - nodes[k]) / l, 0.0, 1.0)
     q, v = tether.q, tether.v
     i0 = 2 * k
     sl = l[:, None]
     e = np.stack([q[i0], sl * q[i0 + 1], q[i0 + 2], sl * q[i0 + 3]], axis=1)
     ed = np.stack([v[i0], ld[:, None] * q[i0 + 1] + sl * v[i0 + 1], v[i0 + 2],
                    ld[:, None] * q[i0 + 3] + sl * v[i0 + 3]], axis=1)
+    return (s - nodes[k]) / l, l, ld, e, ed
+
+
+def field_at(tether, s):
+    """r, r', ṙ, ṙ' (each (len(s), 2)) of the current state at the material points s."""
+    s = np.asarray(s, dtype=float)
+    nodes = tether.node_arclength()
+    k = np.clip(np.searchsorted(nodes, s, side="right") - 1, 0, tether.n_elements - 1)
+    xi, l, ld, e, ed = _element_dofs(tether, s, k)
+    xi = np.clip(xi, 0.0, 1.0)
+    sl = l[:, None]
     sh = element.shape(xi)[:, :, None]
     dsh = element.shape_d1(xi)[:, :, None]
     r = np.sum(sh * e, axis=1)
@@ -98,18 +108,8 @@ def _element_eval(tether, s, k):
     """r, r_s, r_ss, v, v_s at the material points s on elements k, where v is the material
     velocity (the velocity of the material point, not of the mesh point: DESIGN §2.2 with the
     ALE kinetic energy, see _kernels._ale_terms) and v_s = ∂v/∂s."""
-    la, lb, alpha = tether.body_lengths()
-    nodes = tether.node_arclength()
-    in_a = k < tether.n_a
-    l = np.where(in_a, la / tether.n_a, lb / max(tether.n_b, 1))
-    ld = np.where(in_a, alpha / tether.n_a, -alpha / max(tether.n_b, 1))
-    xi = (s - nodes[k]) / l
-    q, v = tether.q, tether.v
-    i0 = 2 * k
+    xi, l, ld, e, ed = _element_dofs(tether, s, k)
     sl = l[:, None]
-    e = np.stack([q[i0], sl * q[i0 + 1], q[i0 + 2], sl * q[i0 + 3]], axis=1)
-    ed = np.stack([v[i0], ld[:, None] * q[i0 + 1] + sl * v[i0 + 1], v[i0 + 2],
-                   ld[:, None] * q[i0 + 3] + sl * v[i0 + 3]], axis=1)
     sh = element.shape(xi)[:, :, None]
     d1 = element.shape_d1(xi)[:, :, None]
     d2 = element.shape_d2(xi)[:, :, None]
