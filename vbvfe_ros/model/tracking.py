@@ -3,12 +3,12 @@ speed α that moves the junction there."""
 import numpy as np
 
 
-def crossing_arclength(tether, level):
+def crossing_arclength(tether, level, s=None):
     """Unstretched arc length s_c from the top of the first downward crossing of z = level on
     the current shape (linear between nodes), 0 if the whole tether is under water, L if it
-    is all above."""
+    is all above.  s: the nodes' arc lengths, if known already."""
     z = tether.positions[:, 1] - level
-    s = tether.node_arclength()
+    s = tether.node_arclength() if s is None else s
     if z[0] <= 0.0:
         return 0.0
     below = np.nonzero(z <= 0.0)[0]
@@ -54,14 +54,14 @@ class WaterLineTracker:
         length = tether.params.length
         lo = self.min_fraction * length if self.min_length is None else float(self.min_length)
         hi = length - lo
-        sc = crossing_arclength(tether, level)
+        s = tether.node_arclength()
+        sc = crossing_arclength(tether, level, s)
         # feed-forward: the line carried by the top (quasi-static), ṡ_c = −ż_top / (∂z/∂s)
         rate = 0.0
         if lo < sc < hi:
             _, top_velocity, _ = tether.top_motion(tether.t)
-            k = int(np.searchsorted(tether.node_arclength(), sc))
+            k = int(np.searchsorted(s, sc))
             z = tether.positions[:, 1]
-            s = tether.node_arclength()
             dzds = (z[k] - z[k - 1]) / (s[k] - s[k - 1])
             if dzds < 0.0:
                 rate = (level_rate - top_velocity[1]) / dzds
@@ -70,11 +70,11 @@ class WaterLineTracker:
         wanted = rate + err / self.time_constant
         if self.integral_time is not None:
             wanted += self._integral / (self.time_constant * self.integral_time)
-        alpha = float(np.clip(wanted, -self.alpha_max, self.alpha_max))
+        alpha = min(max(wanted, -self.alpha_max), self.alpha_max)     # (scalars: no np.clip)
         if self._last is not None:
             dt = max(tether.t - self._last, 0.0)
             step = self.slew * dt
-            alpha = float(np.clip(alpha, alpha_now - step, alpha_now + step))
+            alpha = min(max(alpha, alpha_now - step), alpha_now + step)
             # integral action, only while α is not held by a limit and the junction is near
             # the crossing (no wind-up in a catch-up)
             if self.integral_time is not None and alpha == wanted and abs(err) < self.band:
