@@ -5,6 +5,7 @@ publishes /tether/nodes, /tether/tension, /tether/top_force, /tether/boundary,
 /tether/top_pose, /tether/markers, /clock and /diagnostics; records every stream (the inputs
 as the bytes received) to a rosbag2 directory when `record` is set.  See README.md.
 """
+import gc
 import json
 import sys
 import time
@@ -280,6 +281,7 @@ def main(args=None):
         return 2
     executor = SingleThreadedExecutor()
     executor.add_node(node)
+    gc.freeze()        # what start-up built stays: the collector's full passes skip it (jitter)
     try:
         executor.spin()
     except (KeyboardInterrupt, ExternalShutdownException):
