@@ -245,14 +245,21 @@ def test_colcon_build_and_the_ament_index_find_sim_node_and_it_runs(colcon_insta
         client.close()
 
 
-def test_a_parameter_file_with_a_wrong_type_is_refused_naming_the_parameter(tmp_path):
+@pytest.mark.parametrize("body, words", [
+    ("    tether.length: \"ten metres\"\n", ("tether.length", "must be a number")),
+    ("    tether.lenght: 12.0\n", ("tether.lenght", "no such parameter")),
+    ("    method.elements: [20, 0]\n", ("method.elements", "[1, 10000]")),
+    ("    tether.length: [1, 2\n", ("cannot start", "params file")),       # not YAML
+])
+def test_a_bad_parameter_file_is_refused_naming_the_parameter(tmp_path, body, words):
     bad = tmp_path / "bad.yaml"
-    bad.write_text("/**:\n  ros__parameters:\n    tether.length: \"ten metres\"\n")
+    bad.write_text("/**:\n  ros__parameters:\n" + body)
     domain = new_domain()
     proc = start_node(domain, params_file=str(bad), log=str(tmp_path / "log"))
     assert proc.wait(timeout=120) == 2
     text = (tmp_path / "log").read_text()
-    assert "tether.length" in text and "must be a number" in text, text
+    assert all(w in text for w in words), text
+    assert "Traceback" not in text
 
 
 MISSION = """\

@@ -60,6 +60,17 @@ def declare_parameters(node):
     return raw
 
 
+#: parameters that rclpy itself declares or reads
+_ROS_OWN = ("use_sim_time", "start_type_description_service", "qos_overrides.")
+
+
+def unknown_parameters(node):
+    """Names given on the command line or in a parameter file that the node does not have."""
+    overrides = getattr(node, "_parameter_overrides", {}) or {}
+    names = {p.name for p in PARAMETERS}
+    return sorted(n for n in overrides if n not in names and not n.startswith(_ROS_OWN))
+
+
 def _guarded(method):
     """A callback that must not take the node down: an unexpected error is logged (once per
     kind, with its traceback) and counted in /diagnostics, and the node goes on."""
@@ -268,9 +279,17 @@ def main(args=None):
     from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
     from rclpy.exceptions import ParameterException
 
-    rclpy.init(args=args)
+    try:
+        rclpy.init(args=args)
+    except Exception as exc:               # noqa: BLE001 - e.g. a parameter file that is not YAML
+        print(f"{NAME}: cannot start: {exc}", file=sys.stderr)
+        return 2
     node = rclpy.create_node(NAME)
     try:
+        unknown = unknown_parameters(node)
+        if unknown:
+            raise ParameterError(unknown[0], "no such parameter (a typo?); the parameters are "
+                                             "listed in docs/node.md")
         config = configure(declare_parameters(node))
         sim_node = SimNode(node, config)
     except (ParameterError, ParameterException, FileExistsError) as exc:
