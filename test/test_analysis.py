@@ -130,3 +130,14 @@ def test_a_recording_through_the_birth_of_body_b_analyses_against_the_reference(
     s = analyse_recording(rec, reference_elements=60)["summary"]
     assert s["eps_star_worst_node_max"] < 0.01, s          # % of L
     assert s["top_force_error_max"] < 0.01 * 2.4, s        # 1 % of the pull
+
+
+def test_the_reference_rule_keeps_the_reference_step_stable_for_any_n():
+    """Twice the elements and half the step, and a step that shrinks with any larger N, so
+    that the reference stays below its stability limit (which goes as 1/N)."""
+    from vbvfe_ros.analysis.compare import reference_rule
+    s = load_scenario("config/scenarios/model1_vbvfe_alpha0.2.yaml")      # [20, 20], dt 1e-5
+    assert reference_rule(s) == (80, 0.5e-5)
+    n, dt = reference_rule(s, elements=240)
+    assert n == 240 and dt == pytest.approx(0.5e-5 * 80 / 240)
+    assert reference_rule(s, elements=40)[1] == 0.5e-5                    # never larger

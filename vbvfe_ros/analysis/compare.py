@@ -14,13 +14,16 @@ from ..scenario import parse_scenario
 from ..scene import build_tether
 
 
-def reference_rule(scenario, first_step=None):
+def reference_rule(scenario, first_step=None, elements=None):
     """The stated rule for the reference: conventional ANCF (RK4) with twice the recording's
-    total element count (at least 40) and a fixed step of half its initial step (with
-    dt: auto, half the first step the recording took)."""
-    n = 2 * sum(scenario.method.elements)
+    total element count (at least 40), or `elements`, and a fixed step of half the
+    recording's initial step (with dt: auto, half the first step the recording took), made
+    smaller in proportion when the reference's elements are more than twice as many (its
+    stability limit goes as 1/N)."""
+    n = sum(scenario.method.elements)
     dt = first_step if scenario.method.dt == "auto" else scenario.method.dt
-    return max(n, 40), 0.5 * dt
+    n_ref = elements or max(2 * n, 40)
+    return n_ref, 0.5 * dt * min(1.0, 2.0 * n / n_ref)
 
 
 def _reference_scenario(scenario, top, elements, dt):
@@ -79,8 +82,8 @@ def analyse_recording(path, reference_elements=None, reference_dt=None, progress
     nodes = arr["nodes"][keep][:, :, [0, 2]]
     boundary = arr["boundary"][keep]
     force = arr["top_force"][keep][:, [0, 2]]
-    n_ref, dt_ref = reference_rule(scenario, boundary[1, 4] if len(boundary) > 1 else None)
-    n_ref = reference_elements or n_ref
+    n_ref, dt_ref = reference_rule(scenario, boundary[1, 4] if len(boundary) > 1 else None,
+                                   reference_elements)
     dt_ref = reference_dt or dt_ref
     top = _top_from_recording(path, t[-1])
     ref = build_tether(_reference_scenario(scenario, top, n_ref, dt_ref))
