@@ -18,7 +18,6 @@ conventional reference across the water line refactorises, at every evaluation
 import numpy as np
 from numba import njit
 
-from .element import CONV_A, CONV_B
 
 # float parameter slots
 P_EA, P_EI, P_RHOA, P_G, P_L, P_MP, P_BX, P_BZ, P_TRF, P_DTSTAR, P_DT0, P_TR0, P_ALS0, P_LA0 = range(14)
@@ -49,10 +48,6 @@ WATER_NONE, WATER_BODY_B, WATER_SPLIT = 0, 1, 2
 
 _M = np.array([[156.0, 22.0, 54.0, -13.0], [22.0, 4.0, 13.0, -3.0],
                [54.0, 13.0, 156.0, -22.0], [-13.0, -3.0, -22.0, 4.0]]) / 420.0
-# convective matrices of the ALE kinetic energy: C1 − C1ᵀ parts and C2 parts (see _ale_terms)
-_CA0 = CONV_A[0] - CONV_A[0].T
-_CA1 = CONV_A[1] - CONV_A[1].T
-_CB0, _CB1, _CB2 = CONV_B[0], CONV_B[1], CONV_B[2]
 # 3-point Gauss–Legendre on [0, 1] (drag)
 _GX = np.array([0.5 - 0.5 * np.sqrt(0.6), 0.5, 0.5 + 0.5 * np.sqrt(0.6)])
 _GW = np.array([5.0, 8.0, 5.0]) / 18.0
@@ -602,13 +597,14 @@ def _element_forces(q, v, P, I, lens, f, tension, w):
 
 
 @njit(cache=True, fastmath={"contract"}, error_model="numpy")
-def _vfe_velocity_terms(q, v, P, I, lens, f, y):
+def _vfe_velocity_terms(q, v, P, I, lens, f, y, w):
     """The VFE inertia terms of Eq. (16) (ṁ M̄ ė, and 2 m M̄ Ṫ q̇ from ë = T q̈ + 2 Ṫ q̇) as a
     mass-matrix product: per element they are m Tᵀ M̄ T ŷ with ŷ = (r v, 3 r v' + r² q') on
     (position, gradient) rows and r = l̇/l of the element's body.  So M q̈ = F − Σ_i M_i ŷ_i,
     and with ȳ = ŷ of the body that owns each row (A owns the junction) q̈ = M⁻¹ F' − ȳ, where
     F' = F − M_B[:, J] (ŷ_B − ŷ_A)_J + m_p ȳ_bottom e (the payload is no element).
-    y[c, i] <- ȳ; f <- F'.  No M̄ products per element: the terms cost O(n) scalar work."""
+    y[c, i] <- ȳ; f <- F'.  No M̄ products per element: the terms cost O(n) scalar work.
+    w: the force kernel's scratch (for the ALE terms)."""
     na = I[I_NA]
     ne = na + I[I_NB]
     ja = 2 * na
@@ -636,44 +632,96 @@ def _vfe_velocity_terms(q, v, P, I, lens, f, y):
         f[ib, 0] += P[P_MP] * y[0, ib]
         f[ib, 1] += P[P_MP] * y[1, ib]
     if I[I_VFE] == VFE_ALE:
-        _ale_terms(q, v, P, I, lens, f)
+        _ale_terms(q, v, P, I, lens, f, w)
 
 
 @njit(cache=True, fastmath={"contract"}, error_model="numpy")
-def _ale_terms(q, v, P, I, lens, f):
+def _ale_rows(w, c, k0, k1, j0, l, ld, m):
+    """The ALE rows of direction c (x: 0, z: 1) of the elements [k0, k1) of one body (see
+    _ale_terms) into w[4+4c:8+4c] (the slope rows already × l), from the node arrays of q in
+    w[0:4] and of v in w[16:20]; j = j0 + (k − k0).  Per element the matrices
+    r (j CA0 + CA1) (antisymmetric: 6 entries, a..) and r² (j² CB0 + 2 j CB1 + CB2) (b..) are
+    formed from their integer entries (420 × the matrices of element.CONV_A, CONV_B: the
+    equivalence test checks them); rows 0 and 2 of the CB matrices are opposite, so their
+    product depends on e through (e0 − e2, e1, e3) only.  Unit-stride, branch-free: the loop
+    is vectorised over the elements (one direction a call: with both in one loop the
+    compiler gives up on the many runtime alias checks; 0.49 µs -> 0.15 µs for 20+20)."""
+    r = ld / l
+    ca = m * r / 420.0                    # the matrices below are 420 × CA, 420 × CB
+    cb = m * r * r / 420.0
+    for kk in range(k0, k1):
+        k = np.uint64(kk)                 # unsigned: no wraparound select, the loop vectorises
+        k1u = k + np.uint64(1)
+        j = float(j0 + (kk - k0))
+        jj = j * j
+        a01 = ca * (84.0 * j + 14.0)
+        a02 = ca * (420.0 * j + 210.0)
+        a03 = ca * (-84.0 * j - 35.0)
+        a12 = ca * (84.0 * j + 49.0)
+        a13 = ca * (-14.0 * j - 7.0)
+        a23 = ca * (84.0 * j + 70.0)
+        b00 = cb * (504.0 * jj + 504.0 * j + 144.0)
+        b01 = cb * (42.0 * jj + 84.0 * j + 30.0)
+        b03 = cb * (42.0 * jj - 12.0)
+        b11 = cb * (56.0 * jj + 28.0 * j + 8.0)
+        b13 = cb * (-14.0 * jj - 14.0 * j - 6.0)
+        b33 = cb * (56.0 * jj + 84.0 * j + 36.0)
+        # e = (r_k, l r'_k, r_k+1, l r'_k+1), ė = (v_k, l̇ r'_k + l v'_k, …) of direction c
+        e1 = l * w[2 + c, k]
+        e3 = l * w[2 + c, k1u]
+        s = w[c, k] - w[c, k1u]
+        d0 = w[16 + c, k]
+        d1 = ld * w[2 + c, k] + l * w[18 + c, k]
+        d2 = w[16 + c, k1u]
+        d3 = ld * w[2 + c, k1u] + l * w[18 + c, k1u]
+        g0 = a01 * d1 + a02 * d2 + a03 * d3 + (b00 * s + b01 * e1 + b03 * e3)
+        g1 = -a01 * d0 + a12 * d2 + a13 * d3 + (b01 * s + b11 * e1 + b13 * e3)
+        g2 = -a02 * d0 - a12 * d1 + a23 * d3 - (b00 * s + b01 * e1 + b03 * e3)
+        g3 = -a03 * d0 - a13 * d1 - a23 * d2 + (b03 * s + b13 * e1 + b33 * e3)
+        w[4 + 4 * c, k] = g0
+        w[5 + 4 * c, k] = l * g1
+        w[6 + 4 * c, k] = g2
+        w[7 + 4 * c, k] = l * g3
+
+
+@njit(cache=True, fastmath={"contract"}, error_model="numpy")
+def _ale_terms(q, v, P, I, lens, f, w):
     """The terms that the material's kinetic energy adds to Eq. (16) when the nodes slide
     along the material: the material velocity is v = S ė − c(ξ) S_ξ e with c = (l̇/l)(j + ξ),
     j the element's index counted from the body's fixed end (the top for A, the bottom for
     B, negative there).  T = ½ m ∫|v|² dξ gives, on the right-hand side,
     m (C1 − C1ᵀ) ė + m C2 e with C1 = ∫ c Sᵀ S_ξ, C2 = ∫ c² S_ξᵀ S_ξ (the terms in ṁ and Ċ1
-    cancel for a constant α)."""
+    cancel for a constant α).  w (22, n) is scratch; w[0:4] holds the node arrays of q
+    (_element_forces).  The element rows are computed per body (_ale_rows) and gathered
+    per node (element k − 1's rows 2, 3 and element k's rows 0, 1)."""
     na = I[I_NA]
     nb = I[I_NB]
-    for body in range(2):
-        nel = na if body == 0 else nb
-        if nel == 0:
-            continue
-        l = lens[body]
-        ld = lens[2 + body]
-        if ld == 0.0:
-            continue
-        r = ld / l
-        m = (P[P_RHOA] if body == 0 else P[P_RHOA_B]) * l
-        k0 = 0 if body == 0 else na
-        for kl in range(nel):
-            j = float(kl) if body == 0 else float(kl - nel)
-            i0 = 2 * (k0 + kl)
-            for c in range(2):
-                e = (q[i0, c], l * q[i0 + 1, c], q[i0 + 2, c], l * q[i0 + 3, c])
-                ed = (v[i0, c], ld * q[i0 + 1, c] + l * v[i0 + 1, c], v[i0 + 2, c],
-                      ld * q[i0 + 3, c] + l * v[i0 + 3, c])
-                for a in range(4):
-                    g = 0.0
-                    for b in range(4):
-                        g += r * (j * _CA0[a, b] + _CA1[a, b]) * ed[b]
-                        g += r * r * (j * j * _CB0[a, b] + 2.0 * j * _CB1[a, b]
-                                      + _CB2[a, b]) * e[b]
-                    f[i0 + a, c] += m * g * (l if (a & 1) else 1.0)
+    ne = na + nb
+    la = lens[0]
+    lb = lens[1]
+    lda = lens[2]
+    ldb = lens[3] if nb > 0 else 0.0
+    if lda == 0.0 and ldb == 0.0:
+        return
+    for i in range(ne + 1):
+        w[16, i] = v[2 * i, 0]
+        w[17, i] = v[2 * i, 1]
+        w[18, i] = v[2 * i + 1, 0]
+        w[19, i] = v[2 * i + 1, 1]
+    # a body at rest (l̇ = 0) gives r = 0: zero rows
+    _ale_rows(w, 0, 0, na, 0, la, lda, P[P_RHOA] * la)
+    _ale_rows(w, 1, 0, na, 0, la, lda, P[P_RHOA] * la)
+    if nb > 0:
+        _ale_rows(w, 0, na, ne, -nb, lb, ldb, P[P_RHOA_B] * lb)
+        _ale_rows(w, 1, na, ne, -nb, lb, ldb, P[P_RHOA_B] * lb)
+    for c in range(2):
+        f[0, c] += w[4 + 4 * c, 0]
+        f[1, c] += w[5 + 4 * c, 0]
+        for i in range(1, ne):
+            f[2 * i, c] += w[4 + 4 * c, i] + w[6 + 4 * c, i - 1]
+            f[2 * i + 1, c] += w[5 + 4 * c, i] + w[7 + 4 * c, i - 1]
+        f[2 * ne, c] += w[6 + 4 * c, ne - 1]
+        f[2 * ne + 1, c] += w[7 + 4 * c, ne - 1]
 
 
 @njit(cache=True, error_model="numpy")
@@ -709,7 +757,7 @@ def _accel(t, q, v, a, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work
         _split_mass(P, I, W, work, mass)
     vfe = W[2] != 0.0 or W[3] != 0.0
     if vfe:
-        _vfe_velocity_terms(q, v, P, I, W, a, work[14:16])
+        _vfe_velocity_terms(q, v, P, I, W, a, work[14:16], work)
     for c in range(nd):
         # solved for z = q̈ + ȳ (see _vfe_velocity_terms): prescribed rows hold a_p + ȳ_p
         ac = W[32 + c] + (work[14 + c, 0] if vfe else 0.0)
