@@ -297,19 +297,22 @@ def _mass_solve(a, P, I, W, mass):
 @njit(cache=True, fastmath={"contract"}, error_model="numpy")
 def _axial_rows(w, k0, k1, l, ea, ei, mg, paper, tension):
     """Element rows of cax K̄_l e + cb K̄_t e + m g ∫S for the elements [k0, k1) of one body,
-    from the node arrays w[0:4] = (x, z, x', z') into w[4:10] = (r0x, r0z, r1x, r1z, r3x,
-    r3z); r2 = −r0 up to gravity.  Unit-stride and branch-free, so the loop is vectorised
-    (0.1 µs for 40 elements against 0.4–0.5 µs for the scalar loop over the (n, 2) state)."""
+    from the node arrays w[0:4] = (x, z, x', z') into w[4:11] = (r0x, r0z, r1x, r1z, r3x,
+    r3z, r2z); r2x = −r0x.  Unit-stride and branch-free, so the loop is vectorised (0.1 µs
+    for 40 elements against 0.4–0.5 µs for the scalar loop over the (n, 2) state; the
+    unsigned index spares the wraparound select that keeps the compiler from it)."""
     eal = ea / l
     cb = ei / (l * l * l)
     pf = 1.0 if paper else 0.0                   # a blend, not a branch: the loop vectorises
-    for k in range(k0, k1):
-        dx = w[0, k + 1] - w[0, k]
-        dz = w[1, k + 1] - w[1, k]
+    for kk in range(k0, k1):
+        k = np.uint64(kk)
+        k1u = k + np.uint64(1)
+        dx = w[0, k1u] - w[0, k]
+        dz = w[1, k1u] - w[1, k]
         ax = l * w[2, k]
         az = l * w[3, k]
-        bx = l * w[2, k + 1]
-        bz = l * w[3, k + 1]
+        bx = l * w[2, k1u]
+        bz = l * w[3, k1u]
         # mean length s² = eᵀ K̄_l e, K̄_l = (1/30)[[36,3,-36,3],[3,4,-3,-1],[-36,-3,36,-3],
         # [3,-1,-3,4]]; or the chord d of Eq. (17)
         s_mean = np.sqrt((36.0 * (dx * dx + dz * dz) - 6.0 * (dx * (ax + bx) + dz * (az + bz))
@@ -325,7 +328,9 @@ def _axial_rows(w, k0, k1, l, ea, ei, mg, paper, tension):
         cd = (4.0 / 30.0) * cax + 4.0 * cb
         ce = (-1.0 / 30.0) * cax + 2.0 * cb
         w[4, k] = ca * dx + cbb * (ax + bx)
-        w[5, k] = ca * dz + cbb * (az + bz) + 0.5 * mg
+        r0z = ca * dz + cbb * (az + bz) + 0.5 * mg
+        w[5, k] = r0z
+        w[10, k] = r0z - mg
         w[6, k] = l * (cc * dx + cd * ax + ce * bx)
         w[7, k] = l * (cc * dz + cd * az + ce * bz + mg * (1.0 / 12.0))
         w[8, k] = l * (cc * dx + ce * ax + cd * bx)
@@ -333,18 +338,25 @@ def _axial_rows(w, k0, k1, l, ea, ei, mg, paper, tension):
 
 
 @njit(cache=True, fastmath={"contract"}, error_model="numpy")
-def _scatter_rows(f, w, k0, k1, mg):
-    """f -= Tᵀ-assembled element rows of the elements [k0, k1) (gravity m g of each)."""
-    for k in range(k0, k1):
-        i0 = 2 * k
-        f[i0, 0] -= w[4, k]
-        f[i0, 1] -= w[5, k]
-        f[i0 + 1, 0] -= w[6, k]
-        f[i0 + 1, 1] -= w[7, k]
-        f[i0 + 2, 0] += w[4, k]
-        f[i0 + 2, 1] += w[5, k] - mg
-        f[i0 + 3, 0] -= w[8, k]
-        f[i0 + 3, 1] -= w[9, k]
+def _gather_rows(f, w, ne):
+    """f <- −(Tᵀ-assembled element rows) of all ne elements (_axial_rows), every row of f
+    written: node i takes element i's rows 0, 1 and element i − 1's rows 2, 3, so there is
+    no zeroing pass and no read-modify-write chain between neighbouring elements."""
+    f[0, 0] = -w[4, 0]
+    f[0, 1] = -w[5, 0]
+    f[1, 0] = -w[6, 0]
+    f[1, 1] = -w[7, 0]
+    for ii in range(1, ne):
+        i = np.uint64(ii)
+        p = i - np.uint64(1)
+        f[2 * i, 0] = w[4, p] - w[4, i]
+        f[2 * i, 1] = w[10, p] - w[5, i]
+        f[2 * i + 1, 0] = -w[8, p] - w[6, i]
+        f[2 * i + 1, 1] = -w[9, p] - w[7, i]
+    f[2 * ne, 0] = w[4, ne - 1]
+    f[2 * ne, 1] = w[10, ne - 1]
+    f[2 * ne + 1, 0] = -w[8, ne - 1]
+    f[2 * ne + 1, 1] = -w[9, ne - 1]
 
 
 @njit(cache=True, error_model="numpy")
@@ -554,7 +566,8 @@ def _element_forces(q, v, P, I, lens, f, tension, w):
     VFE inertia terms (_vfe_velocity_terms); tension[k] <- axial tension of element k;
     w (22, n) is scratch.  Gravity (less buoyancy in water), axial (Eq. 17 as printed, or the
     mean length s), bending, drag and the payload.  The state is copied to node arrays, the
-    element rows computed in a vectorised loop (_axial_rows), then scattered into f.
+    element rows computed in a vectorised loop (_axial_rows), then gathered into f per node
+    (_gather_rows); drag and the payload are added after.
     Straight-line calls, one per body: with a loop over the bodies around them the compiler
     stops vectorising (0.67 µs -> 0.32 µs at N = 40)."""
     na = I[I_NA]
@@ -569,24 +582,22 @@ def _element_forces(q, v, P, I, lens, f, tension, w):
         w[1, i] = q[2 * i, 1]
         w[2, i] = q[2 * i + 1, 0]
         w[3, i] = q[2 * i + 1, 1]
-    for i in range(f.shape[0]):
-        f[i, 0] = 0.0
-        f[i, 1] = 0.0
     water = I[I_WATER] == WATER_BODY_B
     la = lens[0]
     _axial_rows(w, 0, na, la, ea, ei, rhoa * la * g, paper, tension)
-    _scatter_rows(f, w, 0, na, rhoa * la * g)
-    if I[I_WATER] == WATER_SPLIT:
-        _split_loads(q, v, P, I, lens, f, w)
-    elif P[P_AIR_RHO] > 0.0:
-        _drag(q, v, 0, na, la, lens[2], P[P_AIR_RHO], P[P_DIAM], P[P_ACDN], P[P_ACDT], f)
     if ne > na:
         lb = lens[1]
         # body B in water: buoyancy ρ_w A g folded into its weight
         area = np.pi * P[P_DIAM] ** 2 / 4.0
         mgb = lb * g * (rhoa - (P[P_RHOW] * area if water else 0.0))
         _axial_rows(w, na, ne, lb, ea, ei, mgb, paper, tension)
-        _scatter_rows(f, w, na, ne, mgb)
+    _gather_rows(f, w, ne)
+    if I[I_WATER] == WATER_SPLIT:
+        _split_loads(q, v, P, I, lens, f, w)
+    elif P[P_AIR_RHO] > 0.0:
+        _drag(q, v, 0, na, la, lens[2], P[P_AIR_RHO], P[P_DIAM], P[P_ACDN], P[P_ACDT], f)
+    if ne > na:
+        lb = lens[1]
         if water:
             _drag(q, v, na, ne, lb, lens[3], P[P_RHOW], P[P_DIAM], P[P_WCDN], P[P_WCDT], f)
         elif P[P_AIR_RHO] > 0.0:
