@@ -145,12 +145,14 @@ def _factor(mband, band, r0, r1):
 
 
 @njit(cache=True, fastmath={"contract"}, error_model="numpy")
-def _solve(band, x, r0, r1):
-    """In place on the rows [r0, r1): x <- M⁻¹ x for both columns (x, z), from the factors of
-    that block in band (see _factor).  The last three values ride in registers and the two
-    columns are interleaved; contraction to FMA without reassociation keeps the recurrence
-    at one FMA a term (generic loops 1.7 µs, with reassociating fastmath 0.9 µs, this
-    0.25 µs at N = 40)."""
+def _solve(band, x, r0, r1, s_in, s_even, s_odd):
+    """In place on the rows [r0, r1) (r0 even): x <- S_out M⁻¹ S_in x for both columns
+    (x, z), from the factors of that block in band (see _factor); S_in scales the odd
+    (slope) rows by s_in, S_out the even rows by s_even and the odd by s_odd (1.0: no
+    scaling, exactly), so the scaling passes of the mass solve ride in the sweeps.  The last
+    three values ride in registers (unscaled) and the two columns are interleaved;
+    contraction to FMA without reassociation keeps the recurrence at one FMA a term
+    (generic loops 1.7 µs, with reassociating fastmath 0.9 µs, this 0.25 µs at N = 40)."""
     a1 = x[r0, 0]
     b1 = x[r0, 1]
     a2 = b2 = a3 = b3 = 0.0
@@ -160,8 +162,9 @@ def _solve(band, x, r0, r1):
         l1 = band[i, 3]
         l2 = band[i, 4]
         l3 = band[i, 5]
-        ya = x[i, 0] - l3 * a3 - l2 * a2 - l1 * a1
-        yb = x[i, 1] - l3 * b3 - l2 * b2 - l1 * b1
+        sc = s_in if (i & 1) else 1.0
+        ya = x[i, 0] * sc - l3 * a3 - l2 * a2 - l1 * a1
+        yb = x[i, 1] * sc - l3 * b3 - l2 * b2 - l1 * b1
         a3, a2, a1 = a2, a1, ya
         b3, b2, b1 = b2, b1, yb
         dinv = band[i, 6]
@@ -170,6 +173,8 @@ def _solve(band, x, r0, r1):
     a1 = x[r1 - 1, 0]
     b1 = x[r1 - 1, 1]
     a2 = b2 = a3 = b3 = 0.0
+    x[r1 - 1, 0] = a1 * s_odd
+    x[r1 - 1, 1] = b1 * s_odd
     for i in range(r1 - 2, r0 - 1, -1):
         u1 = band[i, 0]
         u2 = band[i, 1]
@@ -178,46 +183,28 @@ def _solve(band, x, r0, r1):
         yb = x[i, 1] - u3 * b3 - u2 * b2 - u1 * b1
         a3, a2, a1 = a2, a1, ya
         b3, b2, b1 = b2, b1, yb
-        x[i, 0] = ya
-        x[i, 1] = yb
+        so = s_odd if (i & 1) else s_even
+        x[i, 0] = ya * so
+        x[i, 1] = yb * so
 
 
 @njit(cache=True, fastmath=True, error_model="numpy")
-def _junction_sums(x, r0, r1, mass, payload, zj, off):
-    """zj[off + 3c + (0, 1, 2)] <- Z[:, 0]·x[:, c], Z[:, 1]·x[:, c], w·x[:, c] over [r0, r1).
-    Reductions: reassociation lets them vectorise (round-off level differences only)."""
+def _junction_sums(x, r0, r1, il, mass, payload, zj, off):
+    """zj[off + 3c + (0, 1, 2)] <- Z[:, 0]·D⁻¹x[:, c], Z[:, 1]·D⁻¹x[:, c], w·D⁻¹x[:, c] over
+    [r0, r1), D⁻¹ = 1/l on the odd (slope) rows.  Reductions: reassociation lets them
+    vectorise (round-off level differences only)."""
     for c in range(2):
         s0 = 0.0
         s1 = 0.0
         s2 = 0.0
         for i in range(r0, r1):
-            s0 += mass[i, 8] * x[i, c]
-            s1 += mass[i, 9] * x[i, c]
-            s2 += mass[i, 10] * x[i, c]
+            y = x[i, c] * (il if (i & 1) else 1.0)
+            s0 += mass[i, 8] * y
+            s1 += mass[i, 9] * y
+            s2 += mass[i, 10] * y
         zj[off + 3 * c] = s0
         zj[off + 3 * c + 1] = s1
         zj[off + 3 * c + 2] = s2 if payload else 0.0
-
-
-@njit(cache=True, fastmath={"contract"}, error_model="numpy")
-def _body_solve(x, r0, r1, l, mass, mu, ib, zj, off):
-    """x[r0:r1] <- (M̄ + μ e eᵀ)⁻¹ D⁻¹ x over one body's interior rows (D = diag(1, l, …)
-    scales the slope rows), with the payload term by Sherman–Morrison (w = M̄⁻¹ e, e at row
-    ib, or none if ib < 0).  Before the solve, zj[off + 3c + (0, 1, 2)] <- (Zᵀ D⁻¹ x,
-    wᵀ D⁻¹ x) of column c: the coupling of the interior right-hand side into the junction
-    (off < 0: no junction, skipped)."""
-    il = 1.0 / l
-    for i in range(r0 + 1, r1, 2):
-        x[i, 0] *= il
-        x[i, 1] *= il
-    if off >= 0:
-        _junction_sums(x, r0, r1, mass, ib >= 0 and mu != 0.0, zj, off)
-    _solve(mass, x, r0, r1)
-    if ib >= 0 and mu != 0.0:
-        for c in range(2):
-            y = mu * x[ib, c]
-            for i in range(r0, r1):
-                x[i, c] -= y * mass[i, 10]
 
 
 @njit(cache=True, fastmath={"contract"}, error_model="numpy")
@@ -225,10 +212,12 @@ def _mass_solve(a, P, I, W, mass):
     """a <- M(t)⁻¹ a without refactorising (DESIGN §4: per body, the mass matrix is constant).
     Body i's block is l_i D M̄_i D with M̄_i the assembly of ρA M̄ at unit length and
     D = diag(1, l_i, …) on (position, gradient) rows; the payload adds m_p e eᵀ to the body
-    that holds the bottom node.  The two bodies meet at the junction rows [ja, ja+2) and are
-    coupled through a 2x2 Schur complement: with Z = M̄_ii⁻¹ M̄_ij, S̄ = M̄_jj − M̄_ji Z (unit
-    length, precomputed), S_i = l_i D_j S̄_i D_j, D_j = diag(1, l_i).  Prescribed rows carry
-    identity rows in M̄ and hold the prescribed acceleration on entry."""
+    that holds the bottom node (Sherman–Morrison: w = M̄⁻¹ e, e at the bottom position row).
+    The two bodies meet at the junction rows [ja, ja+2) and are coupled through a 2x2 Schur
+    complement: with Z = M̄_ii⁻¹ M̄_ij, S̄ = M̄_jj − M̄_ji Z (unit length, precomputed),
+    S_i = l_i D_j S̄_i D_j, D_j = diag(1, l_i).  Prescribed rows carry identity rows in M̄
+    and hold the prescribed acceleration on entry.  The D⁻¹ scalings ride in the sweeps of
+    _solve and in the final per-body loops (one pass a body for both columns)."""
     n = a.shape[0]
     ja = I[I_JA]
     la = W[0]
@@ -237,20 +226,31 @@ def _mass_solve(a, P, I, W, mass):
     ib = 2 * (I[I_NA] + I[I_NB]) if pay else -1
     a[0, 0] *= la                                  # prescribed: u_p = l a_p (see docstring)
     a[0, 1] *= la
-    if ja < 0:                                     # one body
+    if ja < 0:                                     # one body: x = D⁻¹ (M̄ + μ e eᵀ)⁻¹ D⁻¹ a / l
         mu = P[P_MP] / la if pay else 0.0
         mu = mu / (1.0 + mu * P[P_J + 6])
-        _body_solve(a, 0, n, la, mass, mu, ib, W, -1)
         il = 1.0 / la
-        for i in range(n):
-            f = il * il if (i & 1) else il
-            a[i, 0] *= f
-            a[i, 1] *= f
+        if ib >= 0 and mu != 0.0:
+            _solve(mass, a, 0, n, il, 1.0, 1.0)
+            y0 = mu * a[ib, 0]
+            y1 = mu * a[ib, 1]
+            for i in range(n):
+                f = il * il if (i & 1) else il
+                a[i, 0] = (a[i, 0] - y0 * mass[i, 10]) * f
+                a[i, 1] = (a[i, 1] - y1 * mass[i, 10]) * f
+        else:
+            _solve(mass, a, 0, n, il, il, il * il)
         return
     mu = P[P_MP] / lb if pay else 0.0
     mu = mu / (1.0 + mu * P[P_J + 6])                    # μ / (1 + μ γ)
-    _body_solve(a, 0, ja, la, mass, 0.0, -1, W, 40)
-    _body_solve(a, ja + 2, n, lb, mass, mu, ib, W, 46)
+    ila = 1.0 / la
+    ilb = 1.0 / lb
+    # the coupling of each interior right-hand side into the junction: (Zᵀ D⁻¹ a, wᵀ D⁻¹ a)
+    _junction_sums(a, 0, ja, ila, mass, False, W, 40)
+    _junction_sums(a, ja + 2, n, ilb, mass, pay and mu != 0.0, W, 46)
+    # y_i = M̄_ii⁻¹ D⁻¹ a_i (body B without the payload term: applied below)
+    _solve(mass, a, 0, ja, ila, 1.0, 1.0)
+    _solve(mass, a, ja + 2, n, ilb, 1.0, 1.0)
     # Schur complement of the junction, S = S_A + S_B(t), S̄_B(t) = S̄_B + μ' ζᵀζ
     z0 = P[P_J + 7]
     z1 = P[P_J + 8]
@@ -273,25 +273,38 @@ def _mass_solve(a, P, I, W, mass):
         W[53 + 2 * c] = x1
         a[ja, c] = x0
         a[ja + 1, c] = x1
-    # interiors: x_i = D⁻¹ [ y_i / l_i − Z_i(t) D_j x_J ],  Z_B(t) v = Z_B v − μ' w (ζ·v)
-    for body in range(2):
-        r0 = 0 if body == 0 else ja + 2
-        r1 = ja if body == 0 else n
-        l = la if body == 0 else lb
-        il = 1.0 / l
-        for c in range(2):
-            v0 = W[52 + 2 * c]
-            v1 = l * W[53 + 2 * c]
-            if body == 1 and mu != 0.0:
-                zv = mu * (z0 * v0 + z1 * v1)
-                for i in range(r0, r1):
-                    a[i, c] = a[i, c] * il - mass[i, 8] * v0 - mass[i, 9] * v1 + zv * mass[i, 10]
-            else:
-                for i in range(r0, r1):
-                    a[i, c] = a[i, c] * il - mass[i, 8] * v0 - mass[i, 9] * v1
-        for i in range(r0 + 1, r1, 2):
-            a[i, 0] *= il
-            a[i, 1] *= il
+    # interiors: x_i = D⁻¹ [ y'_i / l_i − Z_i(t) D_j x_J ] with y'_i = y_i − μ' w (wᵀ-row of
+    # y at ib) the payload's Sherman–Morrison term and Z_B(t) v = Z_B v − μ' w (ζ·v); one
+    # pass a body for both columns, the slope rows scaled by 1/l_i in it
+    v0a = W[52]
+    v1a = la * W[53]
+    v0b = W[54]
+    v1b = la * W[55]
+    for i in range(0, ja):
+        so = ila if (i & 1) else 1.0
+        a[i, 0] = (a[i, 0] * ila - mass[i, 8] * v0a - mass[i, 9] * v1a) * so
+        a[i, 1] = (a[i, 1] * ila - mass[i, 8] * v0b - mass[i, 9] * v1b) * so
+    v0a = W[52]
+    v1a = lb * W[53]
+    v0b = W[54]
+    v1b = lb * W[55]
+    if ib >= 0 and mu != 0.0:
+        y0 = mu * a[ib, 0]
+        y1 = mu * a[ib, 1]
+        zva = mu * (z0 * v0a + z1 * v1a)
+        zvb = mu * (z0 * v0b + z1 * v1b)
+        for i in range(ja + 2, n):
+            so = ilb if (i & 1) else 1.0
+            wi = mass[i, 10]
+            a[i, 0] = ((a[i, 0] - y0 * wi) * ilb - mass[i, 8] * v0a - mass[i, 9] * v1a
+                       + zva * wi) * so
+            a[i, 1] = ((a[i, 1] - y1 * wi) * ilb - mass[i, 8] * v0b - mass[i, 9] * v1b
+                       + zvb * wi) * so
+    else:
+        for i in range(ja + 2, n):
+            so = ilb if (i & 1) else 1.0
+            a[i, 0] = (a[i, 0] * ilb - mass[i, 8] * v0a - mass[i, 9] * v1a) * so
+            a[i, 1] = (a[i, 1] * ilb - mass[i, 8] * v0b - mass[i, 9] * v1b) * so
 
 
 @njit(cache=True, fastmath={"contract"}, error_model="numpy")
@@ -779,7 +792,7 @@ def _accel(t, q, v, a, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work
         if pinned:
             a[ib, c] = work[14 + c, ib] if vfe else 0.0
     if split:
-        _solve(mass, a, 0, a.shape[0])
+        _solve(mass, a, 0, a.shape[0], 1.0, 1.0, 1.0)
     else:
         _mass_solve(a, P, I, W, mass)
     for c in range(nd):
