@@ -590,7 +590,8 @@ def _element_forces(q, v, P, I, lens, f, tension, w):
     ea = P[P_EA]
     ei = P[P_EI]
     paper = I[I_AXIAL] == AXIAL_PAPER
-    for i in range(ne + 1):
+    for ii in range(ne + 1):
+        i = np.uint64(ii)
         w[0, i] = q[2 * i, 0]
         w[1, i] = q[2 * i, 1]
         w[2, i] = q[2 * i + 1, 0]
@@ -634,14 +635,19 @@ def _vfe_velocity_terms(q, v, P, I, lens, f, y, w):
     ja = 2 * na
     ra = lens[2] / lens[0]
     rb = lens[3] / lens[1] if ne > na else 0.0
-    for i in range(2 * (ne + 1)):
-        r = ra if i < ja + 2 else rb
-        if i & 1:
-            y[0, i] = 3.0 * r * v[i, 0] + r * r * q[i, 0]
-            y[1, i] = 3.0 * r * v[i, 1] + r * r * q[i, 1]
-        else:
+    # per node (position row, gradient row), one branch-free loop a body: A owns nodes
+    # 0..N_A (the junction), B the rest
+    for body in range(2):
+        r = ra if body == 0 else rb
+        n0 = 0 if body == 0 else na + 1
+        n1 = na + 1 if body == 0 else ne + 1
+        for kk in range(n0, n1):
+            i = np.uint64(2 * kk)
+            j = i + np.uint64(1)
             y[0, i] = r * v[i, 0]
             y[1, i] = r * v[i, 1]
+            y[0, j] = 3.0 * r * v[j, 0] + r * r * q[j, 0]
+            y[1, j] = 3.0 * r * v[j, 1] + r * r * q[j, 1]
     if ne > na and ra != rb:
         lb = lens[1]
         for c in range(2):
@@ -727,7 +733,8 @@ def _ale_terms(q, v, P, I, lens, f, w):
     ldb = lens[3] if nb > 0 else 0.0
     if lda == 0.0 and ldb == 0.0:
         return
-    for i in range(ne + 1):
+    for ii in range(ne + 1):
+        i = np.uint64(ii)
         w[16, i] = v[2 * i, 0]
         w[17, i] = v[2 * i, 1]
         w[18, i] = v[2 * i + 1, 0]
@@ -741,11 +748,15 @@ def _ale_terms(q, v, P, I, lens, f, w):
     for c in range(2):
         f[0, c] += w[4 + 4 * c, 0]
         f[1, c] += w[5 + 4 * c, 0]
-        for i in range(1, ne):
-            f[2 * i, c] += w[4 + 4 * c, i] + w[6 + 4 * c, i - 1]
-            f[2 * i + 1, c] += w[5 + 4 * c, i] + w[7 + 4 * c, i - 1]
         f[2 * ne, c] += w[6 + 4 * c, ne - 1]
         f[2 * ne + 1, c] += w[7 + 4 * c, ne - 1]
+    for ii in range(1, ne):
+        i = np.uint64(ii)
+        p = i - np.uint64(1)
+        f[2 * i, 0] += w[4, i] + w[6, p]
+        f[2 * i + 1, 0] += w[5, i] + w[7, p]
+        f[2 * i, 1] += w[8, i] + w[10, p]
+        f[2 * i + 1, 1] += w[9, i] + w[11, p]
 
 
 @njit(cache=True, error_model="numpy")
