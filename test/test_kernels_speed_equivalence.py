@@ -1,0 +1,155 @@
+"""The fast kernels against the plain formulas they replace (round-off agreement).
+
+- the ALE convective terms, written from the integer entries of the convective matrices and
+  vectorised per body and direction, against the 4x4 products with element.CONV_A, CONV_B;
+- the element forces, gathered per node, against the element-by-element scatter;
+- the mass solve with its fused scalings against a dense solve of the assembled matrix.
+"""
+import numpy as np
+import pytest
+
+from vbvfe_ros.model import Tether, TetherParams, element
+from vbvfe_ros.model import _kernels as K
+
+LINE = dict(length=10.0, diameter=1e-3, density=1780.0, youngs_modulus=1.3e9, dt=1e-5)
+
+
+def _tether(elements=(7, 5), **kw):
+    if len(elements) == 2:
+        kw = dict(dict(length_a=4.0, alpha=0.3, step="reanchored"), **kw)
+    t = Tether(TetherParams(elements=elements, **LINE, **kw))
+    rng = np.random.default_rng(1)
+    n = t.q.shape[0]
+    s = t.node_arclength()
+    t.q[0::2, 0] = 0.3 * np.sin(s)
+    t.q[0::2, 1] = -s
+    t.q[1::2] = np.c_[0.3 * np.cos(s), -np.ones_like(s)] + 0.01 * rng.standard_normal((n // 2, 2))
+    t.v[:] = rng.standard_normal((n, 2))
+    return t
+
+
+def _lens(t, time=0.7):
+    w = np.zeros(64)
+    K._body_lengths(time, t.P, t.I, t.sch_t, t.sch_la, t.sch_alpha, w)
+    return w
+
+
+def _ale_reference(t, lens):
+    """The element-by-element 4x4 products of the ALE terms (the formula of _ale_terms)."""
+    ca0 = element.CONV_A[0] - element.CONV_A[0].T
+    ca1 = element.CONV_A[1] - element.CONV_A[1].T
+    cb0, cb1, cb2 = element.CONV_B
+    q, v = t.q, t.v
+    f = np.zeros_like(q)
+    na, nb = t.n_a, t.n_b
+    for body, nel in enumerate((na, nb)):
+        l, ld = lens[body], lens[2 + body]
+        r = ld / l
+        m = (t.P[K.P_RHOA] if body == 0 else t.P[K.P_RHOA_B]) * l
+        k0 = 0 if body == 0 else na
+        for kl in range(nel):
+            j = float(kl) if body == 0 else float(kl - nel)
+            i0 = 2 * (k0 + kl)
+            for c in range(2):
+                e = np.array([q[i0, c], l * q[i0 + 1, c], q[i0 + 2, c], l * q[i0 + 3, c]])
+                ed = np.array([v[i0, c], ld * q[i0 + 1, c] + l * v[i0 + 1, c], v[i0 + 2, c],
+                               ld * q[i0 + 3, c] + l * v[i0 + 3, c]])
+                g = r * (j * ca0 + ca1) @ ed + r * r * (j * j * cb0 + 2 * j * cb1 + cb2) @ e
+                f[i0:i0 + 4, c] += m * g * np.array([1.0, l, 1.0, l])
+    return f
+
+
+def _node_arrays(t, w):
+    nn = t.n_nodes
+    w[0, :nn] = t.q[0::2, 0]
+    w[1, :nn] = t.q[0::2, 1]
+    w[2, :nn] = t.q[1::2, 0]
+    w[3, :nn] = t.q[1::2, 1]
+
+
+@pytest.mark.parametrize("elements", [(7, 5), (20, 20), (1, 3)])
+def test_ale_terms_match_the_convective_matrix_products(elements):
+    t = _tether(elements)
+    lens = _lens(t)
+    w = np.zeros_like(t.work)
+    _node_arrays(t, w)
+    f = np.zeros_like(t.q)
+    K._ale_terms(t.q, t.v, t.P, t.I, lens, f, w)
+    ref = _ale_reference(t, lens)
+    assert np.abs(ref).max() > 0.0
+    np.testing.assert_allclose(f, ref, rtol=0, atol=1e-12 * np.abs(ref).max())
+
+
+def test_ale_terms_vanish_without_boundary_motion():
+    t = _tether((6, 6), alpha=0.0)
+    lens = _lens(t)
+    w = np.zeros_like(t.work)
+    _node_arrays(t, w)
+    f = np.zeros_like(t.q)
+    K._ale_terms(t.q, t.v, t.P, t.I, lens, f, w)
+    assert not f.any()
+
+
+def _forces_reference(t, lens):
+    """Gravity, axial (mean length) and bending forces element by element, scattered."""
+    q = t.q
+    f = np.zeros_like(q)
+    ea, ei, rhoa, g = t.P[K.P_EA], t.P[K.P_EI], t.P[K.P_RHOA], t.P[K.P_G]
+    for k in range(t.n_elements):
+        body = 0 if k < t.n_a else 1
+        l = lens[body]
+        tt = np.array([1.0, l, 1.0, l])
+        i0 = 2 * k
+        e = q[i0:i0 + 4] * tt[:, None]
+        s = np.sqrt(sum(e[:, c] @ element.K_AXIAL @ e[:, c] for c in range(2)))
+        cax = ea / l * (s - l) / s
+        fe = -(cax * element.K_AXIAL + ei / l ** 3 * element.K_BEND) @ e
+        fe[:, 1] -= rhoa * l * g * element.LOAD
+        f[i0:i0 + 4] += fe * tt[:, None]
+    return f
+
+
+@pytest.mark.parametrize("elements", [(40,), (7, 5)])
+def test_gathered_element_forces_match_the_scatter(elements):
+    t = _tether(elements) if len(elements) == 2 else _tether(elements)
+    lens = _lens(t)
+    f = np.full_like(t.q, np.nan)          # every row is written
+    tension = np.zeros(t.n_elements)
+    K._element_forces(t.q, t.v, t.P, t.I, lens, f, tension, np.zeros_like(t.work))
+    ref = _forces_reference(t, lens)
+    np.testing.assert_allclose(f, ref, rtol=0, atol=1e-11 * np.abs(ref).max())
+
+
+def _dense_mass(t, lens):
+    n = t.q.shape[0]
+    m = np.zeros((n, n))
+    for k in range(t.n_elements):
+        body = 0 if k < t.n_a else 1
+        l = lens[body]
+        rho = t.P[K.P_RHOA] if body == 0 else t.P[K.P_RHOA_B]
+        tt = np.diag([1.0, l, 1.0, l])
+        m[2 * k:2 * k + 4, 2 * k:2 * k + 4] += rho * l * tt @ element.MASS @ tt
+    if t.params.bottom == "payload":
+        m[n - 2, n - 2] += t.P[K.P_MP]
+    return m
+
+
+@pytest.mark.parametrize("case", [dict(elements=(40,)), dict(elements=(7, 5)),
+                                  dict(elements=(7, 5), bottom="payload", payload_mass=0.4),
+                                  dict(elements=(9,), bottom="payload", payload_mass=0.4)])
+def test_mass_solve_matches_a_dense_solve(case):
+    t = _tether(**case)
+    lens = _lens(t)
+    m = _dense_mass(t, lens)
+    n = m.shape[0]
+    rng = np.random.default_rng(2)
+    x = rng.standard_normal((n, 2))
+    b = m @ x
+    # the kernel's convention: row 0 prescribed, holding the top acceleration, its
+    # coupling moved to the right-hand side
+    b[1:4] -= np.outer(m[1:4, 0], x[0])
+    b[0] = x[0]
+    a = b.copy()
+    W = lens.copy()
+    K._mass_solve(a, t.P, t.I, W, t.mass)
+    np.testing.assert_allclose(a, x, rtol=0, atol=1e-9 * np.abs(x).max())
