@@ -202,8 +202,9 @@ def _junction_sums(x, r0, r1, il, mass, payload, zj, off):
         s0 = 0.0
         s1 = 0.0
         s2 = 0.0
-        for i in range(r0, r1):
-            y = x[i, c] * (il if (i & 1) else 1.0)
+        for ii in range(r0, r1):
+            i = np.uint64(ii)
+            y = x[i, c] * (il if (ii & 1) else 1.0)
             s0 += mass[i, 8] * y
             s1 += mass[i, 9] * y
             s2 += mass[i, 10] * y
@@ -285,8 +286,9 @@ def _mass_solve(a, P, I, W, mass):
     v1a = la * W[53]
     v0b = W[54]
     v1b = la * W[55]
-    for i in range(0, ja):
-        so = ila if (i & 1) else 1.0
+    for ii in range(0, ja):
+        i = np.uint64(ii)
+        so = ila if (ii & 1) else 1.0
         a[i, 0] = (a[i, 0] * ila - mass[i, 8] * v0a - mass[i, 9] * v1a) * so
         a[i, 1] = (a[i, 1] * ila - mass[i, 8] * v0b - mass[i, 9] * v1b) * so
     v0a = W[52]
@@ -298,16 +300,18 @@ def _mass_solve(a, P, I, W, mass):
         y1 = mu * a[ib, 1]
         zva = mu * (z0 * v0a + z1 * v1a)
         zvb = mu * (z0 * v0b + z1 * v1b)
-        for i in range(ja + 2, n):
-            so = ilb if (i & 1) else 1.0
+        for ii in range(ja + 2, n):
+            i = np.uint64(ii)
+            so = ilb if (ii & 1) else 1.0
             wi = mass[i, 10]
             a[i, 0] = ((a[i, 0] - y0 * wi) * ilb - mass[i, 8] * v0a - mass[i, 9] * v1a
                        + zva * wi) * so
             a[i, 1] = ((a[i, 1] - y1 * wi) * ilb - mass[i, 8] * v0b - mass[i, 9] * v1b
                        + zvb * wi) * so
     else:
-        for i in range(ja + 2, n):
-            so = ilb if (i & 1) else 1.0
+        for ii in range(ja + 2, n):
+            i = np.uint64(ii)
+            so = ilb if (ii & 1) else 1.0
             a[i, 0] = (a[i, 0] * ilb - mass[i, 8] * v0a - mass[i, 9] * v1a) * so
             a[i, 1] = (a[i, 1] * ilb - mass[i, 8] * v0b - mass[i, 9] * v1b) * so
 
