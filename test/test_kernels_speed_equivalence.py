@@ -136,7 +136,11 @@ def _dense_mass(t, lens):
 
 @pytest.mark.parametrize("case", [dict(elements=(40,)), dict(elements=(7, 5)),
                                   dict(elements=(7, 5), bottom="payload", payload_mass=0.4),
-                                  dict(elements=(9,), bottom="payload", payload_mass=0.4)])
+                                  dict(elements=(9,), bottom="payload", payload_mass=0.4),
+                                  dict(elements=(1, 3)), dict(elements=(3, 1)),
+                                  dict(elements=(3, 1), bottom="payload", payload_mass=0.4),
+                                  dict(elements=(4, 1), bottom="pinned", bottom_point=(0.0, -9.0)),
+                                  dict(elements=(4, 3), bottom="pinned", bottom_point=(0.0, -9.0))])
 def test_mass_solve_matches_a_dense_solve(case):
     t = _tether(**case)
     lens = _lens(t)
@@ -144,11 +148,15 @@ def test_mass_solve_matches_a_dense_solve(case):
     n = m.shape[0]
     rng = np.random.default_rng(2)
     x = rng.standard_normal((n, 2))
+    if t.params.bottom == "pinned":
+        x[n - 2] = 0.0                     # the pinned node's prescribed acceleration
     b = m @ x
     # the kernel's convention: row 0 prescribed, holding the top acceleration, its
     # coupling moved to the right-hand side
     b[1:4] -= np.outer(m[1:4, 0], x[0])
     b[0] = x[0]
+    if t.params.bottom == "pinned":
+        b[n - 2] = 0.0                     # prescribed row: holds the acceleration (0)
     a = b.copy()
     W = lens.copy()
     K._mass_solve(a, t.P, t.I, W, t.mass)

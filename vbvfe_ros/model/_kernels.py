@@ -193,26 +193,6 @@ def _solve(band, x, r0, r1, s_in, s_even, s_odd):
         x[i, 1] = yb * so
 
 
-@njit(cache=True, _nrt=False, fastmath=True, error_model="numpy")
-def _junction_sums(x, r0, r1, il, mass, payload, zj, off):
-    """zj[off + 3c + (0, 1, 2)] <- Z[:, 0]·D⁻¹x[:, c], Z[:, 1]·D⁻¹x[:, c], w·D⁻¹x[:, c] over
-    [r0, r1), D⁻¹ = 1/l on the odd (slope) rows.  Reductions: reassociation lets them
-    vectorise (round-off level differences only)."""
-    for c in range(2):
-        s0 = 0.0
-        s1 = 0.0
-        s2 = 0.0
-        for ii in range(r0, r1):
-            i = np.uint64(ii)
-            y = x[i, c] * (il if (ii & 1) else 1.0)
-            s0 += mass[i, 8] * y
-            s1 += mass[i, 9] * y
-            s2 += mass[i, 10] * y
-        zj[off + 3 * c] = s0
-        zj[off + 3 * c + 1] = s1
-        zj[off + 3 * c + 2] = s2 if payload else 0.0
-
-
 @njit(cache=True, _nrt=False, fastmath={"contract"}, error_model="numpy")
 def _mass_solve(a, P, I, W, mass):
     """a <- M(t)⁻¹ a without refactorising (DESIGN §4: per body, the mass matrix is constant).
@@ -251,12 +231,27 @@ def _mass_solve(a, P, I, W, mass):
     mu = mu / (1.0 + mu * P[P_J + 6])                    # μ / (1 + μ γ)
     ila = 1.0 / la
     ilb = 1.0 / lb
-    # the coupling of each interior right-hand side into the junction: (Zᵀ D⁻¹ a, wᵀ D⁻¹ a)
-    _junction_sums(a, 0, ja, ila, mass, False, W, 40)
-    _junction_sums(a, ja + 2, n, ilb, mass, pay and mu != 0.0, W, 46)
     # y_i = M̄_ii⁻¹ D⁻¹ a_i (body B without the payload term: applied below)
     _solve(mass, a, 0, ja, ila, 1.0, 1.0)
     _solve(mass, a, ja + 2, n, ilb, 1.0, 1.0)
+    # the coupling of each interior right-hand side into the junction, from the solutions:
+    # Zᵀ D⁻¹ a_i = M̄_ji y_i (M̄ symmetric), nonzero on the node next to the junction only
+    # (element N_A − 1 of A, element N_A of B; none from a prescribed row), and
+    # wᵀ D⁻¹ a_B = eᵀ y_B = y_B at the payload row
+    ca = P[P_RHOA]
+    cb = P[P_RHOA_B]
+    fa = 1.0 if I[I_NA] > 1 else 0.0              # row ja − 2 is the prescribed top
+    fb = 0.0 if (I[I_NB] == 1 and I[I_BOTTOM] == BOTTOM_PINNED) else 1.0   # the pinned bottom
+    for c in range(2):
+        ya0 = fa * a[ja - 2, c]
+        ya1 = a[ja - 1, c]
+        yb0 = fb * a[ja + 2, c]
+        yb1 = a[ja + 3, c]
+        W[40 + 3 * c] = ca * (_M[0, 2] * ya0 + _M[1, 2] * ya1)
+        W[41 + 3 * c] = ca * (_M[0, 3] * ya0 + _M[1, 3] * ya1)
+        W[46 + 3 * c] = cb * (_M[2, 0] * yb0 + _M[3, 0] * yb1)
+        W[47 + 3 * c] = cb * (_M[2, 1] * yb0 + _M[3, 1] * yb1)
+        W[48 + 3 * c] = a[ib, c] if (ib >= 0 and mu != 0.0) else 0.0
     # Schur complement of the junction, S = S_A + S_B(t), S̄_B(t) = S̄_B + μ' ζᵀζ
     z0 = P[P_J + 7]
     z1 = P[P_J + 8]
