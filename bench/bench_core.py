@@ -6,7 +6,8 @@ time.
     python bench/bench_core.py [--quick] [--out bench/results_core.md]
 
 A speed figure is a ratio measured in this run: simulated seconds per wall second (median of
-three repeats), never an absolute time.
+the repeats, with their spread), never an absolute time; the wall time per step is given
+beside it.
 """
 import argparse
 import os
@@ -41,7 +42,8 @@ def model_one(dt, **case):
     return t
 
 
-def real_time_factor(dt, duration, repeats=3, **case):
+def real_time_factor(dt, duration, repeats=5, **case):
+    """(median RTF, min RTF, max RTF, steps) of the repeats."""
     rtf = []
     for _ in range(repeats):
         t = model_one(dt, **case)
@@ -49,7 +51,7 @@ def real_time_factor(dt, duration, repeats=3, **case):
         t.run(duration, 100)
         rtf.append(duration / (time.perf_counter() - w0))
         assert t.status == "ok", (case, dt, t.status)
-    return float(np.median(rtf)), t.steps_taken
+    return float(np.median(rtf)), min(rtf), max(rtf), t.steps_taken
 
 
 def stays_bounded(dt, duration, **case):
@@ -99,23 +101,28 @@ def main():
     for name, case in CASES.items():
         limit = stable_limit(probe_s, **case)
         for label, dt in (("1e-5", 1e-5), (f"0.8 × limit = {0.8 * limit:.3g}", 0.8 * limit)):
-            rtf, steps = real_time_factor(dt, run_s, **case)
-            rows.append((name, label, limit, rtf, steps / run_s))
-            print(f"{name:24s} dt {label:24s} limit {limit:.3g}  RTF {rtf:8.2f}", flush=True)
+            rtf, lo, hi, steps = real_time_factor(dt, run_s, **case)
+            rows.append((name, label, limit, rtf, lo, hi, steps / run_s))
+            print(f"{name:24s} dt {label:24s} limit {limit:.3g}  RTF {rtf:8.2f} ({lo:.2f}-{hi:.2f})"
+                  f"  {1e6 / (rtf * steps / run_s):.2f} us/step", flush=True)
     cold, warm = compile_time()
     lines = [
         "# Model core benchmark",
         "",
         f"`python bench/bench_core.py{' --quick' if args.quick else ''}` on {platform.processor() or platform.machine()},"
         f" Python {platform.python_version()}, one core, {run_s:g} s of model I per repeat,"
-        " median of 3. RTF = simulated seconds per wall second. Stable limit: largest Δt"
-        f" whose {probe_s:g} s run keeps the tip within 1 % of L (bisection to 2 %).",
+        " median of 5 (spread: lowest–highest of the 5). RTF = simulated seconds per wall"
+        " second; µs per step = wall time per step at the median (a step, its samples"
+        f" included). Stable limit: largest Δt whose {probe_s:g} s run keeps the tip within 1 %"
+        " of L (bisection to 2 %).",
         "",
-        "| case | Δt (s) | stable limit (s) | RTF | steps per simulated s |",
-        "|---|---|---|---|---|",
+        "| case | Δt (s) | stable limit (s) | RTF (median) | RTF spread | µs per step |"
+        " steps per simulated s |",
+        "|---|---|---|---|---|---|---|",
     ]
-    for name, label, limit, rtf, sps in rows:
-        lines.append(f"| {name} | {label} | {limit:.3g} | {rtf:.2f} | {sps:.4g} |")
+    for name, label, limit, rtf, lo, hi, sps in rows:
+        lines.append(f"| {name} | {label} | {limit:.3g} | {rtf:.2f} | {lo:.2f}–{hi:.2f} |"
+                     f" {1e6 / (rtf * sps):.2f} | {sps:.4g} |")
     lines += ["", f"Numba compile time (fresh process, empty cache): {cold:.1f} s; "
                   f"the same with the on-disk cache warm: {warm:.1f} s.", ""]
     write_report(args.out, lines)
