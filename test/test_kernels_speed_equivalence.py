@@ -65,6 +65,10 @@ def _node_arrays(t, w):
     w[1, :nn] = t.q[0::2, 1]
     w[2, :nn] = t.q[1::2, 0]
     w[3, :nn] = t.q[1::2, 1]
+    w[16, :nn] = t.v[0::2, 0]
+    w[17, :nn] = t.v[0::2, 1]
+    w[18, :nn] = t.v[1::2, 0]
+    w[19, :nn] = t.v[1::2, 1]
 
 
 @pytest.mark.parametrize("elements", [(7, 5), (20, 20), (1, 3)])

@@ -600,6 +600,10 @@ def _element_forces(q, v, P, I, lens, f, tension, w):
         w[1, i] = q[2 * i, 1]
         w[2, i] = q[2 * i + 1, 0]
         w[3, i] = q[2 * i + 1, 1]
+        w[16, i] = v[2 * i, 0]                   # v's node arrays: the ALE terms
+        w[17, i] = v[2 * i, 1]
+        w[18, i] = v[2 * i + 1, 0]
+        w[19, i] = v[2 * i + 1, 1]
     water = I[I_WATER] == WATER_BODY_B
     la = lens[0]
     _axial_rows(w, 0, na, la, ea, ei, rhoa * la * g, paper, tension)
@@ -725,8 +729,8 @@ def _ale_terms(q, v, P, I, lens, f, w):
     j the element's index counted from the body's fixed end (the top for A, the bottom for
     B, negative there).  T = ½ m ∫|v|² dξ gives, on the right-hand side,
     m (C1 − C1ᵀ) ė + m C2 e with C1 = ∫ c Sᵀ S_ξ, C2 = ∫ c² S_ξᵀ S_ξ (the terms in ṁ and Ċ1
-    cancel for a constant α).  w (22, n) is scratch; w[0:4] holds the node arrays of q
-    (_element_forces).  The element rows are computed per body (_ale_rows) and gathered
+    cancel for a constant α).  w (22, n) is scratch; w[0:4] and w[16:20] hold the node
+    arrays of q and v (copied by _element_forces).  The element rows are computed per body (_ale_rows) and gathered
     per node (element k − 1's rows 2, 3 and element k's rows 0, 1)."""
     na = I[I_NA]
     nb = I[I_NB]
@@ -737,12 +741,6 @@ def _ale_terms(q, v, P, I, lens, f, w):
     ldb = lens[3] if nb > 0 else 0.0
     if lda == 0.0 and ldb == 0.0:
         return
-    for ii in range(ne + 1):
-        i = np.uint64(ii)
-        w[16, i] = v[2 * i, 0]
-        w[17, i] = v[2 * i, 1]
-        w[18, i] = v[2 * i + 1, 0]
-        w[19, i] = v[2 * i + 1, 1]
     # a body at rest (l̇ = 0) gives r = 0: zero rows
     _ale_rows(w, 0, 0, na, 0, la, lda, P[P_RHOA] * la)
     _ale_rows(w, 1, 0, na, 0, la, lda, P[P_RHOA] * la)
