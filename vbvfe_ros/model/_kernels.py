@@ -14,11 +14,15 @@ once and the bodies are coupled through a 2x2 Schur complement at the junction
 (_mass_solve); the VFE terms become a mass-matrix product (_vfe_velocity_terms).  Only the
 conventional reference across the water line refactorises, at every evaluation
 (_split_mass).  Prescribed rows (top position, pinned bottom) are replaced by identity rows.
+
+Every kernel is compiled without numba's reference-counting runtime (_nrt=False): nothing
+here allocates, every array is the caller's (borrowed for the call), and the atomic
+increments and decrements of the array arguments and views at every kernel call cost about
+0.4 µs a right-hand side at N = 40, a third of an RK4 step.
 """
 import numpy as np
 from numba import njit
 
-from .element import CONV_A, CONV_B
 
 # float parameter slots
 P_EA, P_EI, P_RHOA, P_G, P_L, P_MP, P_BX, P_BZ, P_TRF, P_DTSTAR, P_DT0, P_TR0, P_ALS0, P_LA0 = range(14)
@@ -49,10 +53,6 @@ WATER_NONE, WATER_BODY_B, WATER_SPLIT = 0, 1, 2
 
 _M = np.array([[156.0, 22.0, 54.0, -13.0], [22.0, 4.0, 13.0, -3.0],
                [54.0, 13.0, 156.0, -22.0], [-13.0, -3.0, -22.0, 4.0]]) / 420.0
-# convective matrices of the ALE kinetic energy: C1 − C1ᵀ parts and C2 parts (see _ale_terms)
-_CA0 = CONV_A[0] - CONV_A[0].T
-_CA1 = CONV_A[1] - CONV_A[1].T
-_CB0, _CB1, _CB2 = CONV_B[0], CONV_B[1], CONV_B[2]
 # 3-point Gauss–Legendre on [0, 1] (drag)
 _GX = np.array([0.5 - 0.5 * np.sqrt(0.6), 0.5, 0.5 + 0.5 * np.sqrt(0.6)])
 _GW = np.array([5.0, 8.0, 5.0]) / 18.0
@@ -61,7 +61,7 @@ _G4X = 0.5 * (np.polynomial.legendre.leggauss(4)[0] + 1.0)
 _G4W = 0.5 * np.polynomial.legendre.leggauss(4)[1]
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, _nrt=False, error_model="numpy")
 def _length_a(t, sch_t, sch_la, sch_alpha):
     """L_A(t) and α(t) from a piecewise-constant α table (breakpoints sch_t, L_A there)."""
     j = 0
@@ -71,7 +71,7 @@ def _length_a(t, sch_t, sch_la, sch_alpha):
     return sch_la[j] + sch_alpha[j] * (t - sch_t[j]), sch_alpha[j]
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, _nrt=False, error_model="numpy")
 def _top_motion(t, tr_t, tr_c, out, off):
     """Top position, velocity, acceleration (x, z) into out[off:off+2], [off+4:off+6],
     [off+8:off+10], from cubic pieces c0 + c1 τ + c2 τ² + c3 τ³.  Beyond the last break the
@@ -92,7 +92,7 @@ def _top_motion(t, tr_t, tr_c, out, off):
         out[off + 8 + c] = 0.0 if held else 2.0 * a2 + 6.0 * tau * a3
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, _nrt=False, error_model="numpy")
 def _body_lengths(t, P, I, sch_t, sch_la, sch_alpha, out):
     """out = [l_A, l_B, ldot_A, ldot_B, L_A, L_B, alpha]."""
     na = I[I_NA]
@@ -112,7 +112,7 @@ def _body_lengths(t, P, I, sch_t, sch_la, sch_alpha, out):
     out[6] = alpha
 
 
-@njit(cache=True, fastmath={"contract"}, error_model="numpy")
+@njit(cache=True, _nrt=False, fastmath={"contract"}, error_model="numpy")
 def _factor(mband, band, r0, r1):
     """LDLᵀ of the banded SPD block rows [r0, r1) of a matrix given by its lower band
     (mband[i, j] = M[i, i-j], entries reaching before r0 ignored), into band:
@@ -149,13 +149,15 @@ def _factor(mband, band, r0, r1):
         p11, p12 = l1, l2
 
 
-@njit(cache=True, fastmath={"contract"}, error_model="numpy")
-def _solve(band, x, r0, r1):
-    """In place on the rows [r0, r1): x <- M⁻¹ x for both columns (x, z), from the factors of
-    that block in band (see _factor).  The last three values ride in registers and the two
-    columns are interleaved; contraction to FMA without reassociation keeps the recurrence
-    at one FMA a term (generic loops 1.7 µs, with reassociating fastmath 0.9 µs, this
-    0.25 µs at N = 40)."""
+@njit(cache=True, _nrt=False, fastmath={"contract"}, error_model="numpy")
+def _solve(band, x, r0, r1, s_in, s_even, s_odd):
+    """In place on the rows [r0, r1) (r0 even): x <- S_out M⁻¹ S_in x for both columns
+    (x, z), from the factors of that block in band (see _factor); S_in scales the odd
+    (slope) rows by s_in, S_out the even rows by s_even and the odd by s_odd (1.0: no
+    scaling, exactly), so the scaling passes of the mass solve ride in the sweeps.  The last
+    three values ride in registers (unscaled) and the two columns are interleaved;
+    contraction to FMA without reassociation keeps the recurrence at one FMA a term
+    (generic loops 1.7 µs, with reassociating fastmath 0.9 µs, this 0.25 µs at N = 40)."""
     a1 = x[r0, 0]
     b1 = x[r0, 1]
     a2 = b2 = a3 = b3 = 0.0
@@ -165,8 +167,9 @@ def _solve(band, x, r0, r1):
         l1 = band[i, 3]
         l2 = band[i, 4]
         l3 = band[i, 5]
-        ya = x[i, 0] - l3 * a3 - l2 * a2 - l1 * a1
-        yb = x[i, 1] - l3 * b3 - l2 * b2 - l1 * b1
+        sc = s_in if (i & 1) else 1.0
+        ya = x[i, 0] * sc - l3 * a3 - l2 * a2 - l1 * a1
+        yb = x[i, 1] * sc - l3 * b3 - l2 * b2 - l1 * b1
         a3, a2, a1 = a2, a1, ya
         b3, b2, b1 = b2, b1, yb
         dinv = band[i, 6]
@@ -175,6 +178,8 @@ def _solve(band, x, r0, r1):
     a1 = x[r1 - 1, 0]
     b1 = x[r1 - 1, 1]
     a2 = b2 = a3 = b3 = 0.0
+    x[r1 - 1, 0] = a1 * s_odd
+    x[r1 - 1, 1] = b1 * s_odd
     for i in range(r1 - 2, r0 - 1, -1):
         u1 = band[i, 0]
         u2 = band[i, 1]
@@ -183,57 +188,22 @@ def _solve(band, x, r0, r1):
         yb = x[i, 1] - u3 * b3 - u2 * b2 - u1 * b1
         a3, a2, a1 = a2, a1, ya
         b3, b2, b1 = b2, b1, yb
-        x[i, 0] = ya
-        x[i, 1] = yb
+        so = s_odd if (i & 1) else s_even
+        x[i, 0] = ya * so
+        x[i, 1] = yb * so
 
 
-@njit(cache=True, fastmath=True, error_model="numpy")
-def _junction_sums(x, r0, r1, mass, payload, zj, off):
-    """zj[off + 3c + (0, 1, 2)] <- Z[:, 0]·x[:, c], Z[:, 1]·x[:, c], w·x[:, c] over [r0, r1).
-    Reductions: reassociation lets them vectorise (round-off level differences only)."""
-    for c in range(2):
-        s0 = 0.0
-        s1 = 0.0
-        s2 = 0.0
-        for i in range(r0, r1):
-            s0 += mass[i, 8] * x[i, c]
-            s1 += mass[i, 9] * x[i, c]
-            s2 += mass[i, 10] * x[i, c]
-        zj[off + 3 * c] = s0
-        zj[off + 3 * c + 1] = s1
-        zj[off + 3 * c + 2] = s2 if payload else 0.0
-
-
-@njit(cache=True, fastmath={"contract"}, error_model="numpy")
-def _body_solve(x, r0, r1, l, mass, mu, ib, zj, off):
-    """x[r0:r1] <- (M̄ + μ e eᵀ)⁻¹ D⁻¹ x over one body's interior rows (D = diag(1, l, …)
-    scales the slope rows), with the payload term by Sherman–Morrison (w = M̄⁻¹ e, e at row
-    ib, or none if ib < 0).  Before the solve, zj[off + 3c + (0, 1, 2)] <- (Zᵀ D⁻¹ x,
-    wᵀ D⁻¹ x) of column c: the coupling of the interior right-hand side into the junction
-    (off < 0: no junction, skipped)."""
-    il = 1.0 / l
-    for i in range(r0 + 1, r1, 2):
-        x[i, 0] *= il
-        x[i, 1] *= il
-    if off >= 0:
-        _junction_sums(x, r0, r1, mass, ib >= 0 and mu != 0.0, zj, off)
-    _solve(mass, x, r0, r1)
-    if ib >= 0 and mu != 0.0:
-        for c in range(2):
-            y = mu * x[ib, c]
-            for i in range(r0, r1):
-                x[i, c] -= y * mass[i, 10]
-
-
-@njit(cache=True, fastmath={"contract"}, error_model="numpy")
+@njit(cache=True, _nrt=False, fastmath={"contract"}, error_model="numpy")
 def _mass_solve(a, P, I, W, mass):
     """a <- M(t)⁻¹ a without refactorising (DESIGN §4: per body, the mass matrix is constant).
     Body i's block is l_i D M̄_i D with M̄_i the assembly of ρA M̄ at unit length and
     D = diag(1, l_i, …) on (position, gradient) rows; the payload adds m_p e eᵀ to the body
-    that holds the bottom node.  The two bodies meet at the junction rows [ja, ja+2) and are
-    coupled through a 2x2 Schur complement: with Z = M̄_ii⁻¹ M̄_ij, S̄ = M̄_jj − M̄_ji Z (unit
-    length, precomputed), S_i = l_i D_j S̄_i D_j, D_j = diag(1, l_i).  Prescribed rows carry
-    identity rows in M̄ and hold the prescribed acceleration on entry."""
+    that holds the bottom node (Sherman–Morrison: w = M̄⁻¹ e, e at the bottom position row).
+    The two bodies meet at the junction rows [ja, ja+2) and are coupled through a 2x2 Schur
+    complement: with Z = M̄_ii⁻¹ M̄_ij, S̄ = M̄_jj − M̄_ji Z (unit length, precomputed),
+    S_i = l_i D_j S̄_i D_j, D_j = diag(1, l_i).  Prescribed rows carry identity rows in M̄
+    and hold the prescribed acceleration on entry.  The D⁻¹ scalings ride in the sweeps of
+    _solve and in the final per-body loops (one pass a body for both columns)."""
     n = a.shape[0]
     ja = I[I_JA]
     la = W[0]
@@ -242,20 +212,46 @@ def _mass_solve(a, P, I, W, mass):
     ib = 2 * (I[I_NA] + I[I_NB]) if pay else -1
     a[0, 0] *= la                                  # prescribed: u_p = l a_p (see docstring)
     a[0, 1] *= la
-    if ja < 0:                                     # one body
+    if ja < 0:                                     # one body: x = D⁻¹ (M̄ + μ e eᵀ)⁻¹ D⁻¹ a / l
         mu = P[P_MP] / la if pay else 0.0
         mu = mu / (1.0 + mu * P[P_J + 6])
-        _body_solve(a, 0, n, la, mass, mu, ib, W, -1)
         il = 1.0 / la
-        for i in range(n):
-            f = il * il if (i & 1) else il
-            a[i, 0] *= f
-            a[i, 1] *= f
+        if ib >= 0 and mu != 0.0:
+            _solve(mass, a, 0, n, il, 1.0, 1.0)
+            y0 = mu * a[ib, 0]
+            y1 = mu * a[ib, 1]
+            for i in range(n):
+                f = il * il if (i & 1) else il
+                a[i, 0] = (a[i, 0] - y0 * mass[i, 10]) * f
+                a[i, 1] = (a[i, 1] - y1 * mass[i, 10]) * f
+        else:
+            _solve(mass, a, 0, n, il, il, il * il)
         return
     mu = P[P_MP] / lb if pay else 0.0
     mu = mu / (1.0 + mu * P[P_J + 6])                    # μ / (1 + μ γ)
-    _body_solve(a, 0, ja, la, mass, 0.0, -1, W, 40)
-    _body_solve(a, ja + 2, n, lb, mass, mu, ib, W, 46)
+    ila = 1.0 / la
+    ilb = 1.0 / lb
+    # y_i = M̄_ii⁻¹ D⁻¹ a_i (body B without the payload term: applied below)
+    _solve(mass, a, 0, ja, ila, 1.0, 1.0)
+    _solve(mass, a, ja + 2, n, ilb, 1.0, 1.0)
+    # the coupling of each interior right-hand side into the junction, from the solutions:
+    # Zᵀ D⁻¹ a_i = M̄_ji y_i (M̄ symmetric), nonzero on the node next to the junction only
+    # (element N_A − 1 of A, element N_A of B; none from a prescribed row), and
+    # wᵀ D⁻¹ a_B = eᵀ y_B = y_B at the payload row
+    ca = P[P_RHOA]
+    cb = P[P_RHOA_B]
+    fa = 1.0 if I[I_NA] > 1 else 0.0              # row ja − 2 is the prescribed top
+    fb = 0.0 if (I[I_NB] == 1 and I[I_BOTTOM] == BOTTOM_PINNED) else 1.0   # the pinned bottom
+    for c in range(2):
+        ya0 = fa * a[ja - 2, c]
+        ya1 = a[ja - 1, c]
+        yb0 = fb * a[ja + 2, c]
+        yb1 = a[ja + 3, c]
+        W[40 + 3 * c] = ca * (_M[0, 2] * ya0 + _M[1, 2] * ya1)
+        W[41 + 3 * c] = ca * (_M[0, 3] * ya0 + _M[1, 3] * ya1)
+        W[46 + 3 * c] = cb * (_M[2, 0] * yb0 + _M[3, 0] * yb1)
+        W[47 + 3 * c] = cb * (_M[2, 1] * yb0 + _M[3, 1] * yb1)
+        W[48 + 3 * c] = a[ib, c] if (ib >= 0 and mu != 0.0) else 0.0
     # Schur complement of the junction, S = S_A + S_B(t), S̄_B(t) = S̄_B + μ' ζᵀζ
     z0 = P[P_J + 7]
     z1 = P[P_J + 8]
@@ -278,43 +274,62 @@ def _mass_solve(a, P, I, W, mass):
         W[53 + 2 * c] = x1
         a[ja, c] = x0
         a[ja + 1, c] = x1
-    # interiors: x_i = D⁻¹ [ y_i / l_i − Z_i(t) D_j x_J ],  Z_B(t) v = Z_B v − μ' w (ζ·v)
-    for body in range(2):
-        r0 = 0 if body == 0 else ja + 2
-        r1 = ja if body == 0 else n
-        l = la if body == 0 else lb
-        il = 1.0 / l
-        for c in range(2):
-            v0 = W[52 + 2 * c]
-            v1 = l * W[53 + 2 * c]
-            if body == 1 and mu != 0.0:
-                zv = mu * (z0 * v0 + z1 * v1)
-                for i in range(r0, r1):
-                    a[i, c] = a[i, c] * il - mass[i, 8] * v0 - mass[i, 9] * v1 + zv * mass[i, 10]
-            else:
-                for i in range(r0, r1):
-                    a[i, c] = a[i, c] * il - mass[i, 8] * v0 - mass[i, 9] * v1
-        for i in range(r0 + 1, r1, 2):
-            a[i, 0] *= il
-            a[i, 1] *= il
+    # interiors: x_i = D⁻¹ [ y'_i / l_i − Z_i(t) D_j x_J ] with y'_i = y_i − μ' w (wᵀ-row of
+    # y at ib) the payload's Sherman–Morrison term and Z_B(t) v = Z_B v − μ' w (ζ·v); one
+    # pass a body for both columns, the slope rows scaled by 1/l_i in it
+    v0a = W[52]
+    v1a = la * W[53]
+    v0b = W[54]
+    v1b = la * W[55]
+    for ii in range(0, ja):
+        i = np.uint64(ii)
+        so = ila if (ii & 1) else 1.0
+        a[i, 0] = (a[i, 0] * ila - mass[i, 8] * v0a - mass[i, 9] * v1a) * so
+        a[i, 1] = (a[i, 1] * ila - mass[i, 8] * v0b - mass[i, 9] * v1b) * so
+    v0a = W[52]
+    v1a = lb * W[53]
+    v0b = W[54]
+    v1b = lb * W[55]
+    if ib >= 0 and mu != 0.0:
+        y0 = mu * a[ib, 0]
+        y1 = mu * a[ib, 1]
+        zva = mu * (z0 * v0a + z1 * v1a)
+        zvb = mu * (z0 * v0b + z1 * v1b)
+        for ii in range(ja + 2, n):
+            i = np.uint64(ii)
+            so = ilb if (ii & 1) else 1.0
+            wi = mass[i, 10]
+            a[i, 0] = ((a[i, 0] - y0 * wi) * ilb - mass[i, 8] * v0a - mass[i, 9] * v1a
+                       + zva * wi) * so
+            a[i, 1] = ((a[i, 1] - y1 * wi) * ilb - mass[i, 8] * v0b - mass[i, 9] * v1b
+                       + zvb * wi) * so
+    else:
+        for ii in range(ja + 2, n):
+            i = np.uint64(ii)
+            so = ilb if (ii & 1) else 1.0
+            a[i, 0] = (a[i, 0] * ilb - mass[i, 8] * v0a - mass[i, 9] * v1a) * so
+            a[i, 1] = (a[i, 1] * ilb - mass[i, 8] * v0b - mass[i, 9] * v1b) * so
 
 
-@njit(cache=True, fastmath={"contract"}, error_model="numpy")
+@njit(cache=True, _nrt=False, fastmath={"contract"}, error_model="numpy")
 def _axial_rows(w, k0, k1, l, ea, ei, mg, paper, tension):
     """Element rows of cax K̄_l e + cb K̄_t e + m g ∫S for the elements [k0, k1) of one body,
-    from the node arrays w[0:4] = (x, z, x', z') into w[4:10] = (r0x, r0z, r1x, r1z, r3x,
-    r3z); r2 = −r0 up to gravity.  Unit-stride and branch-free, so the loop is vectorised
-    (0.1 µs for 40 elements against 0.4–0.5 µs for the scalar loop over the (n, 2) state)."""
+    from the node arrays w[0:4] = (x, z, x', z') into w[4:11] = (r0x, r0z, r1x, r1z, r3x,
+    r3z, r2z); r2x = −r0x.  Unit-stride and branch-free, so the loop is vectorised (0.1 µs
+    for 40 elements against 0.4–0.5 µs for the scalar loop over the (n, 2) state; the
+    unsigned index spares the wraparound select that keeps the compiler from it)."""
     eal = ea / l
     cb = ei / (l * l * l)
     pf = 1.0 if paper else 0.0                   # a blend, not a branch: the loop vectorises
-    for k in range(k0, k1):
-        dx = w[0, k + 1] - w[0, k]
-        dz = w[1, k + 1] - w[1, k]
+    for kk in range(k0, k1):
+        k = np.uint64(kk)
+        k1u = k + np.uint64(1)
+        dx = w[0, k1u] - w[0, k]
+        dz = w[1, k1u] - w[1, k]
         ax = l * w[2, k]
         az = l * w[3, k]
-        bx = l * w[2, k + 1]
-        bz = l * w[3, k + 1]
+        bx = l * w[2, k1u]
+        bz = l * w[3, k1u]
         # mean length s² = eᵀ K̄_l e, K̄_l = (1/30)[[36,3,-36,3],[3,4,-3,-1],[-36,-3,36,-3],
         # [3,-1,-3,4]]; or the chord d of Eq. (17)
         s_mean = np.sqrt((36.0 * (dx * dx + dz * dz) - 6.0 * (dx * (ax + bx) + dz * (az + bz))
@@ -330,39 +345,48 @@ def _axial_rows(w, k0, k1, l, ea, ei, mg, paper, tension):
         cd = (4.0 / 30.0) * cax + 4.0 * cb
         ce = (-1.0 / 30.0) * cax + 2.0 * cb
         w[4, k] = ca * dx + cbb * (ax + bx)
-        w[5, k] = ca * dz + cbb * (az + bz) + 0.5 * mg
+        r0z = ca * dz + cbb * (az + bz) + 0.5 * mg
+        w[5, k] = r0z
+        w[10, k] = r0z - mg
         w[6, k] = l * (cc * dx + cd * ax + ce * bx)
         w[7, k] = l * (cc * dz + cd * az + ce * bz + mg * (1.0 / 12.0))
         w[8, k] = l * (cc * dx + ce * ax + cd * bx)
         w[9, k] = l * (cc * dz + ce * az + cd * bz - mg * (1.0 / 12.0))
 
 
-@njit(cache=True, fastmath={"contract"}, error_model="numpy")
-def _scatter_rows(f, w, k0, k1, mg):
-    """f -= Tᵀ-assembled element rows of the elements [k0, k1) (gravity m g of each)."""
-    for k in range(k0, k1):
-        i0 = 2 * k
-        f[i0, 0] -= w[4, k]
-        f[i0, 1] -= w[5, k]
-        f[i0 + 1, 0] -= w[6, k]
-        f[i0 + 1, 1] -= w[7, k]
-        f[i0 + 2, 0] += w[4, k]
-        f[i0 + 2, 1] += w[5, k] - mg
-        f[i0 + 3, 0] -= w[8, k]
-        f[i0 + 3, 1] -= w[9, k]
+@njit(cache=True, _nrt=False, fastmath={"contract"}, error_model="numpy")
+def _gather_rows(f, w, ne):
+    """f <- −(Tᵀ-assembled element rows) of all ne elements (_axial_rows), every row of f
+    written: node i takes element i's rows 0, 1 and element i − 1's rows 2, 3, so there is
+    no zeroing pass and no read-modify-write chain between neighbouring elements."""
+    f[0, 0] = -w[4, 0]
+    f[0, 1] = -w[5, 0]
+    f[1, 0] = -w[6, 0]
+    f[1, 1] = -w[7, 0]
+    for ii in range(1, ne):
+        i = np.uint64(ii)
+        p = i - np.uint64(1)
+        f[2 * i, 0] = w[4, p] - w[4, i]
+        f[2 * i, 1] = w[10, p] - w[5, i]
+        f[2 * i + 1, 0] = -w[8, p] - w[6, i]
+        f[2 * i + 1, 1] = -w[9, p] - w[7, i]
+    f[2 * ne, 0] = w[4, ne - 1]
+    f[2 * ne, 1] = w[10, ne - 1]
+    f[2 * ne + 1, 0] = -w[8, ne - 1]
+    f[2 * ne + 1, 1] = -w[9, ne - 1]
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, _nrt=False, error_model="numpy")
 def _shape4(x):
     return 1 - 3 * x * x + 2 * x**3, x - 2 * x * x + x**3, 3 * x * x - 2 * x**3, -x * x + x**3
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, _nrt=False, error_model="numpy")
 def _dshape4(x):
     return -6 * x + 6 * x * x, 1 - 4 * x + 3 * x * x, 6 * x - 6 * x * x, -2 * x + 3 * x * x
 
 
-@njit(cache=True, fastmath={"contract"}, error_model="numpy")
+@njit(cache=True, _nrt=False, fastmath={"contract"}, error_model="numpy")
 def _drag_segment(q, v, k, l, ld, xa, xb, rho, diameter, cdn, cdt, f):
     """Morison drag per unit length, −½ρD C_dn |v_n| v_n − ½ρπD C_dt |v_t| v_t, on the part
     ξ ∈ [xa, xb] of element k against still fluid, by 3-point Gauss quadrature; v is the
@@ -403,14 +427,14 @@ def _drag_segment(q, v, k, l, ld, xa, xb, rho, diameter, cdn, cdt, f):
             f[i0 + a, 1] += sa * fz
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, _nrt=False, error_model="numpy")
 def _drag(q, v, k0, k1, l, ld, rho, diameter, cdn, cdt, f):
     """Drag on the whole of the elements [k0, k1) (see _drag_segment)."""
     for k in range(k0, k1):
         _drag_segment(q, v, k, l, ld, 0.0, 1.0, rho, diameter, cdn, cdt, f)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, _nrt=False, error_model="numpy")
 def _submerged_interval(q, k, l, level):
     """The part [a, b] ⊂ [0, 1] of element k below the water line (a = b: none), from the
     sign of z − level at its ends and a bisection of the cubic z(ξ) in between.  One crossing
@@ -436,7 +460,7 @@ def _submerged_interval(q, k, l, level):
     return (0.0, xc) if wet_lo else (xc, 1.0)
 
 
-@njit(cache=True, fastmath={"contract"}, error_model="numpy")
+@njit(cache=True, _nrt=False, fastmath={"contract"}, error_model="numpy")
 def _split_loads(q, v, P, I, lens, f, w):
     """Conventional reference (one body, fixed mesh; DESIGN §2.5): buoyancy and water drag on
     the part of each element below the water line, air drag on the rest, by quadrature split
@@ -470,7 +494,7 @@ def _split_loads(q, v, P, I, lens, f, w):
                               P[P_ACDN], P[P_ACDT], f)
 
 
-@njit(cache=True, fastmath={"contract"}, error_model="numpy")
+@njit(cache=True, _nrt=False, fastmath={"contract"}, error_model="numpy")
 def _split_mass(P, I, W, w, mass):
     """Conventional reference: M(t) = Σ m Tᵀ (M̄ + C_a (ρ_w/ρ) ∫_a^b SᵀS dξ) T + payload, with
     the wet part [a, b] of each element from _split_loads; refactorised at every evaluation
@@ -519,7 +543,7 @@ def _split_mass(P, I, W, w, mass):
     _factor(mb, mass, 0, n)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, _nrt=False, error_model="numpy")
 def submerged_fraction(depth, size):
     """Share of a payload of the given size under water when its centre is `depth` below
     the surface: a C¹ smooth step over one size (0 above, 1 below)."""
@@ -533,7 +557,7 @@ def submerged_fraction(depth, size):
     return x * x * (3.0 - 2.0 * x)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, _nrt=False, error_model="numpy")
 def _payload_forces(q, v, P, I, f):
     """Buoyancy ρ_w V g φ and drag −½ ρ C_d A |v| v on the payload at the bottom node, with
     φ the submerged fraction (smooth over the payload's size, a sphere of volume V) and
@@ -553,13 +577,14 @@ def _payload_forces(q, v, P, I, f):
         f[ib, 1] -= c * speed * v[ib, 1]
 
 
-@njit(cache=True, fastmath={"contract"}, error_model="numpy")
+@njit(cache=True, _nrt=False, fastmath={"contract"}, error_model="numpy")
 def _element_forces(q, v, P, I, lens, f, tension, w):
     """f <- generalised forces of the right-hand side (planar: columns x, z), without the
     VFE inertia terms (_vfe_velocity_terms); tension[k] <- axial tension of element k;
     w (22, n) is scratch.  Gravity (less buoyancy in water), axial (Eq. 17 as printed, or the
     mean length s), bending, drag and the payload.  The state is copied to node arrays, the
-    element rows computed in a vectorised loop (_axial_rows), then scattered into f.
+    element rows computed in a vectorised loop (_axial_rows), then gathered into f per node
+    (_gather_rows); drag and the payload are added after.
     Straight-line calls, one per body: with a loop over the bodies around them the compiler
     stops vectorising (0.67 µs -> 0.32 µs at N = 40)."""
     na = I[I_NA]
@@ -569,29 +594,32 @@ def _element_forces(q, v, P, I, lens, f, tension, w):
     ea = P[P_EA]
     ei = P[P_EI]
     paper = I[I_AXIAL] == AXIAL_PAPER
-    for i in range(ne + 1):
+    for ii in range(ne + 1):
+        i = np.uint64(ii)
         w[0, i] = q[2 * i, 0]
         w[1, i] = q[2 * i, 1]
         w[2, i] = q[2 * i + 1, 0]
         w[3, i] = q[2 * i + 1, 1]
-    for i in range(f.shape[0]):
-        f[i, 0] = 0.0
-        f[i, 1] = 0.0
+        w[16, i] = v[2 * i, 0]                   # v's node arrays: the ALE terms
+        w[17, i] = v[2 * i, 1]
+        w[18, i] = v[2 * i + 1, 0]
+        w[19, i] = v[2 * i + 1, 1]
     water = I[I_WATER] == WATER_BODY_B
     la = lens[0]
     _axial_rows(w, 0, na, la, ea, ei, rhoa * la * g, paper, tension)
-    _scatter_rows(f, w, 0, na, rhoa * la * g)
-    if I[I_WATER] == WATER_SPLIT:
-        _split_loads(q, v, P, I, lens, f, w)
-    elif P[P_AIR_RHO] > 0.0:
-        _drag(q, v, 0, na, la, lens[2], P[P_AIR_RHO], P[P_DIAM], P[P_ACDN], P[P_ACDT], f)
     if ne > na:
         lb = lens[1]
         # body B in water: buoyancy ρ_w A g folded into its weight
         area = np.pi * P[P_DIAM] ** 2 / 4.0
         mgb = lb * g * (rhoa - (P[P_RHOW] * area if water else 0.0))
         _axial_rows(w, na, ne, lb, ea, ei, mgb, paper, tension)
-        _scatter_rows(f, w, na, ne, mgb)
+    _gather_rows(f, w, ne)
+    if I[I_WATER] == WATER_SPLIT:
+        _split_loads(q, v, P, I, lens, f, w)
+    elif P[P_AIR_RHO] > 0.0:
+        _drag(q, v, 0, na, la, lens[2], P[P_AIR_RHO], P[P_DIAM], P[P_ACDN], P[P_ACDT], f)
+    if ne > na:
+        lb = lens[1]
         if water:
             _drag(q, v, na, ne, lb, lens[3], P[P_RHOW], P[P_DIAM], P[P_WCDN], P[P_WCDT], f)
         elif P[P_AIR_RHO] > 0.0:
@@ -601,27 +629,33 @@ def _element_forces(q, v, P, I, lens, f, tension, w):
         _payload_forces(q, v, P, I, f)
 
 
-@njit(cache=True, fastmath={"contract"}, error_model="numpy")
-def _vfe_velocity_terms(q, v, P, I, lens, f, y):
+@njit(cache=True, _nrt=False, fastmath={"contract"}, error_model="numpy")
+def _vfe_velocity_terms(q, v, P, I, lens, f, y, w):
     """The VFE inertia terms of Eq. (16) (ṁ M̄ ė, and 2 m M̄ Ṫ q̇ from ë = T q̈ + 2 Ṫ q̇) as a
     mass-matrix product: per element they are m Tᵀ M̄ T ŷ with ŷ = (r v, 3 r v' + r² q') on
     (position, gradient) rows and r = l̇/l of the element's body.  So M q̈ = F − Σ_i M_i ŷ_i,
     and with ȳ = ŷ of the body that owns each row (A owns the junction) q̈ = M⁻¹ F' − ȳ, where
     F' = F − M_B[:, J] (ŷ_B − ŷ_A)_J + m_p ȳ_bottom e (the payload is no element).
-    y[c, i] <- ȳ; f <- F'.  No M̄ products per element: the terms cost O(n) scalar work."""
+    y[c, i] <- ȳ; f <- F'.  No M̄ products per element: the terms cost O(n) scalar work.
+    w: the force kernel's scratch (for the ALE terms)."""
     na = I[I_NA]
     ne = na + I[I_NB]
     ja = 2 * na
     ra = lens[2] / lens[0]
     rb = lens[3] / lens[1] if ne > na else 0.0
-    for i in range(2 * (ne + 1)):
-        r = ra if i < ja + 2 else rb
-        if i & 1:
-            y[0, i] = 3.0 * r * v[i, 0] + r * r * q[i, 0]
-            y[1, i] = 3.0 * r * v[i, 1] + r * r * q[i, 1]
-        else:
+    # per node (position row, gradient row), one branch-free loop a body: A owns nodes
+    # 0..N_A (the junction), B the rest
+    for body in range(2):
+        r = ra if body == 0 else rb
+        n0 = 0 if body == 0 else na + 1
+        n1 = na + 1 if body == 0 else ne + 1
+        for kk in range(n0, n1):
+            i = np.uint64(2 * kk)
+            j = i + np.uint64(1)
             y[0, i] = r * v[i, 0]
             y[1, i] = r * v[i, 1]
+            y[0, j] = 3.0 * r * v[j, 0] + r * r * q[j, 0]
+            y[1, j] = 3.0 * r * v[j, 1] + r * r * q[j, 1]
     if ne > na and ra != rb:
         lb = lens[1]
         for c in range(2):
@@ -636,47 +670,98 @@ def _vfe_velocity_terms(q, v, P, I, lens, f, y):
         f[ib, 0] += P[P_MP] * y[0, ib]
         f[ib, 1] += P[P_MP] * y[1, ib]
     if I[I_VFE] == VFE_ALE:
-        _ale_terms(q, v, P, I, lens, f)
+        _ale_terms(q, v, P, I, lens, f, w)
 
 
-@njit(cache=True, fastmath={"contract"}, error_model="numpy")
-def _ale_terms(q, v, P, I, lens, f):
+@njit(cache=True, _nrt=False, fastmath={"contract"}, error_model="numpy")
+def _ale_rows(w, c, k0, k1, j0, l, ld, m):
+    """The ALE rows of direction c (x: 0, z: 1) of the elements [k0, k1) of one body (see
+    _ale_terms) into w[4+4c:8+4c] (the slope rows already × l), from the node arrays of q in
+    w[0:4] and of v in w[16:20]; j = j0 + (k − k0).  Per element the matrices
+    r (j CA0 + CA1) (antisymmetric: 6 entries, a..) and r² (j² CB0 + 2 j CB1 + CB2) (b..) are
+    formed from their integer entries (420 × the matrices of element.CONV_A, CONV_B: the
+    equivalence test checks them); rows 0 and 2 of the CB matrices are opposite, so their
+    product depends on e through (e0 − e2, e1, e3) only.  Unit-stride, branch-free: the loop
+    is vectorised over the elements (one direction a call: with both in one loop the
+    compiler gives up on the many runtime alias checks; 0.49 µs -> 0.15 µs for 20+20)."""
+    r = ld / l
+    ca = m * r / 420.0                    # the matrices below are 420 × CA, 420 × CB
+    cb = m * r * r / 420.0
+    for kk in range(k0, k1):
+        k = np.uint64(kk)                 # unsigned: no wraparound select, the loop vectorises
+        k1u = k + np.uint64(1)
+        j = float(j0 + (kk - k0))
+        jj = j * j
+        a01 = ca * (84.0 * j + 14.0)
+        a02 = ca * (420.0 * j + 210.0)
+        a03 = ca * (-84.0 * j - 35.0)
+        a12 = ca * (84.0 * j + 49.0)
+        a13 = ca * (-14.0 * j - 7.0)
+        a23 = ca * (84.0 * j + 70.0)
+        b00 = cb * (504.0 * jj + 504.0 * j + 144.0)
+        b01 = cb * (42.0 * jj + 84.0 * j + 30.0)
+        b03 = cb * (42.0 * jj - 12.0)
+        b11 = cb * (56.0 * jj + 28.0 * j + 8.0)
+        b13 = cb * (-14.0 * jj - 14.0 * j - 6.0)
+        b33 = cb * (56.0 * jj + 84.0 * j + 36.0)
+        # e = (r_k, l r'_k, r_k+1, l r'_k+1), ė = (v_k, l̇ r'_k + l v'_k, …) of direction c
+        e1 = l * w[2 + c, k]
+        e3 = l * w[2 + c, k1u]
+        s = w[c, k] - w[c, k1u]
+        d0 = w[16 + c, k]
+        d1 = ld * w[2 + c, k] + l * w[18 + c, k]
+        d2 = w[16 + c, k1u]
+        d3 = ld * w[2 + c, k1u] + l * w[18 + c, k1u]
+        g0 = a01 * d1 + a02 * d2 + a03 * d3 + (b00 * s + b01 * e1 + b03 * e3)
+        g1 = -a01 * d0 + a12 * d2 + a13 * d3 + (b01 * s + b11 * e1 + b13 * e3)
+        g2 = -a02 * d0 - a12 * d1 + a23 * d3 - (b00 * s + b01 * e1 + b03 * e3)
+        g3 = -a03 * d0 - a13 * d1 - a23 * d2 + (b03 * s + b13 * e1 + b33 * e3)
+        w[4 + 4 * c, k] = g0
+        w[5 + 4 * c, k] = l * g1
+        w[6 + 4 * c, k] = g2
+        w[7 + 4 * c, k] = l * g3
+
+
+@njit(cache=True, _nrt=False, fastmath={"contract"}, error_model="numpy")
+def _ale_terms(q, v, P, I, lens, f, w):
     """The terms that the material's kinetic energy adds to Eq. (16) when the nodes slide
     along the material: the material velocity is v = S ė − c(ξ) S_ξ e with c = (l̇/l)(j + ξ),
     j the element's index counted from the body's fixed end (the top for A, the bottom for
     B, negative there).  T = ½ m ∫|v|² dξ gives, on the right-hand side,
     m (C1 − C1ᵀ) ė + m C2 e with C1 = ∫ c Sᵀ S_ξ, C2 = ∫ c² S_ξᵀ S_ξ (the terms in ṁ and Ċ1
-    cancel for a constant α)."""
+    cancel for a constant α).  w (22, n) is scratch; w[0:4] and w[16:20] hold the node
+    arrays of q and v (copied by _element_forces).  The element rows are computed per body (_ale_rows) and gathered
+    per node (element k − 1's rows 2, 3 and element k's rows 0, 1)."""
     na = I[I_NA]
     nb = I[I_NB]
-    for body in range(2):
-        nel = na if body == 0 else nb
-        if nel == 0:
-            continue
-        l = lens[body]
-        ld = lens[2 + body]
-        if ld == 0.0:
-            continue
-        r = ld / l
-        m = (P[P_RHOA] if body == 0 else P[P_RHOA_B]) * l
-        k0 = 0 if body == 0 else na
-        for kl in range(nel):
-            j = float(kl) if body == 0 else float(kl - nel)
-            i0 = 2 * (k0 + kl)
-            for c in range(2):
-                e = (q[i0, c], l * q[i0 + 1, c], q[i0 + 2, c], l * q[i0 + 3, c])
-                ed = (v[i0, c], ld * q[i0 + 1, c] + l * v[i0 + 1, c], v[i0 + 2, c],
-                      ld * q[i0 + 3, c] + l * v[i0 + 3, c])
-                for a in range(4):
-                    g = 0.0
-                    for b in range(4):
-                        g += r * (j * _CA0[a, b] + _CA1[a, b]) * ed[b]
-                        g += r * r * (j * j * _CB0[a, b] + 2.0 * j * _CB1[a, b]
-                                      + _CB2[a, b]) * e[b]
-                    f[i0 + a, c] += m * g * (l if (a & 1) else 1.0)
+    ne = na + nb
+    la = lens[0]
+    lb = lens[1]
+    lda = lens[2]
+    ldb = lens[3] if nb > 0 else 0.0
+    if lda == 0.0 and ldb == 0.0:
+        return
+    # a body at rest (l̇ = 0) gives r = 0: zero rows
+    _ale_rows(w, 0, 0, na, 0, la, lda, P[P_RHOA] * la)
+    _ale_rows(w, 1, 0, na, 0, la, lda, P[P_RHOA] * la)
+    if nb > 0:
+        _ale_rows(w, 0, na, ne, -nb, lb, ldb, P[P_RHOA_B] * lb)
+        _ale_rows(w, 1, na, ne, -nb, lb, ldb, P[P_RHOA_B] * lb)
+    for c in range(2):
+        f[0, c] += w[4 + 4 * c, 0]
+        f[1, c] += w[5 + 4 * c, 0]
+        f[2 * ne, c] += w[6 + 4 * c, ne - 1]
+        f[2 * ne + 1, c] += w[7 + 4 * c, ne - 1]
+    for ii in range(1, ne):
+        i = np.uint64(ii)
+        p = i - np.uint64(1)
+        f[2 * i, 0] += w[4, i] + w[6, p]
+        f[2 * i + 1, 0] += w[5, i] + w[7, p]
+        f[2 * i, 1] += w[8, i] + w[10, p]
+        f[2 * i + 1, 1] += w[9, i] + w[11, p]
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, _nrt=False, error_model="numpy")
 def _accel(t, q, v, a, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work, tension,
            react):
     """a <- q̈ at time t; writes the prescribed rows of q and v (top, pinned bottom) and
@@ -709,7 +794,7 @@ def _accel(t, q, v, a, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work
         _split_mass(P, I, W, work, mass)
     vfe = W[2] != 0.0 or W[3] != 0.0
     if vfe:
-        _vfe_velocity_terms(q, v, P, I, W, a, work[14:16])
+        _vfe_velocity_terms(q, v, P, I, W, a, work[14:16], work)
     for c in range(nd):
         # solved for z = q̈ + ȳ (see _vfe_velocity_terms): prescribed rows hold a_p + ȳ_p
         ac = W[32 + c] + (work[14 + c, 0] if vfe else 0.0)
@@ -720,7 +805,7 @@ def _accel(t, q, v, a, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work
         if pinned:
             a[ib, c] = work[14 + c, ib] if vfe else 0.0
     if split:
-        _solve(mass, a, 0, a.shape[0])
+        _solve(mass, a, 0, a.shape[0], 1.0, 1.0, 1.0)
     else:
         _mass_solve(a, P, I, W, mass)
     for c in range(nd):
@@ -734,7 +819,7 @@ def _accel(t, q, v, a, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work
             a[i, 1] -= work[15, i]
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, _nrt=False, error_model="numpy")
 def _nominal_dt(t, P, I, W):
     """Dimensional step at time t: fixed, or Δt* under the time map t = T_R t* (DESIGN §2.3)."""
     mode = I[I_STEP]
@@ -767,7 +852,7 @@ def _nominal_dt(t, P, I, W):
     return tr0 * (ts + dts) / den - t
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, _nrt=False, error_model="numpy")
 def _rk4_step(t, h, q, v, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work, tension,
               react, wq, wv, ka, sq, sa):
     """One classical RK4 step of (q, v) in place; wq, wv, ka, sq, sa are scratch arrays.
@@ -811,7 +896,7 @@ def _rk4_step(t, h, q, v, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, w
         vf[i] += h6 * (saf[i] + kf[i])
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, _nrt=False, error_model="numpy")
 def _verlet_step(t, h, q, v, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work, tension,
                  react, ka, vh, vp):
     """One velocity-Verlet (Störmer–Verlet) step, one force evaluation: ka holds a(t, q, v) on
@@ -835,7 +920,7 @@ def _verlet_step(t, h, q, v, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass
         vf[i] = vhf[i] + hh * kf[i]
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, _nrt=False, error_model="numpy")
 def _sigma_star(P, I, W):
     """Eq. (26), σ* = (α_s/√(L g))(α_s t/L_s), with α_s t written as L_s(t) - L_s(0) so that a
     time table of α is covered; s is the body that is shorter now."""
@@ -852,7 +937,7 @@ def _sigma_star(P, I, W):
     return abs(als) * abs(ls - ls0) / (np.sqrt(P[P_L] * g) * ls)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, _nrt=False, error_model="numpy")
 def _diverged(q, limit):
     for i in range(q.shape[0]):
         for c in range(q.shape[1]):
@@ -862,7 +947,7 @@ def _diverged(q, limit):
     return False
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, _nrt=False, error_model="numpy")
 def _level_at(t, lv_t, lv_z):
     """The water level at t from a table (piecewise linear, held beyond its ends)."""
     m = lv_t.shape[0]
@@ -878,7 +963,7 @@ def _level_at(t, lv_t, lv_z):
     return lv_z[j] + u * (lv_z[j + 1] - lv_z[j])
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, _nrt=False, error_model="numpy")
 def _advance(t, q, v, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work, tension,
              react, wq, wv, ka, sq, sa, sample_t, out_pos, out_tan, out_ten, out_top, out_bnd,
              lv_t, lv_z):
@@ -942,7 +1027,7 @@ def _advance(t, q, v, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work,
     return STATUS_OK, t, sample_t.shape[0], nsteps
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, _nrt=False, error_model="numpy")
 def _energy(t, q, v, P, I, sch_t, sch_la, sch_alpha, W, out):
     """out <- [kinetic, axial strain, bending, gravity potential] of the state (the kinetic
     energy of a VFE body is ½ m ėᵀ M̄ ė with ė = Ṫ q + T q̇; in water with added mass, and the
