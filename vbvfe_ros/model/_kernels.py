@@ -24,6 +24,20 @@ import numpy as np
 from numba import njit
 
 
+def _without_refcounts():
+    """The options that switch numba's reference-counting runtime off, if this numba takes
+    them (`_nrt` is not a documented option: a numba without it compiles the kernels with the
+    runtime, slower but the same numbers)."""
+    try:
+        njit(_nrt=False)(lambda x: x + 1.0)(1.0)
+        return {"_nrt": False}
+    except Exception:                     # noqa: BLE001 - any refusal: go without
+        return {}
+
+
+_FAST = _without_refcounts()
+
+
 # float parameter slots
 P_EA, P_EI, P_RHOA, P_G, P_L, P_MP, P_BX, P_BZ, P_TRF, P_DTSTAR, P_DT0, P_TR0, P_ALS0, P_LA0 = range(14)
 # the shortest element length at which the step is P_DT0 (STEP_COURANT)
@@ -61,7 +75,7 @@ _G4X = 0.5 * (np.polynomial.legendre.leggauss(4)[0] + 1.0)
 _G4W = 0.5 * np.polynomial.legendre.leggauss(4)[1]
 
 
-@njit(cache=True, _nrt=False, error_model="numpy")
+@njit(cache=True, **_FAST, error_model="numpy")
 def _length_a(t, sch_t, sch_la, sch_alpha):
     """L_A(t) and α(t) from a piecewise-constant α table (breakpoints sch_t, L_A there)."""
     j = 0
@@ -71,7 +85,7 @@ def _length_a(t, sch_t, sch_la, sch_alpha):
     return sch_la[j] + sch_alpha[j] * (t - sch_t[j]), sch_alpha[j]
 
 
-@njit(cache=True, _nrt=False, error_model="numpy")
+@njit(cache=True, **_FAST, error_model="numpy")
 def _top_motion(t, tr_t, tr_c, out, off):
     """Top position, velocity, acceleration (x, z) into out[off:off+2], [off+4:off+6],
     [off+8:off+10], from cubic pieces c0 + c1 τ + c2 τ² + c3 τ³.  Beyond the last break the
@@ -92,7 +106,7 @@ def _top_motion(t, tr_t, tr_c, out, off):
         out[off + 8 + c] = 0.0 if held else 2.0 * a2 + 6.0 * tau * a3
 
 
-@njit(cache=True, _nrt=False, error_model="numpy")
+@njit(cache=True, **_FAST, error_model="numpy")
 def _body_lengths(t, P, I, sch_t, sch_la, sch_alpha, out):
     """out = [l_A, l_B, ldot_A, ldot_B, L_A, L_B, alpha]."""
     na = I[I_NA]
@@ -112,7 +126,7 @@ def _body_lengths(t, P, I, sch_t, sch_la, sch_alpha, out):
     out[6] = alpha
 
 
-@njit(cache=True, _nrt=False, fastmath={"contract"}, error_model="numpy")
+@njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
 def _factor(mband, band, r0, r1):
     """LDLᵀ of the banded SPD block rows [r0, r1) of a matrix given by its lower band
     (mband[i, j] = M[i, i-j], entries reaching before r0 ignored), into band:
@@ -149,7 +163,7 @@ def _factor(mband, band, r0, r1):
         p11, p12 = l1, l2
 
 
-@njit(cache=True, _nrt=False, fastmath={"contract"}, error_model="numpy")
+@njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
 def _solve(band, x, r0, r1, s_in, s_even, s_odd):
     """In place on the rows [r0, r1) (r0 even): x <- S_out M⁻¹ S_in x for both columns
     (x, z), from the factors of that block in band (see _factor); S_in scales the odd
@@ -193,7 +207,7 @@ def _solve(band, x, r0, r1, s_in, s_even, s_odd):
         x[i, 1] = yb * so
 
 
-@njit(cache=True, _nrt=False, fastmath={"contract"}, error_model="numpy")
+@njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
 def _mass_solve(a, P, I, W, mass):
     """a <- M(t)⁻¹ a without refactorising (DESIGN §4: per body, the mass matrix is constant).
     Body i's block is l_i D M̄_i D with M̄_i the assembly of ρA M̄ at unit length and
@@ -311,7 +325,7 @@ def _mass_solve(a, P, I, W, mass):
             a[i, 1] = (a[i, 1] * ilb - mass[i, 8] * v0b - mass[i, 9] * v1b) * so
 
 
-@njit(cache=True, _nrt=False, fastmath={"contract"}, error_model="numpy")
+@njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
 def _axial_rows(w, k0, k1, l, ea, ei, mg, paper, tension):
     """Element rows of cax K̄_l e + cb K̄_t e + m g ∫S for the elements [k0, k1) of one body,
     from the node arrays w[0:4] = (x, z, x', z') into w[4:11] = (r0x, r0z, r1x, r1z, r3x,
@@ -354,7 +368,7 @@ def _axial_rows(w, k0, k1, l, ea, ei, mg, paper, tension):
         w[9, k] = l * (cc * dz + ce * az + cd * bz - mg * (1.0 / 12.0))
 
 
-@njit(cache=True, _nrt=False, fastmath={"contract"}, error_model="numpy")
+@njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
 def _gather_rows(f, w, ne):
     """f <- −(Tᵀ-assembled element rows) of all ne elements (_axial_rows), every row of f
     written: node i takes element i's rows 0, 1 and element i − 1's rows 2, 3, so there is
@@ -376,17 +390,17 @@ def _gather_rows(f, w, ne):
     f[2 * ne + 1, 1] = -w[9, ne - 1]
 
 
-@njit(cache=True, _nrt=False, error_model="numpy")
+@njit(cache=True, **_FAST, error_model="numpy")
 def _shape4(x):
     return 1 - 3 * x * x + 2 * x**3, x - 2 * x * x + x**3, 3 * x * x - 2 * x**3, -x * x + x**3
 
 
-@njit(cache=True, _nrt=False, error_model="numpy")
+@njit(cache=True, **_FAST, error_model="numpy")
 def _dshape4(x):
     return -6 * x + 6 * x * x, 1 - 4 * x + 3 * x * x, 6 * x - 6 * x * x, -2 * x + 3 * x * x
 
 
-@njit(cache=True, _nrt=False, fastmath={"contract"}, error_model="numpy")
+@njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
 def _drag_segment(q, v, k, l, ld, xa, xb, rho, diameter, cdn, cdt, f):
     """Morison drag per unit length, −½ρD C_dn |v_n| v_n − ½ρπD C_dt |v_t| v_t, on the part
     ξ ∈ [xa, xb] of element k against still fluid, by 3-point Gauss quadrature; v is the
@@ -427,14 +441,14 @@ def _drag_segment(q, v, k, l, ld, xa, xb, rho, diameter, cdn, cdt, f):
             f[i0 + a, 1] += sa * fz
 
 
-@njit(cache=True, _nrt=False, error_model="numpy")
+@njit(cache=True, **_FAST, error_model="numpy")
 def _drag(q, v, k0, k1, l, ld, rho, diameter, cdn, cdt, f):
     """Drag on the whole of the elements [k0, k1) (see _drag_segment)."""
     for k in range(k0, k1):
         _drag_segment(q, v, k, l, ld, 0.0, 1.0, rho, diameter, cdn, cdt, f)
 
 
-@njit(cache=True, _nrt=False, error_model="numpy")
+@njit(cache=True, **_FAST, error_model="numpy")
 def _submerged_interval(q, k, l, level):
     """The part [a, b] ⊂ [0, 1] of element k below the water line (a = b: none), from the
     sign of z − level at its ends and a bisection of the cubic z(ξ) in between.  One crossing
@@ -460,7 +474,7 @@ def _submerged_interval(q, k, l, level):
     return (0.0, xc) if wet_lo else (xc, 1.0)
 
 
-@njit(cache=True, _nrt=False, fastmath={"contract"}, error_model="numpy")
+@njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
 def _split_loads(q, v, P, I, lens, f, w):
     """Conventional reference (one body, fixed mesh; DESIGN §2.5): buoyancy and water drag on
     the part of each element below the water line, air drag on the rest, by quadrature split
@@ -494,7 +508,7 @@ def _split_loads(q, v, P, I, lens, f, w):
                               P[P_ACDN], P[P_ACDT], f)
 
 
-@njit(cache=True, _nrt=False, fastmath={"contract"}, error_model="numpy")
+@njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
 def _split_mass(P, I, W, w, mass):
     """Conventional reference: M(t) = Σ m Tᵀ (M̄ + C_a (ρ_w/ρ) ∫_a^b SᵀS dξ) T + payload, with
     the wet part [a, b] of each element from _split_loads; refactorised at every evaluation
@@ -543,7 +557,7 @@ def _split_mass(P, I, W, w, mass):
     _factor(mb, mass, 0, n)
 
 
-@njit(cache=True, _nrt=False, error_model="numpy")
+@njit(cache=True, **_FAST, error_model="numpy")
 def submerged_fraction(depth, size):
     """Share of a payload of the given size under water when its centre is `depth` below
     the surface: a C¹ smooth step over one size (0 above, 1 below)."""
@@ -557,7 +571,7 @@ def submerged_fraction(depth, size):
     return x * x * (3.0 - 2.0 * x)
 
 
-@njit(cache=True, _nrt=False, error_model="numpy")
+@njit(cache=True, **_FAST, error_model="numpy")
 def _payload_forces(q, v, P, I, f):
     """Buoyancy ρ_w V g φ and drag −½ ρ C_d A |v| v on the payload at the bottom node, with
     φ the submerged fraction (smooth over the payload's size, a sphere of volume V) and
@@ -577,7 +591,7 @@ def _payload_forces(q, v, P, I, f):
         f[ib, 1] -= c * speed * v[ib, 1]
 
 
-@njit(cache=True, _nrt=False, fastmath={"contract"}, error_model="numpy")
+@njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
 def _element_forces(q, v, P, I, lens, f, tension, w):
     """f <- generalised forces of the right-hand side (planar: columns x, z), without the
     VFE inertia terms (_vfe_velocity_terms); tension[k] <- axial tension of element k;
@@ -629,7 +643,7 @@ def _element_forces(q, v, P, I, lens, f, tension, w):
         _payload_forces(q, v, P, I, f)
 
 
-@njit(cache=True, _nrt=False, fastmath={"contract"}, error_model="numpy")
+@njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
 def _vfe_velocity_terms(q, v, P, I, lens, f, y, w):
     """The VFE inertia terms of Eq. (16) (ṁ M̄ ė, and 2 m M̄ Ṫ q̇ from ë = T q̈ + 2 Ṫ q̇) as a
     mass-matrix product: per element they are m Tᵀ M̄ T ŷ with ŷ = (r v, 3 r v' + r² q') on
@@ -673,7 +687,7 @@ def _vfe_velocity_terms(q, v, P, I, lens, f, y, w):
         _ale_terms(q, v, P, I, lens, f, w)
 
 
-@njit(cache=True, _nrt=False, fastmath={"contract"}, error_model="numpy")
+@njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
 def _ale_rows(w, c, k0, k1, j0, l, ld, m):
     """The ALE rows of direction c (x: 0, z: 1) of the elements [k0, k1) of one body (see
     _ale_terms) into w[4+4c:8+4c] (the slope rows already × l), from the node arrays of q in
@@ -722,7 +736,7 @@ def _ale_rows(w, c, k0, k1, j0, l, ld, m):
         w[7 + 4 * c, k] = l * g3
 
 
-@njit(cache=True, _nrt=False, fastmath={"contract"}, error_model="numpy")
+@njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
 def _ale_terms(q, v, P, I, lens, f, w):
     """The terms that the material's kinetic energy adds to Eq. (16) when the nodes slide
     along the material: the material velocity is v = S ė − c(ξ) S_ξ e with c = (l̇/l)(j + ξ),
@@ -761,7 +775,7 @@ def _ale_terms(q, v, P, I, lens, f, w):
         f[2 * i + 1, 1] += w[9, i] + w[11, p]
 
 
-@njit(cache=True, _nrt=False, error_model="numpy")
+@njit(cache=True, **_FAST, error_model="numpy")
 def _accel(t, q, v, a, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work, tension,
            react):
     """a <- q̈ at time t; writes the prescribed rows of q and v (top, pinned bottom) and
@@ -819,7 +833,7 @@ def _accel(t, q, v, a, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work
             a[i, 1] -= work[15, i]
 
 
-@njit(cache=True, _nrt=False, error_model="numpy")
+@njit(cache=True, **_FAST, error_model="numpy")
 def _nominal_dt(t, P, I, W):
     """Dimensional step at time t: fixed, or Δt* under the time map t = T_R t* (DESIGN §2.3)."""
     mode = I[I_STEP]
@@ -852,7 +866,7 @@ def _nominal_dt(t, P, I, W):
     return tr0 * (ts + dts) / den - t
 
 
-@njit(cache=True, _nrt=False, error_model="numpy")
+@njit(cache=True, **_FAST, error_model="numpy")
 def _rk4_step(t, h, q, v, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work, tension,
               react, wq, wv, ka, sq, sa):
     """One classical RK4 step of (q, v) in place; wq, wv, ka, sq, sa are scratch arrays.
@@ -896,7 +910,7 @@ def _rk4_step(t, h, q, v, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, w
         vf[i] += h6 * (saf[i] + kf[i])
 
 
-@njit(cache=True, _nrt=False, error_model="numpy")
+@njit(cache=True, **_FAST, error_model="numpy")
 def _verlet_step(t, h, q, v, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work, tension,
                  react, ka, vh, vp):
     """One velocity-Verlet (Störmer–Verlet) step, one force evaluation: ka holds a(t, q, v) on
@@ -920,7 +934,7 @@ def _verlet_step(t, h, q, v, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass
         vf[i] = vhf[i] + hh * kf[i]
 
 
-@njit(cache=True, _nrt=False, error_model="numpy")
+@njit(cache=True, **_FAST, error_model="numpy")
 def _sigma_star(P, I, W):
     """Eq. (26), σ* = (α_s/√(L g))(α_s t/L_s), with α_s t written as L_s(t) - L_s(0) so that a
     time table of α is covered; s is the body that is shorter now."""
@@ -937,7 +951,7 @@ def _sigma_star(P, I, W):
     return abs(als) * abs(ls - ls0) / (np.sqrt(P[P_L] * g) * ls)
 
 
-@njit(cache=True, _nrt=False, error_model="numpy")
+@njit(cache=True, **_FAST, error_model="numpy")
 def _diverged(q, limit):
     for i in range(q.shape[0]):
         for c in range(q.shape[1]):
@@ -947,7 +961,7 @@ def _diverged(q, limit):
     return False
 
 
-@njit(cache=True, _nrt=False, error_model="numpy")
+@njit(cache=True, **_FAST, error_model="numpy")
 def _level_at(t, lv_t, lv_z):
     """The water level at t from a table (piecewise linear, held beyond its ends)."""
     m = lv_t.shape[0]
@@ -963,7 +977,7 @@ def _level_at(t, lv_t, lv_z):
     return lv_z[j] + u * (lv_z[j + 1] - lv_z[j])
 
 
-@njit(cache=True, _nrt=False, error_model="numpy")
+@njit(cache=True, **_FAST, error_model="numpy")
 def _advance(t, q, v, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work, tension,
              react, wq, wv, ka, sq, sa, sample_t, out_pos, out_tan, out_ten, out_top, out_bnd,
              lv_t, lv_z):
@@ -1027,7 +1041,7 @@ def _advance(t, q, v, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work,
     return STATUS_OK, t, sample_t.shape[0], nsteps
 
 
-@njit(cache=True, _nrt=False, error_model="numpy")
+@njit(cache=True, **_FAST, error_model="numpy")
 def _energy(t, q, v, P, I, sch_t, sch_la, sch_alpha, W, out):
     """out <- [kinetic, axial strain, bending, gravity potential] of the state (the kinetic
     energy of a VFE body is ½ m ėᵀ M̄ ė with ė = Ṫ q + T q̇; in water with added mass, and the
