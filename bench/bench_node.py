@@ -46,7 +46,7 @@ def headless_rtf(seconds):
 
 def run_fast(seconds):
     domain = new_domain()
-    client = Client(domain)
+    client = Client(domain, topics=("/clock",))
     proc = start_node(domain, {**SCENE, "real_time_factor": 0.0, "diagnostics_rate": 1.0})
     try:
         assert client.wait_for_node(120)
@@ -61,7 +61,9 @@ def run_fast(seconds):
 
 def run_real_time(seconds):
     domain = new_domain()
-    client = Client(domain)
+    # a light client: what it receives is what it measures (a client that decodes all
+    # eight topics at 100 Hz is itself the bottleneck of a jitter measurement)
+    client = Client(domain, topics=("/clock", "/tether/top_force", "/tether/top_pose"))
     proc = start_node(domain, {**SCENE, "real_time_factor": 1.0, "publish_rate": 100.0},
                       log=os.environ.get("BENCH_NODE_LOG"))
     try:
@@ -124,7 +126,8 @@ def main():
         "# sim_node under load", "",
         "Scene: the shipped parameters with the drone hovering 4 m above still water "
         "(VB-VFE [20, 20], N = 40, RK4, `dt: auto`, water-line tracking, 100 Hz output, "
-        "markers 10 Hz). One client process on a private DDS domain, localhost only. "
+        "markers 10 Hz). One client process on a private DDS domain, localhost only, that "
+        "subscribes only what it measures (/clock; top force and top pose for the latency). "
         f"Measured over {args.seconds:g} s of wall time each, on a shared 2-core machine.", "",
         "| quantity | value |", "|---|---|",
         f"| real-time factor at `real_time_factor: 0` | {fast:.1f} |",

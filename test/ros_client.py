@@ -77,7 +77,8 @@ class Client:
         "/diagnostics": ("diagnostic_msgs.msg", "DiagnosticArray"),
     }
 
-    def __init__(self, domain):
+    def __init__(self, domain, topics=None):
+        """topics: the outputs to subscribe (default: all of OUTPUTS)."""
         import importlib
 
         import rclpy
@@ -95,6 +96,8 @@ class Client:
         self.executor.add_node(self.node)
         self.received = defaultdict(list)
         for topic, (module, name) in self.OUTPUTS.items():
+            if topics is not None and topic not in topics:
+                continue
             cls = getattr(importlib.import_module(module), name)
             self.node.create_subscription(cls, topic, self._keep(topic), 50)
         self.pose_pub = self.node.create_publisher(PoseStamped, "/drone/pose", 10)
