@@ -21,10 +21,9 @@ def new_domain():
 
 
 def node_env(domain):
-    env = dict(os.environ)
-    env["ROS_DOMAIN_ID"] = str(domain)
-    env["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
-    env["RCUTILS_COLORIZED_OUTPUT"] = "0"
+    """The environment vbvfe-fly gives its nodes (localhost only, the domain), unbuffered."""
+    from vbvfe_ros.node.fly import node_env as fly_env
+    env = fly_env(domain)
     env["PYTHONUNBUFFERED"] = "1"
     return env
 

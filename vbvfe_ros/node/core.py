@@ -44,7 +44,8 @@ class SimCore:
         self._emit_sample(self.sim.sample_now())
 
     # --- inputs -------------------------------------------------------------------------
-    def _reject(self, kind, reason):
+    def reject(self, kind, reason):
+        """Count (and the first time log) a rejected input of a kind."""
         key = f"{kind}.{reason}"
         self.counts[key] += 1
         if self.counts[key] == 1:           # once per kind; /diagnostics counts the rest
@@ -56,7 +57,7 @@ class SimCore:
         reason or None."""
         reason = self.pose_gate.check(stamp, position, orientation, self.sim.t)
         if reason is not None:
-            self._reject("pose", reason)
+            self.reject("pose", reason)
             return reason
         t = self.sim.t if stamp is None else stamp
         self.filter.set_target((position[0], position[2]), t)
@@ -69,10 +70,10 @@ class SimCore:
     def on_water_level(self, level):
         reason = self.water_gate.check(level, self.sim.t)
         if reason in ("non_finite", "absurd"):
-            self._reject("water_level", reason)
+            self.reject("water_level", reason)
             return reason
         if reason == "jump":                # taken, but moved there at water.max_rate
-            self._reject("water_level", reason)
+            self.reject("water_level", reason)
         self.counts["water_level.accepted"] += 1
         return reason
 

@@ -35,9 +35,8 @@ def node_env(domain_id):
 
 def summarize(bag):
     """Peak top force (N), final alpha, max sigma* and the simulated span of a recording."""
-    from ..io.reader import tether_arrays
-    mcaps = sorted(f for f in os.listdir(bag) if f.endswith(".mcap"))
-    arrays = tether_arrays(os.path.join(bag, mcaps[0]))
+    from ..io.reader import mcap_file, tether_arrays
+    arrays = tether_arrays(mcap_file(bag))
     force = np.linalg.norm(arrays["top_force"], axis=1)
     b = arrays["boundary"]
     return {"t_end": float(arrays["t"][-1]), "samples": len(arrays["t"]),

@@ -142,8 +142,5 @@ class WaterGate:
 
     def level_at(self, now):
         """The level to apply at `now` (s)."""
-        if self.t is not None:
-            step = self.max_rate * max(now - self.t, 0.0)
-            self.applied += float(np.clip(self.target - self.applied, -step, step))
-        self.t = now
+        self.applied, self.t = self.predict(now), now
         return self.applied

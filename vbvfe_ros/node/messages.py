@@ -12,6 +12,12 @@ def clock_cdr(t):
     return cdr.ENCAPSULATION_HEADER + struct.pack("<iI", sec, nsec)
 
 
+def message_class(type_name):
+    """The rclpy message class of "pkg/msg/Type"."""
+    pkg, _, name = type_name.split("/")
+    return getattr(__import__(f"{pkg}.msg", fromlist=[name]), name)
+
+
 def _stamp(msg_time_cls, t):
     sec, nsec = cdr.split_stamp(int(round(t * 1e9)))
     return msg_time_cls(sec=sec, nanosec=nsec)

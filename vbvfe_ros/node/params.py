@@ -20,7 +20,7 @@ class Param:
     name: str
     default: object
     description: str
-    kind: str                       # float | int | str | bool | floats | ints | float_or_str
+    kind: str                       # float | str | bool | floats | ints | float_or_str
     low: float | None = None        # inclusive bounds of numbers (and of list entries)
     high: float | None = None
     choices: tuple = ()
@@ -119,9 +119,6 @@ def check(name, value):
         value = float(value)
         if not math.isfinite(value):
             raise ParameterError(name, f"must be finite, got {value!r}")
-    elif kind == "int":
-        if not isinstance(value, int) or isinstance(value, bool):
-            raise ParameterError(name, f"must be an integer, got {value!r}")
     elif kind == "bool":
         if not isinstance(value, bool):
             raise ParameterError(name, f"must be true or false, got {value!r}")

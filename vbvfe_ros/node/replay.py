@@ -13,13 +13,9 @@ import sys
 import time
 
 from ..io.reader import raw_messages
+from .messages import message_class
 
-INPUTS = {"/drone/pose": ("geometry_msgs.msg", "PoseStamped"),
-          "/water_level": ("std_msgs.msg", "Float64")}
-
-
-def _cls(module, name):
-    return getattr(__import__(module, fromlist=[name]), name)
+INPUTS = {"/drone/pose": "geometry_msgs/msg/PoseStamped", "/water_level": "std_msgs/msg/Float64"}
 
 
 def main(argv=None):
@@ -50,8 +46,8 @@ def main(argv=None):
 
     rclpy.init(args=None)
     node = rclpy.create_node("vbvfe_replay")
-    pubs = {t: node.create_publisher(_cls(*mt), t, 50) for t, mt in INPUTS.items()}
-    pose_cls = _cls(*INPUTS["/drone/pose"])
+    pubs = {t: node.create_publisher(message_class(mt), t, 50) for t, mt in INPUTS.items()}
+    pose_cls = message_class(INPUTS["/drone/pose"])
     clock = {"t": None}
 
     def on_clock(msg):

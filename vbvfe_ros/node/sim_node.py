@@ -12,7 +12,9 @@ import time
 import traceback
 
 from .. import __version__
+from ..outputs import to_3d
 from .core import SimCore
+from .messages import clock_cdr, diagnostic_array, marker_array, message_class
 from .params import PARAMETERS, ParameterError, configure
 
 NAME = "sim_node"
@@ -36,12 +38,6 @@ OUTPUT_TYPES = {
 }
 
 
-def _message_class(type_name):
-    pkg, _, name = type_name.split("/")
-    module = __import__(f"{pkg}.msg", fromlist=[name])
-    return getattr(module, name)
-
-
 def declare_parameters(node):
     """Declare every parameter (with its description and range); return {name: value}."""
     from rcl_interfaces.msg import ParameterDescriptor
@@ -54,9 +50,7 @@ def declare_parameters(node):
             extra = "one of " + ", ".join(p.choices)
         desc = ParameterDescriptor(description=p.description, additional_constraints=extra,
                                    dynamic_typing=True, read_only=True)
-        value = node.declare_parameter(p.name, p.default, desc).value
-        raw[p.name] = list(value) if hasattr(value, "tolist") or type(value).__name__ == "array" \
-            else value
+        raw[p.name] = node.declare_parameter(p.name, p.default, desc).value
     return raw
 
 
@@ -105,11 +99,12 @@ class SimNode:
             self.recorder.add_metadata("parameters", {k: json.dumps(v)
                                                       for k, v in config.values.items()})
             self.recorder.add_metadata("node", {"version": __version__, "name": NAME})
-        self.pubs = {topic: node.create_publisher(_message_class(t), topic, 10)
+        self.pubs = {topic: node.create_publisher(message_class(t), topic, 10)
                      for topic, t in OUTPUT_TYPES.items()}
         self._markers_every = (0 if config["markers_rate"] <= 0
                                else max(1, round(config["publish_rate"] / config["markers_rate"])))
         self.log = node.get_logger()
+        self.core = None                             # SimCore emits its first sample at once
         self.core = SimCore(config, self._emit, self._log)
         from geometry_msgs.msg import PoseStamped
         from std_msgs.msg import Float64
@@ -149,7 +144,7 @@ class SimNode:
         self._record(topic, type_name, data, t)
         if topic == "/clock":
             self._idle_since = time.monotonic()
-            core = getattr(self, "core", None)
+            core = self.core
             if core is not None and self._markers_every and core.k % self._markers_every == 0:
                 self._publish_markers(t)
 
@@ -164,10 +159,9 @@ class SimNode:
         self._record(topic, OUTPUT_TYPES[topic], data, t)
 
     def _publish_markers(self, t):
-        from .messages import marker_array
         core = self.core
         s = core.last
-        points = _to_3d(s.positions[0])
+        points = to_3d(s.positions[0])
         na, nb = core.sim.elements                 # (N_A, 0) or (0, N_B): one body
         junction = points[na] if na and nb else None
         payload = points[-1] if self.config["bottom.type"] == "payload" else None
@@ -186,7 +180,7 @@ class SimNode:
         try:
             msg = deserialize_message(data, self._pose_cls)
         except Exception as exc:                  # noqa: BLE001 - undecodable bytes
-            self.core._reject("pose", "non_finite")
+            self.core.reject("pose", "non_finite")
             self.log.warning(f"pose: undecodable message ({exc})", once=True)
             return
         st = msg.header.stamp
@@ -229,7 +223,6 @@ class SimNode:
 
     @_guarded
     def _diagnose(self):
-        from .messages import diagnostic_array
         core = self.core
         wall = time.monotonic()
         w0, s0 = self._window
@@ -256,7 +249,7 @@ class SimNode:
                                  diagnostic_array(core.sim.t, f"{NAME}: tether simulation",
                                                   level, message, values), core.sim.t)
         if self.lockstep and wall - self._idle_since > 0.5:
-            from .messages import clock_cdr           # heartbeat: who waits for /clock sees it
+            # heartbeat: who waits for /clock sees it
             self.pubs["/clock"].publish(clock_cdr(core.sim.t))
         if self.recorder is not None and wall - self._last_meta > METADATA_EVERY:
             self.recorder.refresh()
@@ -267,11 +260,6 @@ class SimNode:
             self.recorder.close()      # (the ROS context may be gone: a signal shut it down)
             print(f"{NAME}: recording finished: {self.recorder.path} "
                   f"({self.recorder.message_count} messages)", file=sys.stderr)
-
-
-def _to_3d(xz):
-    from ..outputs import to_3d
-    return to_3d(xz)
 
 
 def main(args=None):
