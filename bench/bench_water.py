@@ -89,13 +89,7 @@ def drone_run(elements=None, topology=None):
                                      initial_length_a=None, alpha=0.0, alpha_max=None,
                                      track_time=None)
         scenario = dataclasses.replace(scenario, method=method)
-    saved = simulation.topology_options
-    if topology is not None:
-        simulation.topology_options = lambda sc: dict(topology)
-    try:
-        sim = simulation.Simulation(scenario)
-    finally:
-        simulation.topology_options = saved
+    sim = simulation.Simulation(scenario, topology=topology)
     rate = scenario.output.rate
     times = np.arange(1, int(round(scenario.duration * rate)) + 1) / rate
     w0 = time.perf_counter()

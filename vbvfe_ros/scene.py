@@ -21,22 +21,15 @@ def _alpha(method):
     return np.asarray(method.alpha) if np.ndim(method.alpha) else float(method.alpha)
 
 
-def topology_options(scenario):
-    """Keyword arguments of model.topology.AirWaterTether for a tracking scenario (the
-    defaults: birth at 1.5 and absorption below 0.5 element lengths, element lengths within a
-    ratio 1.5, control every 5 ms)."""
-    return {}
-
-
 def _tracking(scenario):
     return isinstance(scenario.method.alpha, str) and getattr(scenario, "water", None) is not None
 
 
 def water_tracker(scenario):
     """The WaterLineTracker of a scenario with method.alpha: track, else None."""
-    m = scenario.method
-    if not isinstance(m.alpha, str):
+    if not _tracking(scenario):
         return None
+    m = scenario.method
     return WaterLineTracker(alpha_max=m.alpha_max, time_constant=m.track_time,
                             integral_time=4.0 * m.track_time)
 

@@ -9,18 +9,20 @@ import numpy as np
 
 from .model import Samples
 from .model.topology import AirWaterTether
-from .scene import build_tether, topology_options, water_tracker
+from .scene import build_tether, water_tracker
 
 
 class Simulation:
     """The scenario's tether from its initial state, with inputs that may change as it runs."""
 
-    def __init__(self, scenario):
+    def __init__(self, scenario, topology=None):
+        """topology: options of model.topology.AirWaterTether (birth, absorb, ratio,
+        control_period) for a tracking scenario; None: its defaults."""
         self.scenario = scenario
         tether = build_tether(scenario)
         tracker = water_tracker(scenario)
         self.model = None if tracker is None else AirWaterTether(tether, tracker,
-                                                                 **topology_options(scenario))
+                                                                 **(topology or {}))
         self._tether = tether
         self.tracker = tracker
         self._has_water = getattr(scenario, "water", None) is not None

@@ -198,7 +198,7 @@ class Tether:
         self.steps_taken = 0
         # the first step and shortest element: remesh.remeshed keeps their ratio
         self.courant_dt = p.dt
-        self.courant_length = min(la0 / na, (p.length - la0) / nb) if nb else p.length / na
+        self.courant_length = P[K.P_LC]
 
     # --- inputs -------------------------------------------------------------------------
     def set_top(self, top):
@@ -232,8 +232,7 @@ class Tether:
         The gradient rows are left at rest (exact for a straight line)."""
         if self.n_b == 0:
             return
-        la, lb, alpha = self.body_lengths()
-        j = self._node_speeds(alpha)
+        j = self._node_speeds(self.body_lengths()[2])
         self.v[0::2] = self.gradients * j[:, None]
         self.v[1::2] = 0.0
 
