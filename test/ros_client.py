@@ -99,8 +99,8 @@ class Client:
                 continue
             cls = getattr(importlib.import_module(module), name)
             self.node.create_subscription(cls, topic, self._keep(topic), 50)
-        self.pose_pub = self.node.create_publisher(PoseStamped, "/drone/pose", 10)
-        self.water_pub = self.node.create_publisher(Float64, "/water_level", 10)
+        self.pose_pub = self.node.create_publisher(PoseStamped, "/drone/pose", 100)
+        self.water_pub = self.node.create_publisher(Float64, "/water_level", 100)
         self._pose_cls, self._float_cls = PoseStamped, Float64
 
     def _keep(self, topic):

@@ -149,16 +149,26 @@ def _read_bag(path):
 def test_sigint_finishes_the_recording_and_rosbags_reads_every_topic(session, tmp_path):
     _, client, start = session
     bag = tmp_path / "flight"
-    proc = start({"real_time_factor": 2.0, "record": str(bag)})
+    proc = start({"real_time_factor": 2.0, "record": str(bag), "diagnostics_rate": 10.0})
     for _ in range(30):
         client.pose(0.0, 4.0)
         client.water(0.0)
         client.spin(0.05)
+    # what the node says it took (DDS may lose a first pose before both ends have matched)
+    assert client.spin_until(lambda: int(client.diagnostics()["input.pose.accepted"]) >= 25, 20)
+    client.spin(0.3)
+    diag = client.diagnostics()            # taken or refused, every received message counts once
+    taken = {k: sum(int(v) for key, v in diag.items() if key.startswith(f"input.{k}.")
+                    and not key.endswith((".silent", ".jump")))
+             for k in ("pose", "water_level")}
     assert stop(proc, signal.SIGINT) == 0
     counts = _read_bag(bag)
     expected = set(Client.OUTPUTS) | {"/drone/pose", "/water_level"}
     assert set(counts) == expected, counts
-    assert counts["/drone/pose"] >= 25 and counts["/tether/nodes"] > 100
+    # every input the node took is in the bag, byte for byte as received
+    assert counts["/drone/pose"] == taken["pose"], (counts, taken)
+    assert counts["/water_level"] == taken["water_level"], (counts, taken)
+    assert counts["/tether/nodes"] > 100
     import yaml
     meta = yaml.safe_load((bag / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
     assert meta["message_count"] == sum(counts.values())

@@ -24,6 +24,9 @@ BUDGET = 0.02
 MAX_LAG_SAMPLES = 20
 #: rewrite the bag's metadata.yaml this often (wall s), so a crash leaves it nearly current
 METADATA_EVERY = 2.0
+#: queue depth of the input subscriptions: every input is recorded, so a node busy stepping
+#: on a loaded machine must not drop the poses that wait (2 s of a 50 Hz flight stack)
+INPUT_DEPTH = 100
 
 OUTPUT_TYPES = {
     "/tether/nodes": "geometry_msgs/msg/PoseArray",
@@ -109,8 +112,8 @@ class SimNode:
         from geometry_msgs.msg import PoseStamped
         from std_msgs.msg import Float64
         self._pose_cls, self._float_cls = PoseStamped, Float64
-        node.create_subscription(PoseStamped, "/drone/pose", self._on_pose, 10, raw=True)
-        node.create_subscription(Float64, "/water_level", self._on_water, 10, raw=True)
+        node.create_subscription(PoseStamped, "/drone/pose", self._on_pose, INPUT_DEPTH, raw=True)
+        node.create_subscription(Float64, "/water_level", self._on_water, INPUT_DEPTH, raw=True)
         self.steady = Clock(clock_type=ClockType.STEADY_TIME)
         period = 0.001 if self.rtf == 0 else min(max(self.core.period / self.rtf, 0.001), 0.1)
         if not self.lockstep:
