@@ -29,8 +29,9 @@
     method.track_time: 0.3    # time constant of the tracker (s)
     method.vfe: "ale"    # ale | paper
     method.axial: "mean-length"    # mean-length | paper
-    method.integrator: "rk4"    # rk4 | verlet
-    method.dt: "auto"    # initial step (s), or 'auto' (0.8 x the stability limit)
+    method.integrator: "rk4"    # rk4 | verlet | generalized-alpha
+    method.dt: "auto"    # initial step (s), or 'auto' (explicit: 0.8 x the stability limit; generalized-alpha: one step a sample, at most 0.01 s)
+    method.rho_inf: 0.8    # generalized-alpha: spectral radius at infinite frequency (0: the most numerical damping, 1: none)
     method.dimensionless: true    # integrate the dimensionless equations
     real_time_factor: 1.0    # simulated seconds per wall second; 0: as fast as possible
     publish_rate: 100.0    # output samples per simulated second (Hz)

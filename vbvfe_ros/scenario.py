@@ -34,7 +34,7 @@ __all__ = [
 FORMULATIONS = ("vb-vfe", "ancf")
 AXIAL_FORMS = ("mean-length", "paper")
 TIME_MAPS = ("reanchored", "global")
-INTEGRATORS = ("rk4", "verlet")
+INTEGRATORS = ("rk4", "verlet", "generalized-alpha")
 BOTTOM_TYPES = ("free", "pinned", "payload")
 INITIAL_SHAPES = ("straight", "sine", "equilibrium")
 
@@ -170,6 +170,7 @@ class MethodSpec(_ArrayFields):
     alpha_max: Optional[float] = None     # |alpha| limit of the tracker, m/s ("track" only)
     vfe: str = "ale"                      # ale | paper: the VFE kinetic energy
     track_time: Optional[float] = None    # time constant of the tracker, s ("track" only)
+    rho_inf: Optional[float] = None       # spectral radius ρ∞ (generalized-alpha only)
 
     def alpha_schedule(self):
         """(t, L_A, alpha) at each breakpoint of the piecewise-constant alpha, as three float
@@ -198,6 +199,7 @@ class MethodSpec(_ArrayFields):
             "dt": self.dt,
             "alpha_max": self.alpha_max,
             "track_time": self.track_time,
+            "rho_inf": self.rho_inf,
             "vfe": self.vfe if vbvfe else None,
         })
 
@@ -526,7 +528,7 @@ def _parse_method(root: Mapping, duration: float, tether: TetherSpec) -> MethodS
     path = "method"
     node = _section(root, path, "", ("formulation", "elements", "initial_length_a", "alpha",
                                      "axial", "dimensionless", "time_map", "integrator", "dt",
-                                     "alpha_max", "track_time", "vfe"),
+                                     "alpha_max", "track_time", "vfe", "rho_inf"),
                     required=True)
     formulation = _choice(node, "formulation", path, FORMULATIONS, default="vb-vfe")
     vbvfe = formulation == "vb-vfe"
@@ -574,6 +576,12 @@ def _parse_method(root: Mapping, duration: float, tether: TetherSpec) -> MethodS
     if tracking and node.get("time_map", "reanchored") == "global":
         raise ScenarioError(_join(path, "time_map"), "global assumes a constant alpha; "
                                                      "use reanchored with alpha: track")
+    integrator = _choice(node, "integrator", path, INTEGRATORS, default="rk4")
+    implicit = integrator == "generalized-alpha"
+    if "rho_inf" in node and not implicit:
+        raise ScenarioError(_join(path, "rho_inf"),
+                            "only allowed with method.integrator: generalized-alpha")
+    rho_inf = _float(node, "rho_inf", path, default=0.8, ge=0.0, le=1.0) if implicit else None
     if node.get("dt") == "auto":
         dt = "auto"
     else:
@@ -589,8 +597,9 @@ def _parse_method(root: Mapping, duration: float, tether: TetherSpec) -> MethodS
         axial=_choice(node, "axial", path, AXIAL_FORMS, default="mean-length"),
         dimensionless=_bool(node, "dimensionless", path, default=True),
         time_map=_choice(node, "time_map", path, TIME_MAPS, default="reanchored"),
-        integrator=_choice(node, "integrator", path, INTEGRATORS, default="rk4"),
+        integrator=integrator,
         dt=dt,
+        rho_inf=rho_inf,
         alpha_max=alpha_max,
         track_time=track_time,
         vfe=_choice(node, "vfe", path, ("ale", "paper"), default="ale"),

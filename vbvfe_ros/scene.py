@@ -53,6 +53,7 @@ def tether_params(scenario) -> TetherParams:
         youngs_modulus=tether.youngs_modulus, gravity=scenario.gravity,
         elements=tuple(m.elements), dt=1e-5 if m.dt == "auto" else m.dt,
         integrator=m.integrator, vfe=m.vfe,
+        **({} if m.rho_inf is None else {"rho_inf": m.rho_inf}),
         length_a=m.initial_length_a if vbvfe else None,
         alpha=_alpha(m) if vbvfe else 0.0,
         axial=m.axial, top=top, bottom=scenario.bottom.type,
@@ -83,16 +84,27 @@ def _media(scenario):
 
 
 AUTO_SAFETY = 0.8
+#: the longest step of generalized-α with method.dt: auto (s): tip error 0.07 % of L on model I
+#: at N = 40 (bench/results_speed_vs_error.md)
+IMPLICIT_AUTO_DT = 0.01
+
+
+def auto_step(tether, output_rate):
+    """method.dt: auto.  Explicit: 0.8 × the stability limit of the integrator at the
+    tether's state (ω_max by power iteration).  Generalized-α has no stability limit: one step
+    a sample, at most IMPLICIT_AUTO_DT."""
+    if tether.params.integrator == "generalized-alpha":
+        return min(1.0 / output_rate, IMPLICIT_AUTO_DT)
+    return tether.stable_step(AUTO_SAFETY)
 
 
 def build_tether(scenario) -> Tether:
     """The tether of a scenario in its initial state (t = 0).  With method.dt: auto the first
-    step is 0.8 × the stability limit of the integrator at the initial state (ω_max by power
-    iteration); the dimensionless step then follows the short body from there."""
+    step is auto_step's; the dimensionless step then follows the short body from there."""
     params = _initial_topology(tether_params(scenario), scenario)
     tether = _initial_state(Tether(params), scenario)
     if scenario.method.dt == "auto":
-        params = dataclasses.replace(tether.params, dt=tether.stable_step(AUTO_SAFETY))
+        params = dataclasses.replace(tether.params, dt=auto_step(tether, scenario.output.rate))
         tether = _initial_state(Tether(params), scenario)
     return tether
 

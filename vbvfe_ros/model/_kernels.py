@@ -51,17 +51,21 @@ P_J = 16
  P_DIAM) = range(32, 44)
 # P[P_JB:P_JB+8]: the junction columns of body B's unit mass matrix, rows ja..ja+3 (VFE term)
 P_JB = 44
-NP_FLOAT = 56
+# generalized-α: the spectral radius ρ∞ and Newton's tolerance (× L on positions)
+P_RHOINF, P_GA_TOL = 56, 57
+NP_FLOAT = 60
 # int parameter slots
 I_NA, I_NB, I_AXIAL, I_BOTTOM, I_STEP, I_JA, I_WATER, I_INTEGRATOR, I_VFE = range(9)
+# 1 while the generalized-α state (q̈_n, a_n) belongs to (t, q, v); the caller clears it
+I_GA_VALID = 9
 NP_INT = 10
 AXIAL_MEAN_LENGTH, AXIAL_PAPER = 0, 1
 BOTTOM_FREE, BOTTOM_PINNED, BOTTOM_PAYLOAD = 0, 1, 2
 STEP_FIXED, STEP_REANCHORED, STEP_GLOBAL, STEP_COURANT = 0, 1, 2, 3
-RK4, VERLET = 0, 1
+RK4, VERLET, GALPHA = 0, 1, 2
 # VFE kinetic energy: the paper's ½ m ėᵀM̄ė, or the material's (ALE: nodes slide along it)
 VFE_PAPER, VFE_ALE = 0, 1
-STATUS_OK, STATUS_DIVERGED, STATUS_BODY_VANISHED = 0, 1, 2
+STATUS_OK, STATUS_DIVERGED, STATUS_BODY_VANISHED, STATUS_NEWTON = 0, 1, 2, 3
 # water: none; body B in water (VB-VFE); or the conventional split at the crossing (one body)
 WATER_NONE, WATER_BODY_B, WATER_SPLIT = 0, 1, 2
 
@@ -980,11 +984,13 @@ def _level_at(t, lv_t, lv_z):
 @njit(cache=True, **_FAST, error_model="numpy")
 def _advance(t, q, v, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work, tension,
              react, wq, wv, ka, sq, sa, sample_t, out_pos, out_tan, out_ten, out_top, out_bnd,
-             lv_t, lv_z):
+             lv_t, lv_z, ga, band, fac):
     """Step from t through every time in sample_t (increasing, > t), writing one output row per
     sample.  Returns (status, t, samples written, steps taken).  With a water-level table
     (lv_t, lv_z of more than one row) P[P_HW] is set from it at the start of every step and
-    at every sample (the level is held over a step)."""
+    at every sample (the level is held over a step).  ga, band, fac: the generalized-α
+    state and Newton's matrix (see _ga_step); its state is started afresh unless
+    I[I_GA_VALID]; a step whose Newton fails is halved (_ga_interval)."""
     table = lv_t.shape[0] > 1
     ne = I[I_NA] + I[I_NB]
     nd = q.shape[1]
@@ -992,9 +998,14 @@ def _advance(t, q, v, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work,
     nsteps = 0
     h = 0.0
     verlet = I[I_INTEGRATOR] == VERLET
+    galpha = I[I_INTEGRATOR] == GALPHA
     if verlet:                                     # a(t, q, v) for the first half kick
         _accel(t, q, v, ka, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work,
                tension, react)
+    if galpha and I[I_GA_VALID] == 0:
+        _ga_start(t, q, v, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work, tension,
+                  react, ga)
+        I[I_GA_VALID] = 1
     for s in range(sample_t.shape[0]):
         ts = sample_t[s]
         while ts - t > 1e-12 * (1.0 + abs(ts)):
@@ -1011,7 +1022,16 @@ def _advance(t, q, v, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work,
                 h = rem
             else:
                 h = rem / np.ceil(rem / hn - 1e-9)
-            if verlet:
+            if galpha:
+                ok, k, its, done = _ga_interval(t, h, q, v, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c,
+                                        W, mass, work, tension, react, ga, band, fac)
+                nsteps += k - 1
+                W[W_GA_ITERS] += its
+                W[W_GA_STEPS] += k
+                if not ok:
+                    I[I_GA_VALID] = 0
+                    return STATUS_NEWTON, t + done, s, nsteps
+            elif verlet:
                 _verlet_step(t, h, q, v, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass,
                              work, tension, react, ka, wv, wq)
             else:
@@ -1089,3 +1109,417 @@ def _energy(t, q, v, P, I, sch_t, sch_la, sch_alpha, W, out):
     out[1] = ua
     out[2] = ub
     out[3] = ug
+
+
+# --- generalized-α (implicit) ---------------------------------------------------------------
+# Chung & Hulbert's generalized-α in the form of Arnold & Brüls (2007): with an algorithmic
+# acceleration a,
+#     q_n+1 = q_n + h v_n + h² (½ − β) a_n + h² β a_n+1,   v_n+1 = v_n + h (1 − γ) a_n + h γ a_n+1,
+#     (1 − α_m) a_n+1 + α_m a_n = (1 − α_f) q̈_n+1 + α_f q̈_n,   q̈_n+1 = M⁻¹ f(t_n+1, q_n+1, v_n+1),
+# second order, unconditionally stable, the highest frequencies damped to the spectral radius
+# ρ∞.  The unknown is x = q̈_n+1: ∂q/∂x = β' = h² β (1 − α_f)/(1 − α_m), ∂v/∂x = γ' = h γ (1 − α_f)/(1 − α_m).
+# The residual is g(x) = x − _accel(t_n+1, q(x), v(x)): the same right-hand side as the explicit
+# steppers (every medium, the VFE and ALE terms, the junction, the prescribed rows).  Newton's
+# matrix is J̃ = M̃⁻¹ (M̃ + β' K + γ' C), so a correction solves (M̃ + β' K + γ' C) Δ = M̃ g:
+# M̃ the consistent mass (with the wet share of the added mass), K the analytic tangent of the
+# axial (mean length) and bending forces, C a lumped drag damping; the VFE/ALE terms (of order
+# l̇/l) are left out of J̃, which changes how fast Newton converges, not what it converges to.
+# In interleaved unknowns d = 2 × row + direction the matrix is banded, half-bandwidth 7
+# (an element couples the 8 unknowns of its two nodes), and factored as LDLᵀ in the band.
+GA_BW = 7
+# W slots: Newton iterations and generalized-α steps taken, in all (statistics)
+W_GA_ITERS, W_GA_STEPS = 60, 61
+# W slots: β' of Newton's matrix now factored (0: none; the next step reuses it when its own
+# β' is within GA_REUSE of it and the state was not changed from outside), and the matrices
+# factored, in all
+W_GA_BP = 62
+GA_REUSE = 0.2
+GA_MAX_ITER = 8
+GA_MAX_HALVINGS = 16
+# a correction that is not this much smaller than the one before refreshes Newton's matrix
+GA_CONTRACTION = 0.1
+# ga (9, n, 2) rows: q̈_n, a_n, q_n, v_n, x, the residual, M̃ g / Δ, q and v at x = 0
+GA_QDD, GA_A, GA_Q, GA_V, GA_X, GA_G, GA_R, GA_BQ, GA_BV = range(9)
+_KL = np.array([[36.0, 3.0, -36.0, 3.0], [3.0, 4.0, -3.0, -1.0],
+                [-36.0, -3.0, 36.0, -3.0], [3.0, -1.0, -3.0, 4.0]]) / 30.0
+_KT = np.array([[12.0, 6.0, -12.0, 6.0], [6.0, 4.0, -6.0, 2.0],
+                [-12.0, -6.0, 12.0, -6.0], [6.0, 2.0, -6.0, 4.0]])
+
+
+@njit(cache=True, **_FAST, error_model="numpy")
+def ga_coefficients(rho_inf):
+    """(α_m, α_f, γ, β) of generalized-α for the spectral radius ρ∞ at infinite frequency."""
+    am = (2.0 * rho_inf - 1.0) / (rho_inf + 1.0)
+    af = rho_inf / (rho_inf + 1.0)
+    gam = 0.5 - am + af
+    bet = 0.25 * (1.0 - am + af) ** 2
+    return am, af, gam, bet
+
+
+@njit(cache=True, **_FAST, error_model="numpy")
+def _split_mass_band(band, mass):
+    """band += the mass matrix of the conventional reference across the water line, as the
+    last right-hand side assembled it (_split_mass: mass[:, 11:15], the scalar lower band
+    with the prescribed rows' couplings removed, payload included), per direction."""
+    n = mass.shape[0]
+    for i in range(n):
+        for j in range(min(i, 3) + 1):
+            for c in range(2):
+                band[2 * i + c, 2 * j] += mass[i, 11 + j]
+
+
+@njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
+def _ga_matrix(q, v, P, I, W, work, mass, bp, gp, band):
+    """band (2n, 8) <- the lower band of M̃ + β' K + γ' C (see above) at (q, v), with identity
+    rows and columns for the prescribed unknowns.  W[0:4] the body lengths and rates; work
+    and mass as the last right-hand side left them (the wet intervals, the split mass)."""
+    nd = band.shape[0]
+    na = I[I_NA]
+    ne = na + I[I_NB]
+    for i in range(nd):
+        for j in range(GA_BW + 1):
+            band[i, j] = 0.0
+    ea = P[P_EA]
+    ei = P[P_EI]
+    water = I[I_WATER] == WATER_BODY_B
+    split = I[I_WATER] == WATER_SPLIT
+    for k in range(ne):
+        l = W[0] if k < na else W[1]
+        m = 0.0 if split else (P[P_RHOA] if k < na else P[P_RHOA_B]) * l
+        i0 = 2 * k
+        # e = D q per direction, u = K̄_l e, s² = Σ eᵀ K̄_l e
+        ex = (q[i0, 0], l * q[i0 + 1, 0], q[i0 + 2, 0], l * q[i0 + 3, 0])
+        ez = (q[i0, 1], l * q[i0 + 1, 1], q[i0 + 2, 1], l * q[i0 + 3, 1])
+        ux = (_KL[0, 0] * ex[0] + _KL[0, 1] * ex[1] + _KL[0, 2] * ex[2] + _KL[0, 3] * ex[3],
+              _KL[1, 0] * ex[0] + _KL[1, 1] * ex[1] + _KL[1, 2] * ex[2] + _KL[1, 3] * ex[3],
+              _KL[2, 0] * ex[0] + _KL[2, 1] * ex[1] + _KL[2, 2] * ex[2] + _KL[2, 3] * ex[3],
+              _KL[3, 0] * ex[0] + _KL[3, 1] * ex[1] + _KL[3, 2] * ex[2] + _KL[3, 3] * ex[3])
+        uz = (_KL[0, 0] * ez[0] + _KL[0, 1] * ez[1] + _KL[0, 2] * ez[2] + _KL[0, 3] * ez[3],
+              _KL[1, 0] * ez[0] + _KL[1, 1] * ez[1] + _KL[1, 2] * ez[2] + _KL[1, 3] * ez[3],
+              _KL[2, 0] * ez[0] + _KL[2, 1] * ez[1] + _KL[2, 2] * ez[2] + _KL[2, 3] * ez[3],
+              _KL[3, 0] * ez[0] + _KL[3, 1] * ez[1] + _KL[3, 2] * ez[2] + _KL[3, 3] * ez[3])
+        s2 = 0.0
+        for a in range(4):
+            s2 += ex[a] * ux[a] + ez[a] * uz[a]
+        s = np.sqrt(s2)
+        geo = max(ea / l - ea / s, 0.0)            # compressive geometric stiffness left out
+        rank = ea / (s * s * s)                    # (EA/l)(l/s³)
+        cb = ei / (l * l * l)
+        # lumped drag damping: ρ C_dn D l |v| shared by the two nodes' positions
+        wet = 1.0 if (water and k >= na) else 0.0
+        if I[I_WATER] == WATER_SPLIT:
+            wet = max(work[21, k] - work[20, k], 0.0)
+        cdn = wet * P[P_RHOW] * P[P_WCDN] + (1.0 - wet) * P[P_AIR_RHO] * P[P_ACDN]
+        sp = 0.0
+        for c in range(2):
+            sp += (0.5 * (v[2 * k, c] + v[2 * k + 2, c])) ** 2
+        cdrag = 0.5 * cdn * P[P_DIAM] * l * np.sqrt(sp)
+        for a in range(4):
+            da = l if (a & 1) else 1.0
+            for ca in range(2):
+                i = 4 * k + 2 * a + ca
+                ua = ux[a] if ca == 0 else uz[a]
+                for b in range(a + 1):
+                    db = l if (b & 1) else 1.0
+                    for cc in range(2):
+                        j = 4 * k + 2 * b + cc
+                        if j > i:
+                            continue
+                        # K: (EA/l)[(1 − l/s) K̄_l ⊗ I + (l/s³) (K̄_l e)(K̄_l e)ᵀ] + (EI/l³) K̄_t ⊗ I
+                        val = rank * ua * (ux[b] if cc == 0 else uz[b])
+                        if ca == cc:
+                            val += geo * _KL[a, b] + cb * _KT[a, b]
+                        val *= bp
+                        if ca == cc:
+                            val += m * _M[a, b]
+                        val *= da * db                     # e = D q: D (·) D
+                        if ca == cc and a == b and (a & 1) == 0:
+                            val += gp * cdrag
+                        band[i, i - j] += val
+    if split:
+        _split_mass_band(band, mass)
+    if I[I_BOTTOM] == BOTTOM_PAYLOAD:
+        ib = 4 * ne
+        phi = 0.0
+        if I[I_WATER] != WATER_NONE:
+            vol = P[P_PVOL]
+            size = (6.0 * vol / np.pi) ** (1.0 / 3.0)
+            phi = submerged_fraction(P[P_HW] - q[2 * ne, 1], size)
+        rho = phi * P[P_RHOW] + (1.0 - phi) * P[P_AIR_RHO]
+        speed = np.sqrt(v[2 * ne, 0] ** 2 + v[2 * ne, 1] ** 2)
+        cp = rho * P[P_PCD] * P[P_PAREA] * speed
+        for c in range(2):
+            band[ib + c, 0] += (0.0 if split else P[P_MP]) + gp * cp
+    _ga_prescribe(band, 0, nd)
+    _ga_prescribe(band, 1, nd)
+    if I[I_BOTTOM] == BOTTOM_PINNED:
+        _ga_prescribe(band, 4 * ne, nd)
+        _ga_prescribe(band, 4 * ne + 1, nd)
+
+
+@njit(cache=True, **_FAST, error_model="numpy")
+def _ga_prescribe(band, p, nd):
+    """Identity row and column p in the lower band."""
+    for j in range(1, GA_BW + 1):
+        band[p, j] = 0.0
+        if p + j < nd:
+            band[p + j, j] = 0.0
+    band[p, 0] = 1.0
+
+
+@njit(cache=True, **_FAST, fastmath={"contract", "reassoc"}, error_model="numpy")
+def _band_ldl(band, fac):
+    """LDLᵀ of the symmetric matrix of lower band `band` (nd, GA_BW + 1), no pivoting (the
+    matrix is M̃ + β' K + γ' C with K ≥ 0).  fac (nd + 2 GA_BW, GA_BW + 1) is padded by
+    GA_BW rows before and after (D = 1, L = 0) so that every loop has the constant trip
+    count of the band and unrolls (9 µs -> 2.5 µs at N = 40): row p + i holds D_i in
+    column 0 and L[i, i − j] in column j.
+    Returns False if a pivot is not positive (or not finite)."""
+    nd = band.shape[0]
+    p = GA_BW
+    for i in range(p):
+        for j in range(p + 1):
+            fac[i, j] = 0.0
+            fac[nd + p + i, j] = 0.0
+        fac[i, 0] = 1.0
+        fac[nd + p + i, 0] = 1.0
+    for i in range(nd):
+        r = i + p
+        dsum = band[i, 0]
+        for jj in range(p, 0, -1):              # j = i − jj, ascending
+            s = band[i, jj]
+            for kk in range(jj + 1, p + 1):     # k = i − kk < j: row r holds L[i,k] D_k
+                s -= fac[r, kk] * fac[r - jj, kk - jj]
+            fac[r, jj] = s
+        for jj in range(1, p + 1):
+            lij = fac[r, jj] / fac[r - jj, 0]
+            dsum -= lij * fac[r, jj]
+            fac[r, jj] = lij
+        if not (dsum > 0.0):
+            return False
+        fac[r, 0] = dsum
+    return True
+
+
+@njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
+def _band_solve(fac, x):
+    """x <- (L D Lᵀ)⁻¹ x in place (factors of _band_ldl), x the (n, 2) array read as the
+    interleaved vector.  Written out for the half-bandwidth 7: the last seven values ride in
+    registers and the newest enters last, so a row waits on one FMA, not on memory
+    (3.4 µs -> 1 µs at N = 40)."""
+    p = GA_BW
+    nd = fac.shape[0] - 2 * p
+    xf = x.reshape(nd)
+    y1 = y2 = y3 = y4 = y5 = y6 = y7 = 0.0
+    for i in range(nd):
+        r = i + p
+        s = (xf[i] - fac[r, 7] * y7 - fac[r, 6] * y6 - fac[r, 5] * y5 - fac[r, 4] * y4
+             - fac[r, 3] * y3 - fac[r, 2] * y2)
+        s -= fac[r, 1] * y1
+        y7, y6, y5, y4, y3, y2, y1 = y6, y5, y4, y3, y2, y1, s
+        xf[i] = s / fac[r, 0]
+    y1 = y2 = y3 = y4 = y5 = y6 = y7 = 0.0
+    for i in range(nd - 1, -1, -1):
+        r = i + p
+        s = (xf[i] - fac[r + 7, 7] * y7 - fac[r + 6, 6] * y6 - fac[r + 5, 5] * y5
+             - fac[r + 4, 4] * y4 - fac[r + 3, 3] * y3 - fac[r + 2, 2] * y2)
+        s -= fac[r + 1, 1] * y1
+        y7, y6, y5, y4, y3, y2, y1 = y6, y5, y4, y3, y2, y1, s
+        xf[i] = s
+
+
+@njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
+def _mass_product(P, I, W, mass, g, r):
+    """r <- M̃ g (the consistent mass of _ga_matrix, payload included) per direction; g is
+    zero on the prescribed rows."""
+    na = I[I_NA]
+    ne = na + I[I_NB]
+    n = g.shape[0]
+    for i in range(n):
+        r[i, 0] = 0.0
+        r[i, 1] = 0.0
+    if I[I_WATER] == WATER_SPLIT:             # the split band (payload in it)
+        for i in range(n):
+            for j in range(min(i, 3) + 1):
+                mij = mass[i, 11 + j]
+                for c in range(2):
+                    r[i, c] += mij * g[i - j, c]
+                    if j > 0:
+                        r[i - j, c] += mij * g[i, c]
+        return
+    for k in range(ne):
+        l = W[0] if k < na else W[1]
+        m = (P[P_RHOA] if k < na else P[P_RHOA_B]) * l
+        i0 = 2 * k
+        for a in range(4):
+            da = l if (a & 1) else 1.0
+            for b in range(4):
+                db = l if (b & 1) else 1.0
+                c = m * da * db * _M[a, b]
+                r[i0 + a, 0] += c * g[i0 + b, 0]
+                r[i0 + a, 1] += c * g[i0 + b, 1]
+    if I[I_BOTTOM] == BOTTOM_PAYLOAD:
+        ib = 2 * ne
+        r[ib, 0] += P[P_MP] * g[ib, 0]
+        r[ib, 1] += P[P_MP] * g[ib, 1]
+
+
+@njit(cache=True, **_FAST, error_model="numpy")
+def _ga_start(t, q, v, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work, tension,
+              react, ga):
+    """The algorithmic state at a fresh start: a_0 = q̈_0."""
+    _accel(t, q, v, ga[GA_QDD], P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work,
+           tension, react)
+    W[W_GA_BP] = 0.0
+    for i in range(q.shape[0]):
+        for c in range(2):
+            ga[GA_A, i, c] = ga[GA_QDD, i, c]
+
+
+@njit(cache=True, **_FAST, error_model="numpy")
+def _ga_step(t, h, q, v, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work, tension,
+             react, ga, band, fac):
+    """One generalized-α step of (q, v, q̈, a) from t to t + h (see above).  Returns the
+    Newton iterations taken, or −1 if Newton did not converge (the state is then as on
+    entry).  Converged when the last correction moves no point of the line by more than
+    P[P_GA_TOL] × L (a position by that, a gradient by that / l)."""
+    n = q.shape[0]
+    am, af, gam, bet = ga_coefficients(P[P_RHOINF])
+    bp = h * h * bet * (1.0 - af) / (1.0 - am)
+    gp = h * gam * (1.0 - af) / (1.0 - am)
+    tolx = P[P_GA_TOL] * P[P_L]
+    ja = 2 * I[I_NA] + 2                          # the rows of body A (the junction's included)
+    qdd = ga[GA_QDD]
+    an = ga[GA_A]
+    x = ga[GA_X]
+    g = ga[GA_G]
+    r = ga[GA_R]
+    bq = ga[GA_BQ]
+    bv = ga[GA_BV]
+    for i in range(n):
+        for c in range(2):
+            ga[GA_Q, i, c] = q[i, c]
+            ga[GA_V, i, c] = v[i, c]
+            # the part of a_n+1 that does not depend on x, into q and v
+            a0 = (af * qdd[i, c] - am * an[i, c]) / (1.0 - am)
+            bq[i, c] = q[i, c] + h * v[i, c] + h * h * ((0.5 - bet) * an[i, c] + bet * a0)
+            bv[i, c] = v[i, c] + h * ((1.0 - gam) * an[i, c] + gam * a0)
+            x[i, c] = qdd[i, c]                   # predictor: q̈_n+1 = q̈_n
+    t1 = t + h
+    ne = I[I_NA] + I[I_NB]
+    pinned = I[I_BOTTOM] == BOTTOM_PINNED
+    ib = 2 * ne
+    iters = -1
+    last = np.inf
+    have = W[W_GA_BP] > 0.0 and abs(bp / W[W_GA_BP] - 1.0) < GA_REUSE
+    for it in range(GA_MAX_ITER):
+        for i in range(n):
+            for c in range(2):
+                q[i, c] = bq[i, c] + bp * x[i, c]
+                v[i, c] = bv[i, c] + gp * x[i, c]
+        _accel(t1, q, v, g, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work,
+               tension, react)
+        if not have:                      # Newton's matrix anew at this iterate
+            _ga_matrix(q, v, P, I, W, work, mass, bp, gp, band)
+            W[W_GA_BP] = 0.0
+            if not _band_ldl(band, fac):
+                break
+            W[W_GA_BP] = bp
+            W[W_GA_BP + 1] += 1.0
+            have = True
+        for i in range(n):
+            for c in range(2):
+                g[i, c] = x[i, c] - g[i, c]
+        # prescribed rows: identity rows, so x takes the prescribed acceleration at once
+        gt0 = g[0, 0]
+        gt1 = g[0, 1]
+        g[0, 0] = 0.0
+        g[0, 1] = 0.0
+        gb0 = gb1 = 0.0
+        if pinned:
+            gb0 = g[ib, 0]
+            gb1 = g[ib, 1]
+            g[ib, 0] = 0.0
+            g[ib, 1] = 0.0
+        _mass_product(P, I, W, mass, g, r)
+        r[0, 0] = gt0
+        r[0, 1] = gt1
+        if pinned:
+            r[ib, 0] = gb0
+            r[ib, 1] = gb1
+        _band_solve(fac, r)
+        err = 0.0
+        for i in range(n):
+            # a gradient row moves the points of its elements by l Δr'
+            lim = (tolx / (W[0] if i < ja else W[1])) if (i & 1) else tolx
+            for c in range(2):
+                dx = r[i, c]
+                x[i, c] -= dx
+                e = abs(bp * dx) / lim
+                if e > err:
+                    err = e
+                elif e != e:                      # NaN
+                    err = np.inf
+        if not (err < np.inf):
+            break
+        # converged: this correction, or the error it leaves, θ/(1 − θ) × it at the
+        # contraction θ of the last two (Hairer & Wanner's stopping rule for Newton)
+        theta = err / last
+        if err <= 1.0 or (it > 0 and theta < 1.0 and theta * err <= 1.0 - theta):
+            iters = it + 1
+            break
+        if err > GA_CONTRACTION * last:   # converging too slowly: a new matrix
+            have = False
+        last = err
+    if iters < 0:
+        for i in range(n):
+            for c in range(2):
+                q[i, c] = ga[GA_Q, i, c]
+                v[i, c] = ga[GA_V, i, c]
+        return -1
+    for i in range(n):
+        for c in range(2):
+            q[i, c] = bq[i, c] + bp * x[i, c]
+            v[i, c] = bv[i, c] + gp * x[i, c]
+            anew = ((1.0 - af) * x[i, c] + af * qdd[i, c] - am * an[i, c]) / (1.0 - am)
+            an[i, c] = anew
+            qdd[i, c] = x[i, c]
+    for c in range(2):                            # the prescribed rows exactly
+        q[0, c] = W[24 + c]
+        v[0, c] = W[28 + c]
+    if pinned:
+        q[ib, 0] = P[P_BX]
+        q[ib, 1] = P[P_BZ]
+        v[ib, 0] = 0.0
+        v[ib, 1] = 0.0
+    return iters
+
+
+@njit(cache=True, **_FAST, error_model="numpy")
+def _ga_interval(t, h, q, v, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work,
+                 tension, react, ga, band, fac):
+    """Cover [t, t + h] with generalized-α steps: h, or on a Newton failure halves of the
+    failed step (the state rolled back), at most GA_MAX_HALVINGS deep; after a success the
+    step grows back by doubling.  Returns (ok, steps, Newton iterations, time covered)."""
+    done = 0.0
+    hs = h
+    steps = 0
+    iters = 0
+    depth = 0
+    while h - done > 1e-12 * h:
+        hs = min(hs, h - done)
+        k = _ga_step(t + done, hs, q, v, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass,
+                     work, tension, react, ga, band, fac)
+        if k < 0:
+            depth += 1
+            if depth > GA_MAX_HALVINGS:
+                return False, steps, iters, done
+            hs *= 0.5
+            continue
+        done += hs
+        steps += 1
+        iters += k
+        if depth > 0:
+            depth -= 1
+            hs *= 2.0
+    return True, steps, iters, h

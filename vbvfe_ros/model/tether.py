@@ -19,12 +19,13 @@ AXIAL_FORMS = {"mean-length": K.AXIAL_MEAN_LENGTH, "paper": K.AXIAL_PAPER}
 BOTTOMS = {"free": K.BOTTOM_FREE, "pinned": K.BOTTOM_PINNED, "payload": K.BOTTOM_PAYLOAD}
 STEPS = {"fixed": K.STEP_FIXED, "reanchored": K.STEP_REANCHORED, "global": K.STEP_GLOBAL,
          "courant": K.STEP_COURANT}
-INTEGRATORS = {"rk4": K.RK4, "verlet": K.VERLET}
+INTEGRATORS = {"rk4": K.RK4, "verlet": K.VERLET, "generalized-alpha": K.GALPHA}
 VFE_FORMS = {"paper": K.VFE_PAPER, "ale": K.VFE_ALE}
-#: stability limit ω_max Δt of each integrator (RK4: 2√2 on the imaginary axis; Verlet: 2)
+#: stability limit ω_max Δt of each explicit integrator (RK4: 2√2 on the imaginary axis;
+#: Verlet: 2); generalized-α is unconditionally stable
 STABILITY = {"rk4": 2.0 * math.sqrt(2.0), "verlet": 2.0}
 STATUS = {K.STATUS_OK: "ok", K.STATUS_DIVERGED: "diverged",
-          K.STATUS_BODY_VANISHED: "body vanished"}
+          K.STATUS_BODY_VANISHED: "body vanished", K.STATUS_NEWTON: "newton failed"}
 
 
 @dataclass(frozen=True)
@@ -58,6 +59,8 @@ class TetherParams:
     payload_mass: float = 0.0
     step: str = "fixed"
     integrator: str = "rk4"
+    rho_inf: float = 0.8              # generalized-α: spectral radius at infinite frequency
+    newton_tol: float = 1e-9          # generalized-α: last correction, × L on positions
     vfe: str = "ale"                  # "paper": Eq. (16) as printed, without the convective terms
     # media (DESIGN §2.6): with a water level, body B is in water and body A in air
     water_level: object = None
@@ -173,6 +176,12 @@ class Tether:
         I[K.I_BOTTOM] = BOTTOMS[p.bottom]
         I[K.I_STEP] = STEPS[p.step]
         I[K.I_INTEGRATOR] = INTEGRATORS[p.integrator]
+        if not 0.0 <= p.rho_inf <= 1.0:
+            raise ValueError(f"rho_inf must lie in [0, 1], got {p.rho_inf}")
+        if not p.newton_tol > 0.0:
+            raise ValueError(f"newton_tol must be > 0, got {p.newton_tol}")
+        P[K.P_RHOINF] = p.rho_inf
+        P[K.P_GA_TOL] = p.newton_tol
         I[K.I_VFE] = VFE_FORMS[p.vfe]
         self.sch_t, self.sch_la, self.sch_alpha = _alpha_schedule(p, la0)
         if nb > 0:
@@ -194,6 +203,12 @@ class Tether:
         self.tension = np.zeros(self.n_elements)
         self.react = np.zeros(ND)
         self._scratch = [np.zeros((n, ND)) for _ in range(5)]
+        # generalized-α: (q̈_n, a_n, …) and Newton's band and factors; _ga_key is the state
+        # they belong to (any other change of t, q or v starts them afresh)
+        self._ga = np.zeros((9, n, ND))
+        self._band = np.zeros((ND * n, K.GA_BW + 1))
+        self._fac = np.zeros((ND * n + 2 * K.GA_BW, K.GA_BW + 1))
+        self._ga_key = None
         self.status = "ok"
         self.steps_taken = 0
         # the first step and shortest element: remesh.remeshed keeps their ratio
@@ -327,17 +342,29 @@ class Tether:
         ts = np.ascontiguousarray(sample_times, dtype=float)
         ns = len(ts)
         out = Samples.empty(ns, self.n_nodes, self.n_elements)
+        implicit = self.I[K.I_INTEGRATOR] == K.GALPHA
+        if implicit and not self._ga_current():
+            self.I[K.I_GA_VALID] = 0
         status, t, done, nsteps = K._advance(
             self.t, self.q, self.v, self.P, self.I, self.sch_t, self.sch_la, self.sch_alpha,
             self.tr_t, self.tr_c, self.W, self.mass, self.work, self.tension, self.react,
             *self._scratch, ts, out.positions, out.gradients, out.tension, out.top_force,
-            out.boundary, self.lv_t, self.lv_z)
+            out.boundary, self.lv_t, self.lv_z, self._ga, self._band, self._fac)
         self.t = t
+        if implicit:
+            self._ga_key = (t, self.q.copy(), self.v.copy())
         self.steps_taken += nsteps
         self.status = STATUS[status]
         out.t = ts
         out.bodies[:] = (self.n_a, self.n_b)
         return out.head(done)
+
+    def _ga_current(self):
+        """Whether the generalized-α state belongs to the state now (nothing outside the
+        stepper changed t, q or v since the last advance)."""
+        key = self._ga_key
+        return (key is not None and key[0] == self.t and np.array_equal(key[1], self.q)
+                and np.array_equal(key[2], self.v))
 
     def run(self, duration, rate):
         """Samples at 0, 1/rate, …, duration (the first at the current time)."""
@@ -377,6 +404,8 @@ class Tether:
 
     def stable_step(self, safety=0.8):
         """safety × the explicit stability limit of this tether's integrator, now."""
+        if self.params.integrator not in STABILITY:
+            raise ValueError(f"{self.params.integrator} is implicit: it has no stability limit")
         return safety * STABILITY[self.params.integrator] / self.highest_frequency()
 
     def energy(self):

@@ -63,9 +63,12 @@ PARAMETERS = (
     _P("method.vfe", "ale", "ale | paper", "str", choices=("ale", "paper")),
     _P("method.axial", "mean-length", "mean-length | paper", "str",
        choices=("mean-length", "paper")),
-    _P("method.integrator", "rk4", "rk4 | verlet", "str", choices=("rk4", "verlet")),
-    _P("method.dt", "auto", "initial step (s), or 'auto' (0.8 x the stability limit)",
-       "float_or_str"),
+    _P("method.integrator", "rk4", "rk4 | verlet | generalized-alpha", "str",
+       choices=("rk4", "verlet", "generalized-alpha")),
+    _P("method.dt", "auto", "initial step (s), or 'auto' (explicit: 0.8 x the stability "
+       "limit; generalized-alpha: one step a sample, at most 0.01 s)", "float_or_str"),
+    _P("method.rho_inf", 0.8, "generalized-alpha: spectral radius at infinite frequency "
+       "(0: the most numerical damping, 1: none)", "float", 0.0, 1.0),
     _P("method.dimensionless", True, "integrate the dimensionless equations", "bool"),
     # the node itself
     _P("real_time_factor", 1.0, "simulated seconds per wall second; 0: as fast as possible",
@@ -188,6 +191,8 @@ def scenario_mapping(values):
             "method.elements": v["method.elements"],
             "method.axial": v["method.axial"], "method.integrator": v["method.integrator"],
             "method.dt": v["method.dt"], "output.rate": v["publish_rate"]}
+    if v["method.integrator"] == "generalized-alpha":
+        flat["method.rho_inf"] = v["method.rho_inf"]
     if v["bottom.type"] == "payload":
         for key in ("mass", "volume", "drag_area", "drag_coefficient"):
             flat[f"bottom.{key}"] = v[f"bottom.{key}"]

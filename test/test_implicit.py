@@ -1,0 +1,218 @@
+"""Generalized-α (method.integrator: generalized-alpha): the banded Newton algebra, its
+analytic Jacobian, second-order convergence, the numerical damping set by ρ∞, and the
+air–water physics at steps far beyond the explicit stability limit."""
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+
+from model_cases import FLUOROCARBON, model_one
+from test_media import PAYLOAD, WATER, _static_pull
+from vbvfe_ros.model import Tether, TetherParams, initial, solve_equilibrium
+from vbvfe_ros.model import _kernels as K
+
+
+def _implicit(tether, **kw):
+    """The same tether and state, stepped by generalized-α."""
+    t = Tether(dataclasses.replace(tether.params, integrator="generalized-alpha", **kw))
+    t.q[:] = tether.q
+    t.v[:] = tether.v
+    return t
+
+
+def _dense(band):
+    nd = band.shape[0]
+    a = np.zeros((nd, nd))
+    for i in range(nd):
+        for j in range(K.GA_BW + 1):
+            if i - j >= 0:
+                a[i, i - j] = a[i - j, i] = band[i, j]
+    return a
+
+
+def test_the_band_ldl_solves_what_numpy_solves():
+    rng = np.random.default_rng(1)
+    nd = 44
+    band = np.zeros((nd, K.GA_BW + 1))
+    for i in range(nd):
+        for j in range(1, K.GA_BW + 1):
+            if i - j >= 0:
+                band[i, j] = rng.uniform(-1.0, 1.0)
+        band[i, 0] = 2.0 * K.GA_BW + rng.uniform(0.0, 1.0)     # diagonally dominant: SPD
+    fac = np.zeros((nd + 2 * K.GA_BW, K.GA_BW + 1))
+    assert K._band_ldl(band, fac)
+    b = rng.standard_normal((nd // 2, 2))
+    x = b.copy()
+    K._band_solve(fac, x)
+    assert np.allclose(x.reshape(nd), np.linalg.solve(_dense(band), b.reshape(nd)),
+                       rtol=1e-12, atol=1e-13)
+    band[5, 0] = -1.0                                           # not positive definite
+    assert not K._band_ldl(band, fac)
+
+
+def _swinging_payload(elements=(8, 24), water=True):
+    length_a = 4.0 if len(elements) == 2 else None
+    media = dict(water_level=0.0, **WATER) if water else {}
+    t = Tether(TetherParams(length=10.0, elements=elements, length_a=length_a, dt=1e-3,
+                            top=(0.0, 4.0), integrator="generalized-alpha",
+                            **FLUOROCARBON, **media, **PAYLOAD))
+    initial.straight(t, 20.0)
+    t.advance(np.array([0.3]))                    # swinging, stretched, in both media
+    return t
+
+
+@pytest.mark.parametrize("elements, water", [((40,), False), ((40,), True), ((8, 24), True)])
+def test_newtons_matrix_is_the_mass_and_the_tangent_stiffness(elements, water):
+    """A payload swinging on a line in air, or across the water (conventional: the split
+    mass of the straddling element; VB-VFE: bodies A and B), every element in tension.
+    Without the drag (γ' = 0): β' = 0 gives the mass matrix of the right-hand side
+    (M̃ q̈ = f on the free rows), and the β' part is −∂f/∂q by central differences.  Left
+    out of the matrix, so not compared: the negative geometric stiffness of a compressed
+    element, and the conventional reference's buoyancy moving with the crossing."""
+    t = _swinging_payload(elements, water)
+    assert t.tension.min() > 0.0
+    n = t.q.shape[0]
+    P, I, W = t.P, t.I, t.W
+    a = t.accel()                                 # also leaves the body lengths in W
+    band = np.zeros((2 * n, K.GA_BW + 1))
+    K._ga_matrix(t.q, t.v, P, I, W, t.work, t.mass, 0.0, 0.0, band)
+    mass = _dense(band)
+
+    def force(q, v=t.v):
+        f = np.zeros_like(q)
+        K._element_forces(q, v, P, I, W, f, np.zeros(t.n_elements), t.work)
+        return f.reshape(2 * n)
+
+    free = np.arange(2, 2 * n)                    # the top position is prescribed
+    f0 = force(t.q)
+    assert np.allclose((mass @ a.reshape(2 * n))[free], f0[free],
+                       atol=1e-9 * np.abs(f0).max())
+    if water and len(elements) == 1:
+        return
+    K._ga_matrix(t.q, t.v, P, I, W, t.work, t.mass, 1.0, 0.0, band)
+    stiffness = _dense(band) - mass
+    fd = np.zeros((2 * n, 2 * n))
+    for j in free:
+        dq = np.zeros(2 * n)
+        dq[j] = 1e-7
+        dq = dq.reshape(n, 2)                     # at rest: the drag, of v, drops out
+        fd[:, j] = -(force(t.q + dq, 0 * t.v) - force(t.q - dq, 0 * t.v)) / 2e-7
+    sub = np.ix_(free, free)
+    assert np.abs(stiffness[sub] - fd[sub]).max() < 1e-6 * np.abs(fd[sub]).max()
+
+
+def test_generalized_alpha_converges_at_second_order():
+    """A soft (1.3 MPa) pendulum of 4 elements, whose axial waves the steps resolve: the tip
+    error against RK4 at 1e-5 s falls 4× a halving of the step, for ρ∞ = 1 and 0.5."""
+    soft = dict(FLUOROCARBON, youngs_modulus=1.3e6)
+
+    def pendulum(dt, integrator, **kw):
+        t = Tether(TetherParams(length=10.0, elements=(4,), dt=dt, integrator=integrator,
+                                **soft, **kw))
+        initial.straight(t, 30.0)
+        return t
+
+    ref = pendulum(1e-5, "rk4").run(2.0, 50).positions[:, -1]
+    for rho in (1.0, 0.5):
+        err = [np.abs(pendulum(h, "generalized-alpha", rho_inf=rho).run(2.0, 50)
+                      .positions[:, -1] - ref).max() for h in (5e-3, 2.5e-3, 1.25e-3)]
+        ratios = np.array(err[:-1]) / np.array(err[1:])
+        assert np.all((3.6 < ratios) & (ratios < 4.4)), (rho, err, ratios)
+
+
+def test_rho_inf_sets_the_numerical_damping():
+    """Model I, N = 40, Δt = 5 ms (27× the RK4 limit): ρ∞ = 1 keeps the energy to 1e-5 over
+    5 s; smaller ρ∞ take more out of it (the unresolved axial and bending chatter)."""
+    drift = {}
+    for rho in (1.0, 0.8, 0.0):
+        t = _implicit(model_one((40,), dt=5e-3), rho_inf=rho)
+        e0 = t.energy().sum()
+        t.run(5.0, 20)
+        assert t.status == "ok"
+        drift[rho] = (t.energy().sum() - e0) / abs(e0)
+    assert abs(drift[1.0]) < 1e-5, drift
+    assert drift[0.0] < drift[0.8] < 0.0, drift
+    assert drift[0.0] < -3e-5, drift
+
+
+def test_a_step_beyond_newton_is_halved_and_the_run_goes_on():
+    """Δt = 0.2 s: Newton does not converge from the predictor on some steps; those are
+    rolled back and halved, and the pendulum still keeps its length."""
+    t = _implicit(model_one((40,), dt=0.2))
+    out = t.run(5.0, 5)
+    assert t.status == "ok"
+    assert t.steps_taken > 5.0 / 0.2                       # some steps were halved
+    reach = np.linalg.norm(out.positions[:, -1], axis=1)
+    assert np.all(reach < 10.0 * 1.001) and reach[-1] > 9.9
+
+
+def test_hanging_at_rest_in_water_stays_at_the_static_pull_with_large_steps():
+    t = Tether(TetherParams(length=10.0, elements=(8, 24), length_a=4.0, dt=0.05,
+                            top=(0.0, 4.0), water_level=0.0, integrator="generalized-alpha",
+                            **FLUOROCARBON, **WATER, **PAYLOAD))
+    initial.straight(t, 0.0)
+    solve_equilibrium(t)
+    expected, _ = _static_pull(t)
+    out = t.run(2.0, 10)
+    assert t.status == "ok"
+    assert np.abs(-out.top_force[:, 1] / expected - 1).max() < 5e-3
+    assert np.abs(out.positions - out.positions[0]).max() < 1e-6
+
+
+def test_descending_in_water_with_a_moving_boundary_at_250_times_the_explicit_step():
+    """test_media's closed form (weight − buoyancy − line and payload drag, the top driven
+    down at 1 m/s, α = −1 m/s) at Δt = 5 ms instead of RK4's 20 µs: the VFE and ALE terms,
+    the drag and the added mass are on the right-hand side, not in Newton's matrix.  Once
+    steady, the payload follows the RK4 run within 1 mm (the start, where the top
+    accelerates at g and the line goes slack, differs by a few mm)."""
+    v, tau, la0 = 1.0, 0.1, 3.0
+    times = np.arange(0.0, 3.0001, 0.02)
+    z = la0 - v * (times - tau * (1 - np.exp(-times / tau)))
+    top = np.c_[times, np.zeros_like(times), z]
+
+    def descending(integrator, dt, **kw):
+        t = Tether(TetherParams(length=10.0, elements=(6, 24), length_a=la0, alpha=-v, dt=dt,
+                                top=top, water_level=0.0, payload_drag_area=1e-3,
+                                payload_drag_coefficient=1.0, integrator=integrator,
+                                **FLUOROCARBON, **WATER, **PAYLOAD, **kw))
+        initial.straight(t, 0.0)
+        solve_equilibrium(t)
+        out = t.run(2.0, 100)
+        assert t.status == "ok"
+        return out
+
+    out = descending("generalized-alpha", 5e-3)
+    window = out.t >= 1.5
+    p = TetherParams(length=10.0, elements=(6, 24), dt=5e-3, **FLUOROCARBON, **WATER,
+                     **PAYLOAD, payload_drag_area=1e-3)
+    lb = out.boundary[window, 1]
+    rho_w = p.water_density
+    expected = ((p.mass_per_length * p.length + p.payload_mass) * p.gravity
+                - rho_w * p.area * lb * p.gravity - rho_w * p.payload_volume * p.gravity
+                - 0.5 * rho_w * math.pi * p.diameter * p.water_drag_tangential * v**2 * lb
+                - 0.5 * rho_w * p.payload_drag_coefficient * p.payload_drag_area * v**2)
+    pull = -out.top_force[window, 1]
+    assert abs(pull.mean() - expected.mean()) < 0.01 * expected.mean(), (pull.mean(),
+                                                                        expected.mean())
+    ref = descending("rk4", 2e-5, step="reanchored")
+    tip = np.abs(out.positions[window, -1] - ref.positions[window, -1]).max()
+    assert tip < 1e-3, tip
+
+
+def test_an_outside_change_of_the_state_restarts_the_algorithmic_acceleration():
+    t = _implicit(model_one((10,), dt=5e-3))
+    t.run(0.5, 20)
+    assert t._ga_current()
+    t.v[5] += 0.1
+    assert not t._ga_current()
+    t.advance(np.array([t.t + 0.05]))
+    assert t.status == "ok" and t._ga_current()
+
+
+def test_explicit_only_questions_are_refused_for_the_implicit_integrator():
+    t = _implicit(model_one((10,), dt=5e-3))
+    with pytest.raises(ValueError, match="implicit"):
+        t.stable_step()
+    with pytest.raises(ValueError, match="rho_inf"):
+        _implicit(model_one((10,), dt=5e-3), rho_inf=1.5)
