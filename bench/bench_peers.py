@@ -1,8 +1,8 @@
 """Peers on the same scene, side by side (issue: speed against error, item 4):
 scipy's solve_ivp (DOP853, Radau) on a plain numpy right-hand side, which is what a user would
 write instead, and Exudyn (``ObjectANCFCable2D``) with its explicit solvers (RK44, velocity
-Verlet, adaptive DOPRI5) and its implicit generalized-α solver, against this package's RK4 and
-Verlet.  Model I, ANCF N = 40, 0.5 s, same initial state (straight at 30° from the downward
+Verlet, adaptive DOPRI5) and its implicit generalized-α solver, against this package's RK4,
+Verlet and generalized-α.  Model I, ANCF N = 40, 0.5 s, same initial state (straight at 30° from the downward
 vertical, at rest, the top position pinned at the origin, its slope free), output at 200 Hz;
 error = tip ε* (% of L, max over the run) against this package's RK4 at Δt = 2.5e-6.  Every run
 is timed three times, interleaved round by round, and the median is reported.  The numpy
@@ -80,9 +80,9 @@ class NumpyAncf:
         return np.concatenate([v, self.accel(q).ravel()])
 
 
-def ours(dt, integrator):
+def ours(dt, integrator, **kw):
     t = Tether(TetherParams(length=L, diameter=D, density=RHO, youngs_modulus=E,
-                            elements=(N,), dt=dt, integrator=integrator))
+                            elements=(N,), dt=dt, integrator=integrator, **kw))
     straight(t, 30.0)
     return t
 
@@ -91,8 +91,8 @@ TIMES = np.arange(0, int(round(DURATION * RATE)) + 1) / RATE
 ROUNDS = 3
 
 
-def run_ours(dt, integ):
-    t = ours(dt, integ)
+def run_ours(dt, integ, **kw):
+    t = ours(dt, integ, **kw)
     w0 = time.perf_counter()
     out = t.run(DURATION, RATE)
     return DURATION, time.perf_counter() - w0, out.positions[:, -1]
@@ -185,6 +185,7 @@ def main():
     ap.add_argument("--quick", action="store_true", help="fewer runs (a few minutes)")
     args = ap.parse_args()
     ours(1e-5, "rk4").run(1e-3, 1000)                           # compile outside the timing
+    ours(1e-3, "generalized-alpha").run(1e-2, 1000)
     ref = ours(2.5e-6, "rk4").run(DURATION, RATE).positions[:, -1]
     assert len(ref) == len(TIMES)
     notes = []
@@ -194,6 +195,10 @@ def main():
     for name, dt, integ in (("vbvfe_ros RK4", 1.8e-4, "rk4"), ("vbvfe_ros RK4", 1e-5, "rk4"),
                             ("vbvfe_ros Verlet", 1.28e-4, "verlet")):
         runs.append((f"{name}, Δt = {dt:g}", "ours", lambda dt=dt, integ=integ: run_ours(dt, integ)))
+    # generalized-α: at 200 Hz output the step is at most 5 ms
+    for dt, rho in ((5e-3, 0.8), (5e-3, 0.5), (2.5e-3, 0.8), (1e-3, 0.8)):
+        runs.append((f"vbvfe_ros generalized-α (ρ∞ = {rho:g}), Δt = {dt:g}", "ours",
+                     lambda dt=dt, rho=rho: run_ours(dt, "generalized-alpha", rho_inf=rho)))
     model = NumpyAncf()
     start = ours(1e-5, "rk4")
     y0 = np.concatenate([start.q.ravel(), np.zeros(start.q.size)])

@@ -147,18 +147,32 @@ def _core(**over):
     return core, config, out
 
 
-def test_hovering_the_top_force_holds_the_static_value_while_the_tracker_runs():
-    """A hanging payload under water with the water-line tracker on, 8 s: the pull on the
-    drone stays at the closed-form static value.  (Before α changes kept the material's
-    velocity, each change of α kicked the line and this pull rang by ±8 %.)"""
-    core, config, _ = _core()
+def _hover_pull(**over):
+    """The pull on the drone / its closed-form static value − 1, at 50 Hz over 8 s."""
+    core, config, _ = _core(**over)
     expected = hover_top_force(config.values, 4.0)
     forces = []
     for _ in range(400):
         assert core.step_sample()
         forces.append(-core.last.top_force[0, 1])
-    forces = np.array(forces)
-    assert np.abs(forces / expected - 1).max() < 1e-3, (forces.min(), forces.max(), expected)
+    return np.array(forces) / expected - 1
+
+
+def test_hovering_the_top_force_holds_the_static_value_while_the_tracker_runs():
+    """A hanging payload under water with the water-line tracker on, 8 s: the pull on the
+    drone stays at the closed-form static value.  (Before α changes kept the material's
+    velocity, each change of α kicked the line and this pull rang by ±8 %.)"""
+    error = _hover_pull()
+    assert np.abs(error).max() < 1e-3, error
+
+
+def test_hovering_with_generalized_alpha_holds_the_static_value_after_its_first_step():
+    """The same hover with generalized-α at 10 ms: its first step (from a_0 = q̈_0, while
+    the tracker's first α kicks in) overshoots by 0.13 %; from 0.2 s the pull holds within
+    1e-4, closer than RK4's 4e-4."""
+    error = _hover_pull(**{"method.integrator": "generalized-alpha"})
+    assert np.abs(error).max() < 2e-3, error
+    assert np.abs(error[10:]).max() < 1e-4, np.abs(error[10:]).max()
 
 
 def test_bad_inputs_are_counted_and_the_simulation_goes_on_with_finite_outputs():
@@ -186,8 +200,9 @@ def test_bad_inputs_are_counted_and_the_simulation_goes_on_with_finite_outputs()
             "/tether/top_pose", "/clock"} <= topics
 
 
-def test_raising_the_water_moves_the_junction_up_with_it():
-    core, config, _ = _core()
+@pytest.mark.parametrize("integrator", ["rk4", "generalized-alpha"])
+def test_raising_the_water_moves_the_junction_up_with_it(integrator):
+    core, config, _ = _core(**{"method.integrator": integrator})
     core.run_until(0.5)
     la0 = core.sim.body_lengths()[0]
     core.on_water_level(0.5)                 # 0.5 m in 0.5 s: within water.max_rate

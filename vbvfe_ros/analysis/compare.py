@@ -19,17 +19,22 @@ def reference_rule(scenario, first_step=None, elements=None):
     total element count (at least 40), or `elements`, and a fixed step of half the
     recording's initial step (with dt: auto, half the first step the recording took), made
     smaller in proportion when the reference's elements are more than twice as many (its
-    stability limit goes as 1/N)."""
+    stability limit goes as 1/N).  An implicit recording's step says nothing of RK4's
+    limit: the step is then None, for 0.4 × the reference's own limit (see
+    analyse_recording)."""
     n = sum(scenario.method.elements)
-    dt = first_step if scenario.method.dt == "auto" else scenario.method.dt
     n_ref = elements or max(2 * n, 40)
+    if scenario.method.integrator == "generalized-alpha":
+        return n_ref, None
+    dt = first_step if scenario.method.dt == "auto" else scenario.method.dt
     return n_ref, 0.5 * dt * min(1.0, 2.0 * n / n_ref)
 
 
 def _reference_scenario(scenario, top, elements, dt):
     method = dataclasses.replace(scenario.method, formulation="ancf", elements=(elements,),
                                  initial_length_a=None, alpha=0.0, dt=dt, dimensionless=False,
-                                 alpha_max=None, track_time=None, integrator="rk4")
+                                 alpha_max=None, track_time=None, integrator="rk4",
+                                 rho_inf=None)
     d = dataclasses.replace(scenario, method=method).to_dict()
     if top is not None:
         d["top"] = {"trajectory": top.tolist()}
@@ -86,6 +91,8 @@ def analyse_recording(path, reference_elements=None, reference_dt=None, progress
                                    reference_elements)
     dt_ref = reference_dt or dt_ref
     top = _top_from_recording(path, t[-1])
+    if dt_ref is None:                           # half of auto's 0.8 × the limit
+        dt_ref = 0.5 * build_tether(_reference_scenario(scenario, top, n_ref, "auto")).params.dt
     ref = build_tether(_reference_scenario(scenario, top, n_ref, dt_ref))
     length = scenario.tether.length
     n_a0, n_b0 = (scenario.method.elements + (0,))[:2] if len(scenario.method.elements) == 2 \

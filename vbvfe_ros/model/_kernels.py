@@ -1132,12 +1132,12 @@ W_GA_ITERS, W_GA_STEPS = 60, 61
 # W slots: β' of Newton's matrix now factored (0: none; the next step reuses it when its own
 # β' is within GA_REUSE of it and the state was not changed from outside), and the matrices
 # factored, in all
-W_GA_BP = 62
+W_GA_BP, W_GA_FACTORED = 62, 63
 GA_REUSE = 0.2
-GA_MAX_ITER = 8
+GA_MAX_ITER = 15
 GA_MAX_HALVINGS = 16
 # a correction that is not this much smaller than the one before refreshes Newton's matrix
-GA_CONTRACTION = 0.1
+GA_CONTRACTION = 0.3
 # ga (9, n, 2) rows: q̈_n, a_n, q_n, v_n, x, the residual, M̃ g / Δ, q and v at x = 0
 GA_QDD, GA_A, GA_Q, GA_V, GA_X, GA_G, GA_R, GA_BQ, GA_BV = range(9)
 _KL = np.array([[36.0, 3.0, -36.0, 3.0], [3.0, 4.0, -3.0, -1.0],
@@ -1214,28 +1214,29 @@ def _ga_matrix(q, v, P, I, W, work, mass, bp, gp, band):
         for c in range(2):
             sp += (0.5 * (v[2 * k, c] + v[2 * k + 2, c])) ** 2
         cdrag = 0.5 * cdn * P[P_DIAM] * l * np.sqrt(sp)
+        # K = (EA/l)[(1 − l/s) K̄_l ⊗ I + (l/s³) (K̄_l e)(K̄_l e)ᵀ] + (EI/l³) K̄_t ⊗ I, and with
+        # e = D q the blocks are D (·) D: per pair (a, b) of the element's rows a scalar part
+        # S (mass, geometric, bending) on both directions and the rank-one part w wᵀ
+        sr = np.sqrt(bp * rank)
         for a in range(4):
             da = l if (a & 1) else 1.0
-            for ca in range(2):
-                i = 4 * k + 2 * a + ca
-                ua = ux[a] if ca == 0 else uz[a]
-                for b in range(a + 1):
-                    db = l if (b & 1) else 1.0
-                    for cc in range(2):
-                        j = 4 * k + 2 * b + cc
-                        if j > i:
-                            continue
-                        # K: (EA/l)[(1 − l/s) K̄_l ⊗ I + (l/s³) (K̄_l e)(K̄_l e)ᵀ] + (EI/l³) K̄_t ⊗ I
-                        val = rank * ua * (ux[b] if cc == 0 else uz[b])
-                        if ca == cc:
-                            val += geo * _KL[a, b] + cb * _KT[a, b]
-                        val *= bp
-                        if ca == cc:
-                            val += m * _M[a, b]
-                        val *= da * db                     # e = D q: D (·) D
-                        if ca == cc and a == b and (a & 1) == 0:
-                            val += gp * cdrag
-                        band[i, i - j] += val
+            wxa = sr * da * ux[a]
+            wza = sr * da * uz[a]
+            ix = 4 * k + 2 * a
+            for b in range(a + 1):
+                db = l if (b & 1) else 1.0
+                sab = da * db * (m * _M[a, b] + bp * (geo * _KL[a, b] + cb * _KT[a, b]))
+                wxb = sr * db * ux[b]
+                wzb = sr * db * uz[b]
+                off = 2 * (a - b)
+                band[ix, off] += sab + wxa * wxb                # (x, x)
+                band[ix + 1, off] += sab + wza * wzb            # (z, z)
+                band[ix + 1, off + 1] += wza * wxb              # (z_a, x_b)
+                if b < a:
+                    band[ix, off - 1] += wxa * wzb              # (x_a, z_b)
+            if (a & 1) == 0:                                    # drag on the positions
+                band[ix, 0] += gp * cdrag
+                band[ix + 1, 0] += gp * cdrag
     if split:
         _split_mass_band(band, mass)
     if I[I_BOTTOM] == BOTTOM_PAYLOAD:
@@ -1271,9 +1272,10 @@ def _ga_prescribe(band, p, nd):
 def _band_ldl(band, fac):
     """LDLᵀ of the symmetric matrix of lower band `band` (nd, GA_BW + 1), no pivoting (the
     matrix is M̃ + β' K + γ' C with K ≥ 0).  fac (nd + 2 GA_BW, GA_BW + 1) is padded by
-    GA_BW rows before and after (D = 1, L = 0) so that every loop has the constant trip
-    count of the band and unrolls (9 µs -> 2.5 µs at N = 40): row p + i holds D_i in
-    column 0 and L[i, i − j] in column j.
+    GA_BW rows before and after (1/D = 1, L = 0) so that every loop has the constant trip
+    count of the band: row p + i holds 1/D_i in column 0 and L[i, i − j] in column j.
+    Written out for the half-bandwidth 7 (t_j = L[i, i−j] D_i−j in registers, one division
+    a row): 9 µs -> 2.5 µs (loops) -> ? µs at N = 40.
     Returns False if a pivot is not positive (or not finite)."""
     nd = band.shape[0]
     p = GA_BW
@@ -1285,19 +1287,35 @@ def _band_ldl(band, fac):
         fac[nd + p + i, 0] = 1.0
     for i in range(nd):
         r = i + p
-        dsum = band[i, 0]
-        for jj in range(p, 0, -1):              # j = i − jj, ascending
-            s = band[i, jj]
-            for kk in range(jj + 1, p + 1):     # k = i − kk < j: row r holds L[i,k] D_k
-                s -= fac[r, kk] * fac[r - jj, kk - jj]
-            fac[r, jj] = s
-        for jj in range(1, p + 1):
-            lij = fac[r, jj] / fac[r - jj, 0]
-            dsum -= lij * fac[r, jj]
-            fac[r, jj] = lij
+        t7 = band[i, 7]
+        t6 = band[i, 6] - t7 * fac[r - 6, 1]
+        t5 = band[i, 5] - t6 * fac[r - 5, 1] - t7 * fac[r - 5, 2]
+        t4 = band[i, 4] - t5 * fac[r - 4, 1] - t6 * fac[r - 4, 2] - t7 * fac[r - 4, 3]
+        t3 = (band[i, 3] - t4 * fac[r - 3, 1] - t5 * fac[r - 3, 2] - t6 * fac[r - 3, 3]
+              - t7 * fac[r - 3, 4])
+        t2 = (band[i, 2] - t3 * fac[r - 2, 1] - t4 * fac[r - 2, 2] - t5 * fac[r - 2, 3]
+              - t6 * fac[r - 2, 4] - t7 * fac[r - 2, 5])
+        t1 = (band[i, 1] - t2 * fac[r - 1, 1] - t3 * fac[r - 1, 2] - t4 * fac[r - 1, 3]
+              - t5 * fac[r - 1, 4] - t6 * fac[r - 1, 5] - t7 * fac[r - 1, 6])
+        l1 = t1 * fac[r - 1, 0]
+        l2 = t2 * fac[r - 2, 0]
+        l3 = t3 * fac[r - 3, 0]
+        l4 = t4 * fac[r - 4, 0]
+        l5 = t5 * fac[r - 5, 0]
+        l6 = t6 * fac[r - 6, 0]
+        l7 = t7 * fac[r - 7, 0]
+        dsum = band[i, 0] - (l1 * t1 + l2 * t2 + l3 * t3 + l4 * t4 + l5 * t5 + l6 * t6
+                             + l7 * t7)
         if not (dsum > 0.0):
             return False
-        fac[r, 0] = dsum
+        fac[r, 0] = 1.0 / dsum
+        fac[r, 1] = l1
+        fac[r, 2] = l2
+        fac[r, 3] = l3
+        fac[r, 4] = l4
+        fac[r, 5] = l5
+        fac[r, 6] = l6
+        fac[r, 7] = l7
     return True
 
 
@@ -1317,7 +1335,7 @@ def _band_solve(fac, x):
              - fac[r, 3] * y3 - fac[r, 2] * y2)
         s -= fac[r, 1] * y1
         y7, y6, y5, y4, y3, y2, y1 = y6, y5, y4, y3, y2, y1, s
-        xf[i] = s / fac[r, 0]
+        xf[i] = s * fac[r, 0]
     y1 = y2 = y3 = y4 = y5 = y6 = y7 = 0.0
     for i in range(nd - 1, -1, -1):
         r = i + p
@@ -1367,7 +1385,9 @@ def _mass_product(P, I, W, mass, g, r):
 @njit(cache=True, **_FAST, error_model="numpy")
 def _ga_start(t, q, v, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work, tension,
               react, ga):
-    """The algorithmic state at a fresh start: a_0 = q̈_0."""
+    """The algorithmic state at a fresh start: a_0 = q̈_0.  (a_0 = q̈(t + (α_m − α_f) h) by a
+    difference of the right-hand side, which Arnold & Brüls 2007 recommend, made the start of
+    a tracked hover ring 2–20× more here: the steps that follow are not of one length.)"""
     _accel(t, q, v, ga[GA_QDD], P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work,
            tension, react)
     W[W_GA_BP] = 0.0
@@ -1425,7 +1445,7 @@ def _ga_step(t, h, q, v, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, wo
             if not _band_ldl(band, fac):
                 break
             W[W_GA_BP] = bp
-            W[W_GA_BP + 1] += 1.0
+            W[W_GA_FACTORED] += 1.0
             have = True
         for i in range(n):
             for c in range(2):

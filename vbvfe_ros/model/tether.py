@@ -60,7 +60,7 @@ class TetherParams:
     step: str = "fixed"
     integrator: str = "rk4"
     rho_inf: float = 0.8              # generalized-α: spectral radius at infinite frequency
-    newton_tol: float = 1e-9          # generalized-α: last correction, × L on positions
+    newton_tol: float = 1e-8          # generalized-α: last correction, × L on positions
     vfe: str = "ale"                  # "paper": Eq. (16) as printed, without the convective terms
     # media (DESIGN §2.6): with a water level, body B is in water and body A in air
     water_level: object = None
@@ -268,7 +268,10 @@ class Tether:
         self.sch_la = np.array([la])
         self.sch_alpha = np.array([float(alpha)])
         if keep_material and length_a is None and float(alpha) != alpha_now:
+            current = self._ga_current()
             self._slide(float(alpha) - alpha_now)
+            if current:                  # the same material state: generalized-α goes on
+                self._ga_key = (self.t, self.q.copy(), self.v.copy())
 
     def _node_speeds(self, alpha):
         """ṡ of every node for the boundary speed α (0 at the top and the bottom)."""
