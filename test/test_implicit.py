@@ -216,3 +216,21 @@ def test_explicit_only_questions_are_refused_for_the_implicit_integrator():
         t.stable_step()
     with pytest.raises(ValueError, match="rho_inf"):
         _implicit(model_one((10,), dt=5e-3), rho_inf=1.5)
+
+
+def test_an_implicit_recording_is_analysed_against_an_explicit_reference(tmp_path):
+    """The runner records model I stepped by generalized-α at 5 ms; vbvfe-analyze's reference
+    (RK4, ANCF 80) cannot take that step, so it steps at 0.4 × its own limit.  The tip is
+    within 0.05 % of L of it over 1 s (the N = 40 model's own error at 0.5 s is 6e-3 %)."""
+    from vbvfe_ros import runner
+    from vbvfe_ros.analysis import analyse_recording
+    from vbvfe_ros.scenario import load_scenario, parse_scenario
+    d = load_scenario("config/scenarios/model1_ancf.yaml").to_dict()
+    d["duration"], d["output"]["rate"] = 1.0, 50
+    d["method"].update(integrator="generalized-alpha", dt=5e-3, rho_inf=0.8)
+    rec = tmp_path / "ga.mcap"
+    assert runner.run_scenario(parse_scenario(d), rec)["status"] == "ok"
+    r = analyse_recording(rec)
+    assert r["reference"]["elements"] == 80
+    assert r["reference"]["dt"] < 1e-4                       # RK4's limit at N = 80: 1.1e-4
+    assert 0.0 < r["summary"]["eps_star_max"] < 0.05, r["summary"]

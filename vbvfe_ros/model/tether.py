@@ -209,6 +209,11 @@ class Tether:
         self._band = np.zeros((ND * n, K.GA_BW + 1))
         self._fac = np.zeros((ND * n + 2 * K.GA_BW, K.GA_BW + 1))
         self._ga_key = None
+        self._scratch_sample = None       # the one-row output of step_to
+        self._scratch_t = np.zeros(1)
+        self._ga_q = np.zeros_like(self.q)
+        self._ga_v = np.zeros_like(self.v)
+        self._node_index = np.arange(max(na, nb) + 1, dtype=float)
         self.status = "ok"
         self.steps_taken = 0
         # the first step and shortest element: remesh.remeshed keeps their ratio
@@ -271,7 +276,7 @@ class Tether:
             current = self._ga_current()
             self._slide(float(alpha) - alpha_now)
             if current:                  # the same material state: generalized-α goes on
-                self._ga_key = (self.t, self.q.copy(), self.v.copy())
+                self._keep_ga_key()
 
     def _node_speeds(self, alpha):
         """ṡ of every node for the boundary speed α (0 at the top and the bottom)."""
@@ -281,19 +286,7 @@ class Tether:
     def _slide(self, dalpha):
         """Node velocities for a change dalpha of α at the same material velocities."""
         la, lb, _ = self.body_lengths()
-        ds = self._node_speeds(dalpha)[:, None]
-        r, g = self.q[0::2], self.q[1::2]
-        n = self.n_elements
-        l = np.r_[np.full(self.n_a, la / self.n_a), np.full(self.n_b, lb / self.n_b)][:, None]
-        dr = r[1:] - r[:-1]
-        # r'' of each element at its two ends (cubic Hermite): ξ = 0 and ξ = 1
-        c0 = (6.0 * dr - l * (4.0 * g[:-1] + 2.0 * g[1:])) / l ** 2
-        c1 = (-6.0 * dr + l * (2.0 * g[:-1] + 4.0 * g[1:])) / l ** 2
-        rss = np.zeros_like(r)
-        rss[0], rss[n] = c0[0], c1[n - 1]
-        rss[1:n] = 0.5 * (c1[:-1] + c0[1:])
-        self.v[0::2] += ds * g
-        self.v[1::2] += ds * rss
+        K._slide(self.q, self.v, self.I, la, lb, dalpha)
 
     def top_motion(self, t):
         out = np.zeros(12)
@@ -311,10 +304,14 @@ class Tether:
     def node_arclength(self, t=None):
         """Unstretched arc length of every node from the top (material coordinate now)."""
         la, lb, _ = self.body_lengths(t)
-        sa = np.linspace(0.0, la, self.n_a + 1)
-        if self.n_b == 0:
-            return sa
-        return np.concatenate([sa, la + np.linspace(0.0, lb, self.n_b + 1)[1:]])
+        na, nb = self.n_a, self.n_b
+        s = np.empty(self.n_nodes)
+        s[:na + 1] = self._node_index[:na + 1] * (la / na)
+        s[na] = la
+        if nb:
+            s[na + 1:] = la + self._node_index[1:nb + 1] * (lb / nb)
+            s[-1] = la + lb
+        return s
 
     @property
     def positions(self):
@@ -343,8 +340,23 @@ class Tether:
         """Step through the given times (> now, increasing); return the samples as arrays.
         On divergence or a vanished body, stops and returns the samples reached so far."""
         ts = np.ascontiguousarray(sample_times, dtype=float)
-        ns = len(ts)
-        out = Samples.empty(ns, self.n_nodes, self.n_elements)
+        out = Samples.empty(len(ts), self.n_nodes, self.n_elements)
+        done = self._step(ts, out)
+        out.t = ts
+        out.bodies[:] = (self.n_a, self.n_b)
+        return out.head(done)
+
+    def step_to(self, t_end):
+        """Step to t_end without keeping a sample (a control point between samples); True
+        while the status is ok."""
+        if self._scratch_sample is None:
+            self._scratch_sample = Samples.empty(1, self.n_nodes, self.n_elements)
+        self._scratch_t[0] = t_end
+        self._step(self._scratch_t, self._scratch_sample)
+        return self.status == "ok"
+
+    def _step(self, ts, out):
+        """K._advance through ts into out's arrays; returns the samples written."""
         implicit = self.I[K.I_INTEGRATOR] == K.GALPHA
         if implicit and not self._ga_current():
             self.I[K.I_GA_VALID] = 0
@@ -355,19 +367,23 @@ class Tether:
             out.boundary, self.lv_t, self.lv_z, self._ga, self._band, self._fac)
         self.t = t
         if implicit:
-            self._ga_key = (t, self.q.copy(), self.v.copy())
+            self._keep_ga_key()
         self.steps_taken += nsteps
         self.status = STATUS[status]
-        out.t = ts
-        out.bodies[:] = (self.n_a, self.n_b)
-        return out.head(done)
+        return done
 
     def _ga_current(self):
         """Whether the generalized-α state belongs to the state now (nothing outside the
         stepper changed t, q or v since the last advance)."""
         key = self._ga_key
-        return (key is not None and key[0] == self.t and np.array_equal(key[1], self.q)
-                and np.array_equal(key[2], self.v))
+        return (key is not None and key[0] == self.t and K.same_state(key[1], self.q)
+                and K.same_state(key[2], self.v))
+
+    def _keep_ga_key(self):
+        """The state the generalized-α state belongs to is the state now."""
+        np.copyto(self._ga_q, self.q)
+        np.copyto(self._ga_v, self.v)
+        self._ga_key = (self.t, self._ga_q, self._ga_v)
 
     def run(self, duration, rate):
         """Samples at 0, 1/rate, …, duration (the first at the current time)."""

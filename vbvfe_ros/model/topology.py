@@ -211,12 +211,16 @@ class AirWaterTether:
                 now = self.tether.t
                 end = ts if ts - now <= self.control_period * (1.0 + 1e-9) \
                     else now + self.control_period
+                if end != ts:                     # a control point between samples
+                    if not self.tether.step_to(end):
+                        return (Samples.concat(parts) if parts
+                                else self._post(self.tether.sample_now().head(0)))
+                    continue
                 out = self.tether.advance(np.array([end]))
                 if self.tether.status != "ok":
                     return Samples.concat(parts) if parts else self._post(out)
-                if end == ts:
-                    parts.append(self._post(out))
-                    break
+                parts.append(self._post(out))
+                break
         if not parts:
             return self._post(self.tether.sample_now().head(0))
-        return Samples.concat(parts)
+        return parts[0] if len(parts) == 1 else Samples.concat(parts)

@@ -2,21 +2,15 @@
 speed α that moves the junction there."""
 import numpy as np
 
+from ._kernels import crossing
+
 
 def crossing_arclength(tether, level, s=None):
     """Unstretched arc length s_c from the top of the first downward crossing of z = level on
     the current shape (linear between nodes), 0 if the whole tether is under water, L if it
     is all above.  s: the nodes' arc lengths, if known already."""
-    z = tether.positions[:, 1] - level
     s = tether.node_arclength() if s is None else s
-    if z[0] <= 0.0:
-        return 0.0
-    below = np.nonzero(z <= 0.0)[0]
-    if len(below) == 0:
-        return float(s[-1])
-    k = below[0]
-    frac = z[k - 1] / (z[k - 1] - z[k])
-    return float(s[k - 1] + frac * (s[k] - s[k - 1]))
+    return float(crossing(tether.q[0::2, 1], s, level))
 
 
 class WaterLineTracker:
