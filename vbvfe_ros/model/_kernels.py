@@ -1121,9 +1121,11 @@ def _energy(t, q, v, P, I, sch_t, sch_la, sch_alpha, W, out):
 # The residual is g(x) = x − _accel(t_n+1, q(x), v(x)): the same right-hand side as the explicit
 # steppers (every medium, the VFE and ALE terms, the junction, the prescribed rows).  Newton's
 # matrix is J̃ = M̃⁻¹ (M̃ + β' K + γ' C), so a correction solves (M̃ + β' K + γ' C) Δ = M̃ g:
-# M̃ the consistent mass (with the wet share of the added mass), K the analytic tangent of the
-# axial (mean length) and bending forces, C a lumped drag damping; the VFE/ALE terms (of order
-# l̇/l) are left out of J̃, which changes how fast Newton converges, not what it converges to.
+# M̃ the consistent mass (across the water line the split mass of the last right-hand side),
+# K the analytic tangent of the axial (mean length) and bending forces (without the negative
+# geometric stiffness of a compressed element), C a lumped drag damping; the VFE/ALE terms (of
+# order l̇/l) and the buoyancy that moves with the crossing are left out of J̃, which changes
+# how fast Newton converges, not what it converges to.
 # In interleaved unknowns d = 2 × row + direction the matrix is banded, half-bandwidth 7
 # (an element couples the 8 unknowns of its two nodes), and factored as LDLᵀ in the band.
 GA_BW = 7
