@@ -30,7 +30,6 @@ sys.path.insert(0, HERE)
 
 from common import MODEL_ONE_LINE, write_report  # noqa: E402
 from vbvfe_ros.model import Tether, TetherParams, straight  # noqa: E402
-from vbvfe_ros.model import _kernels as K  # noqa: E402
 
 FIG5_LINE = dict(diameter=1e-3, density=1780.0, youngs_modulus=1.3e9)
 CASES = {
@@ -187,10 +186,10 @@ def model_one_long(repeats, duration=5.0, n=40, rate=50):
         eps = (100 * np.linalg.norm(out.positions[:, -1] - tip_ref, axis=1).max() / 10.0
                if t.status == "ok" else float("nan"))
         name = integrator if rho is None else f"generalized-alpha ρ∞ {rho:g}"
-        steps = t.W[K.W_GA_STEPS]
+        ns = t.newton_stats()
         stats = (("", "", "") if rho is None else
-                 (f"{t.W[K.W_GA_ITERS] / steps:.2f}", f"{t.W[K.W_GA_FACTORED] / steps:.2f}",
-                  f"{int(round(steps - duration / dt))}"))
+                 (f"{ns['iterations_per_step']:.2f}", f"{ns['factored_per_step']:.2f}",
+                  f"{int(round(ns['steps'] - duration / dt))}"))
         rows.append((name, dt, rtf, eps) + stats)
         print(f"model I 5 s {name:26s} dt {dt:.3g} RTF {rtf:8.2f} eps* {eps:.2e} %", flush=True)
     return rows

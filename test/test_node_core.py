@@ -148,31 +148,32 @@ def _core(**over):
 
 
 def _hover_pull(**over):
-    """The pull on the drone / its closed-form static value − 1, at 50 Hz over 8 s."""
+    """(The pull on the drone / its closed-form static value − 1 at 50 Hz over 8 s, core)."""
     core, config, _ = _core(**over)
     expected = hover_top_force(config.values, 4.0)
     forces = []
     for _ in range(400):
         assert core.step_sample()
         forces.append(-core.last.top_force[0, 1])
-    return np.array(forces) / expected - 1
+    return np.array(forces) / expected - 1, core
 
 
 def test_hovering_the_top_force_holds_the_static_value_while_the_tracker_runs():
     """A hanging payload under water with the water-line tracker on, 8 s: the pull on the
     drone stays at the closed-form static value.  (Before α changes kept the material's
     velocity, each change of α kicked the line and this pull rang by ±8 %.)"""
-    error = _hover_pull()
+    error, _ = _hover_pull()
     assert np.abs(error).max() < 1e-3, error
 
 
 def test_hovering_with_generalized_alpha_holds_the_static_value_after_its_first_step():
     """The same hover with generalized-α at 10 ms: its first step (from a_0 = q̈_0, while
     the tracker's first α kicks in) overshoots by 0.13 %; from 0.2 s the pull holds within
-    1e-4, closer than RK4's 4e-4."""
-    error = _hover_pull(**{"method.integrator": "generalized-alpha"})
+    1e-4, closer than RK4's 4e-4; /diagnostics says how hard Newton works."""
+    error, core = _hover_pull(**{"method.integrator": "generalized-alpha"})
     assert np.abs(error).max() < 2e-3, error
     assert np.abs(error[10:]).max() < 1e-4, np.abs(error[10:]).max()
+    assert 1.0 <= float(core.status_values()[0]["newton_iterations_per_step"]) < 15.0
 
 
 def test_bad_inputs_are_counted_and_the_simulation_goes_on_with_finite_outputs():

@@ -379,6 +379,14 @@ class Tether:
         return (key is not None and key[0] == self.t and K.same_state(key[1], self.q)
                 and K.same_state(key[2], self.v))
 
+    def newton_stats(self):
+        """Generalized-α since this tether was built: steps, Newton iterations a step and
+        Newton matrices factored a step (zeros for an explicit integrator)."""
+        steps = float(self.W[K.W_GA_STEPS])
+        per = 1.0 / steps if steps else 0.0
+        return {"steps": int(steps), "iterations_per_step": self.W[K.W_GA_ITERS] * per,
+                "factored_per_step": self.W[K.W_GA_FACTORED] * per}
+
     def _keep_ga_key(self):
         """The state the generalized-α state belongs to is the state now."""
         np.copyto(self._ga_q, self.q)

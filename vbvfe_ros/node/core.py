@@ -136,6 +136,10 @@ class SimCore:
                   "water_level": "none" if self.sim.water_level is None
                   else f"{self.sim.water_level:.6g}",
                   "steps": str(self.sim.steps_taken), "model": self.stopped or "ok"}
+        tether = self.sim.tether
+        if tether.params.integrator == "generalized-alpha":
+            values["newton_iterations_per_step"] = \
+                f"{tether.newton_stats()['iterations_per_step']:.3g}"
         values.update({f"input.{k}": str(v) for k, v in self.counts.items()})
         return values, sigma, self._silent
 
