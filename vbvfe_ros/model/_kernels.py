@@ -1039,8 +1039,13 @@ def _advance(t, q, v, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work,
                           work, tension, react, wq, wv, ka, sq, sa)
             t = ts if h == rem else t + h
             nsteps += 1
-            if _diverged(q, limit):
+            # every 64 steps and at every sample (below): a blow-up grows by orders of
+            # magnitude in far fewer steps than it takes to overflow, and a check every step
+            # was 8 % of a Verlet step at N = 40
+            if (nsteps & 63) == 0 and _diverged(q, limit):
                 return STATUS_DIVERGED, t, s, nsteps
+        if _diverged(q, limit):
+            return STATUS_DIVERGED, t, s, nsteps
         if table:
             P[P_HW] = _level_at(t, lv_t, lv_z)
         _accel(t, q, v, ka, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work,
