@@ -7,6 +7,7 @@ as the bytes received) to a rosbag2 directory when `record` is set.  See README.
 """
 import gc
 import json
+import signal
 import sys
 import time
 import traceback
@@ -266,12 +267,27 @@ class SimNode:
 
 
 def main(args=None):
+    # SIGINT and SIGTERM only ask the spin loop to stop: rclpy's own handlers would raise
+    # KeyboardInterrupt inside whatever callback runs, e.g. while the recorder writes a chunk
+    stop = []
+    previous = {sig: signal.signal(sig, lambda signum, frame: stop.append(signum))
+                for sig in (signal.SIGINT, signal.SIGTERM)}
+    try:
+        return _run(args, stop)
+    finally:
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
+
+
+def _run(args, stop):
+    """Start the node and spin it until `stop` is not empty; 0, or 2 when it cannot start."""
     import rclpy
     from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
     from rclpy.exceptions import ParameterException
+    from rclpy.signals import SignalHandlerOptions
 
     try:
-        rclpy.init(args=args)
+        rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
     except Exception as exc:               # noqa: BLE001 - e.g. a parameter file that is not YAML
         print(f"{NAME}: cannot start: {exc}", file=sys.stderr)
         return 2
@@ -293,8 +309,9 @@ def main(args=None):
     executor.add_node(node)
     gc.freeze()        # what start-up built stays: the collector's full passes skip it (jitter)
     try:
-        executor.spin()
-    except (KeyboardInterrupt, ExternalShutdownException):
+        while not stop:                    # a signal ends the loop after the callback it hit
+            executor.spin_once(timeout_sec=0.1)
+    except ExternalShutdownException:
         pass
     finally:
         sim_node.close()
