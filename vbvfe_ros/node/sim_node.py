@@ -113,8 +113,10 @@ class SimNode:
         from geometry_msgs.msg import PoseStamped
         from std_msgs.msg import Float64
         self._pose_cls, self._float_cls = PoseStamped, Float64
-        node.create_subscription(PoseStamped, "/drone/pose", self._on_pose, INPUT_DEPTH, raw=True)
+        # the water level first: when both wait, the executor takes them in this order, and a
+        # mission (mission_node, vbvfe-replay) sends the level before the pose it goes with
         node.create_subscription(Float64, "/water_level", self._on_water, INPUT_DEPTH, raw=True)
+        node.create_subscription(PoseStamped, "/drone/pose", self._on_pose, INPUT_DEPTH, raw=True)
         self.steady = Clock(clock_type=ClockType.STEADY_TIME)
         period = 0.001 if self.rtf == 0 else min(max(self.core.period / self.rtf, 0.001), 0.1)
         if not self.lockstep:
