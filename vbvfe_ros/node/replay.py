@@ -3,9 +3,9 @@
 The bytes go out exactly as they were received, in the order they were received.  Without
 --lockstep they are paced by their log times (simulated time) at --rate × wall time.  With
 --lockstep (for a node started with `lockstep: true`) each pose is followed by a wait for the
-node's /clock to reach the pose's stamp, and each water level by a short pause, so the node
-sees the same inputs in the same order at the same simulated times: its outputs repeat the
-recorded ones bit for bit.
+node to have handled it (its /clock at the pose's stamp, or its /diagnostics counting the
+pose), and each water level by a short pause, so the node sees the same inputs in the same order at
+the same simulated times: its outputs repeat the recorded ones bit for bit.
 """
 import argparse
 import os
@@ -13,6 +13,7 @@ import sys
 import time
 
 from ..io.reader import raw_messages
+from .inputs import POSE_REASONS
 from .messages import message_class
 
 INPUTS = {"/drone/pose": "geometry_msgs/msg/PoseStamped", "/water_level": "std_msgs/msg/Float64"}
@@ -27,9 +28,10 @@ def main(argv=None):
                         help="the node runs in lockstep: wait for it after every pose")
     parser.add_argument("--timeout", type=float, default=60.0,
                         help="give up when no node shows up for this long (s)")
-    parser.add_argument("--pose-wait", type=float, default=1.0,
-                        help="--lockstep: go on when a pose has not moved the node's clock "
-                             "after this long (s): the node rejected it")
+    parser.add_argument("--pose-wait", type=float, default=30.0,
+                        help="--lockstep: go on when a pose has neither moved the node's clock "
+                             "nor been counted in its /diagnostics after this long (s): it was "
+                             "lost")
     args = parser.parse_args(argv)
     try:
         inputs = raw_messages(args.recording, set(INPUTS))
@@ -42,18 +44,30 @@ def main(argv=None):
 
     import rclpy
     from rclpy.serialization import deserialize_message
+    from diagnostic_msgs.msg import DiagnosticArray
     from rosgraph_msgs.msg import Clock
 
     rclpy.init(args=None)
     node = rclpy.create_node("vbvfe_replay")
     pubs = {t: node.create_publisher(message_class(mt), t, 50) for t, mt in INPUTS.items()}
     pose_cls = message_class(INPUTS["/drone/pose"])
-    clock = {"t": None}
+    clock = {"t": None, "handled": None, "rejected": 0}
 
     def on_clock(msg):
         clock["t"] = msg.clock.sec + 1e-9 * msg.clock.nanosec
 
+    def on_diagnostics(msg):
+        # the poses the node has handled so far, and refused: those do not move its clock
+        for status in msg.status:
+            counts = {kv.key: kv.value for kv in status.values}
+            if "input.pose.accepted" in counts:
+                rejected = sum(int(counts.get(f"input.pose.{r}", 0)) for r in POSE_REASONS)
+                handled = rejected + int(counts["input.pose.accepted"])
+                if clock["handled"] is None or handled >= clock["handled"]:
+                    clock["handled"], clock["rejected"] = handled, rejected
+
     node.create_subscription(Clock, "/clock", on_clock, 50)
+    node.create_subscription(DiagnosticArray, "/diagnostics", on_diagnostics, 50)
 
     def spin_until(pred, timeout):
         end = time.monotonic() + timeout
@@ -72,8 +86,12 @@ def main(argv=None):
                   file=sys.stderr)
             return 3
         spin_until(lambda: False, 0.5)        # both ends of each topic have matched by now
+        if args.lockstep and not spin_until(lambda: clock["handled"] is not None, args.timeout):
+            print("vbvfe-replay: no /diagnostics from the node", file=sys.stderr)
+            return 3
+        handled = clock["handled"]            # the poses it has had: +1 with every pose sent
         t0, wall0 = inputs[0][0], time.monotonic()
-        unanswered = 0
+        unanswered = lost = refused = 0
         for log_ns, topic, data in inputs:
             if args.rate > 0 and not args.lockstep:
                 wait = wall0 + (log_ns - t0) * 1e-9 / args.rate - time.monotonic()
@@ -83,18 +101,29 @@ def main(argv=None):
             if not args.lockstep:
                 continue
             if topic == "/water_level":
-                spin_until(lambda: False, 0.02)          # delivered before the next pose
+                # a head start for the level: the node takes a level and a pose that wait
+                # together in that order (its subscription order), this keeps them apart
+                spin_until(lambda: False, 0.02)
                 continue
             st = deserialize_message(data, pose_cls).header.stamp
             stamp = st.sec + 1e-9 * st.nanosec
             before = clock["t"]
-            target = (lambda: clock["t"] > before) if stamp == 0 else (
-                lambda: clock["t"] >= stamp - 1e-9)
-            if not spin_until(target, args.pose_wait):
-                unanswered += 1                  # rejected by the node (as recorded), or lost
+            handled += 1
+            # a pose accepted and run to its stamp moves the clock at once; one refused, or
+            # stamped short of the next sample, shows in the next /diagnostics
+            moved = (lambda: clock["t"] > before and (stamp == 0 or clock["t"] >= stamp - 1e-9))
+            if not spin_until(lambda: moved() or clock["handled"] >= handled, args.pose_wait):
+                lost += 1
+                handled -= 1
+            elif not moved():
+                unanswered += 1
+        if args.lockstep:
+            spin_until(lambda: clock["handled"] >= handled, args.pose_wait)
+            refused = clock["rejected"]
         print(f"vbvfe-replay: {len(inputs)} inputs sent from {os.fspath(args.recording)}"
-              + (f"; {unanswered} poses did not move the node's clock (rejected)"
-                 if unanswered else ""))
+              + (f"; {unanswered} poses did not move the node's clock ({refused} rejected)"
+                 if unanswered else "")
+              + (f"; {lost} poses got no answer in {args.pose_wait:g} s (lost?)" if lost else ""))
     except KeyboardInterrupt:
         code = 130
     finally:
