@@ -1,10 +1,11 @@
 """A ROS 2 client for the node tests: starts sim_node in its own process and talks to it over
 real DDS (localhost only, a domain of its own)."""
-import itertools
+import fcntl
 import os
 import signal
 import subprocess
 import sys
+import tempfile
 import time
 from collections import defaultdict
 
@@ -12,12 +13,33 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 PARAMS_FILE = os.path.join(ROOT, "config", "sim_node.yaml")
 
-_domains = itertools.count(0)
+#: the domain locks this process holds, oldest first (held until it exits)
+_claimed = []
 
 
 def new_domain():
-    """A ROS_DOMAIN_ID of this test alone (0..101 are valid; spread by process id)."""
-    return 1 + (os.getpid() * 7 + next(_domains)) % 100
+    """A ROS_DOMAIN_ID of this test alone, among the pytest processes of this machine too: each
+    domain of 1..101 (valid ids, localhost discovery) has a lock file in the temp directory,
+    and the domain is this test's while this process holds an exclusive lock on it."""
+    start = os.getpid() % 101
+    for i in range(101):
+        domain = 1 + (start + i) % 101
+        if any(d == domain for d, _ in _claimed):
+            continue
+        fd = os.open(os.path.join(tempfile.gettempdir(), f"vbvfe_ros_domain_{domain}.lock"),
+                     os.O_RDWR | os.O_CREAT, 0o666)
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except OSError:
+            os.close(fd)                        # another process has it
+            continue
+        _claimed.append((domain, fd))
+        return domain
+    if not _claimed:
+        raise RuntimeError("every ROS domain 1..101 is taken by other test processes")
+    domain, fd = _claimed.pop(0)               # all ours: the one used longest ago again
+    _claimed.append((domain, fd))
+    return domain
 
 
 def node_env(domain):
@@ -125,11 +147,43 @@ class Client:
         c = self.received["/clock"]
         return None if not c else c[-1].clock.sec + 1e-9 * c[-1].clock.nanosec
 
-    def wait_for_node(self, timeout=60.0):
-        """Until the node's /clock arrives and it listens to both inputs."""
-        return self.spin_until(lambda: self.received["/clock"]
+    def deliver(self, send, received, timeout=30.0, resend=3.0):
+        """send() until received() holds (checked while spinning), again every `resend` s: the
+        first message on a topic can be lost while the node's end is still matching the
+        client's.  Returns the number of sends, or 0 when received() did not hold in time."""
+        end = time.monotonic() + timeout
+        sends = 0
+        while time.monotonic() < end:
+            send()
+            sends += 1
+            if self.spin_until(received, min(resend, max(end - time.monotonic(), 0.0))):
+                return sends
+        return 0
+
+    def wait_for_node(self, timeout=60.0, first=None):
+        """Until the node's /clock arrives and it listens to both inputs; with `first`, until
+        it has received an input too.  first(t0) sends the test's first input (t0: the node's
+        first /clock) and returns a predicate that holds once the node has it; it is sent
+        again (deliver) until then.  In lockstep the predicate is the clock reaching the
+        pose's stamp, and a copy of a stamped pose the node already has is rejected as out of
+        order: the accepted counts do not change."""
+        if not self.spin_until(lambda: self.received["/clock"]
                                and self.pose_pub.get_subscription_count() > 0
-                               and self.water_pub.get_subscription_count() > 0, timeout)
+                               and self.water_pub.get_subscription_count() > 0, timeout):
+            return False
+        if first is None:
+            return True
+        t0 = self.first_time()
+        received = []
+
+        def send():
+            received[:] = [first(t0)]
+        return self.deliver(send, lambda: received[0](), timeout) > 0
+
+    def first_time(self):
+        """The node's first /clock time (s)."""
+        c = self.received["/clock"][0]
+        return c.clock.sec + 1e-9 * c.clock.nanosec
 
     def pose(self, x, z, stamp=None, y=0.0, w=1.0):
         msg = self._pose_cls()
