@@ -29,10 +29,11 @@ def session(tmp_path):
     client = Client(domain)
     procs = []
 
-    def start(params, **kw):
+    def start(params, first=None, **kw):
+        """first: see Client.wait_for_node (the test's first input, sent until it arrives)."""
         proc = start_node(domain, {**HOVER, **params}, log=str(tmp_path / "node.log"), **kw)
         procs.append(proc)
-        assert client.wait_for_node(90.0), (tmp_path / "node.log").read_text()
+        assert client.wait_for_node(90.0, first), (tmp_path / "node.log").read_text()
         return proc
 
     yield domain, client, start
@@ -45,18 +46,34 @@ def _force_z(msgs):
     return np.array([-m.wrench.force.z for m in msgs])
 
 
+def _time(header):
+    return header.stamp.sec + 1e-9 * header.stamp.nanosec
+
+
+def _counts(client):
+    """The node's input counters from its latest /diagnostics ({} before the first)."""
+    diag = client.diagnostics() or {}
+    return {k[len("input."):]: int(v) for k, v in diag.items() if k.startswith("input.")}
+
+
 def test_hover_pose_and_water_level_settle_to_the_static_pull_and_every_topic_arrives(session):
     _, client, start = session
-    # lockstep: the node steps as the poses come, so the run does not depend on the load
-    start({"lockstep": True})
-    t0 = client.sim_time()
-    for k in range(1, 701):                    # climb 0.5 m in 4 s, hover; water at rest at 0
+
+    def send(k, t0):                           # climb 0.5 m in 4 s, hover; water at rest at 0
         t = t0 + 0.02 * k
         tau = min(t - t0, 4.0) / 4.0
         client.water(0.0)
         client.pose(0.0, 4.0 + 0.25 * (1 - np.cos(np.pi * tau)), stamp=t)
-        assert client.spin_until(lambda: client.sim_time() >= t - 1e-9, 10.0)
-    client.spin(0.6)                           # the last markers and diagnostics
+        return lambda: client.sim_time() >= t - 1e-9
+
+    # lockstep: the node steps as the poses come, so the run does not depend on the load
+    start({"lockstep": True}, first=lambda t0: send(1, t0))
+    t0 = client.first_time()
+    for k in range(2, 701):
+        assert client.spin_until(send(k, t0), 10.0)
+    # the last diagnostics: every pose taken
+    assert client.spin_until(lambda: _counts(client).get("pose.accepted") == 700, 10.0), \
+        _counts(client)
     t_sim = client.sim_time()
     forces = client.received["/tether/top_force"]
     stamps = np.array([m.header.stamp.sec + 1e-9 * m.header.stamp.nanosec for m in forces])
@@ -85,13 +102,19 @@ def test_hover_pose_and_water_level_settle_to_the_static_pull_and_every_topic_ar
 def test_raising_the_water_level_moves_the_junction_up(session):
     _, client, start = session
     start({"real_time_factor": 2.0})
-    client.spin(1.0)
+    # the junction settles on the water line first (the tracker takes ~1.5 s from the start)
+    assert client.spin_until(lambda: client.received["/tether/boundary"]
+                             and client.sim_time() > 2.0, 30)
     t0 = client.sim_time()
     la0 = client.received["/tether/boundary"][-1].data[0]
-    for k in range(60):                        # the water rises 0.6 m at 0.3 m/s
-        client.water(min(0.3 * (client.sim_time() - t0), 0.6))
+    level, end = 0.0, time.monotonic() + 30
+    while level < 0.6 and time.monotonic() < end:     # the water rises 0.6 m at 0.3 m/s
+        level = min(0.3 * (client.sim_time() - t0), 0.6)
+        client.water(level)
         client.spin(0.05)
-    assert client.spin_until(lambda: client.sim_time() > t0 + 6.0, 30)
+    assert level == 0.6
+    t1 = client.sim_time()                     # then 4 s to settle, as from t0 + 2 s
+    assert client.spin_until(lambda: client.sim_time() > max(t0 + 6.0, t1 + 4.0), 30)
     b = np.array([m.data for m in client.received["/tether/boundary"]])
     assert b[:, 2].min() < -0.2                 # α < 0: body A shortens as the water rises
     assert b[-1, 0] == pytest.approx(la0 - 0.6, abs=5e-3)
@@ -100,33 +123,55 @@ def test_raising_the_water_level_moves_the_junction_up(session):
 def test_bad_inputs_are_rejected_counted_and_the_outputs_stay_finite(session):
     _, client, start = session
     start({"real_time_factor": 1.0, "input.timeout": 0.5, "diagnostics_rate": 10.0})
-    client.spin(0.5)
+    assert client.spin_until(lambda: client.diagnostics() is not None, 30)
     t = client.sim_time()
-    client.pose(0.0, 4.0, stamp=t + 0.1)                    # fine
-    client.water(0.0)                                       # fine
-    client.spin(0.3)
+    # the fine pose and the fine level, each sent until the node has it (a second copy of the
+    # pose is out of order, one of the level is a fine level too)
+    assert client.deliver(lambda: client.pose(0.0, 4.0, stamp=t + 0.1),
+                          lambda: _counts(client)["pose.accepted"] >= 1)
+    assert client.deliver(lambda: client.water(0.0),
+                          lambda: _counts(client)["water_level.accepted"] >= 1)
+    fine = _counts(client)
     client.pose(0.0, float("nan"), stamp=t + 0.2)           # NaN
     client.pose(0.0, 4.0, stamp=t - 0.5)                    # older than the last one
     client.pose(0.0, 4.0, stamp=t + 1000.0)                 # from the future
     client.pose(300.0, 4.0, stamp=t + 0.25)                 # 300 m in 0.15 s
     client.pose(0.0, 1e12, stamp=t + 0.26)                  # absurd
     client.water(float("nan"))
-    client.water(5.0)                                       # a jump: spread at 2 m/s
-    client.spin(2.0)                                        # and then silence
+    client.water(2.0)               # a jump (2 m at once): spread at 2 m/s, the drone in air
+    bad = ("pose.non_finite", "pose.from_future", "pose.too_fast", "pose.absurd",
+           "water_level.non_finite", "water_level.jump", "pose.silent")
+
+    def seen():
+        c = _counts(client)
+        return (all(c[key] >= 1 for key in bad)
+                and c["pose.out_of_order"] > fine["pose.out_of_order"]
+                and c["water_level.accepted"] > fine["water_level.accepted"])
+    # and then silence, for 2 s simulated
+    assert client.spin_until(lambda: seen() and client.sim_time() > t + 2.0, 30), _counts(client)
     diag = client.diagnostics()
-    counts = {k: int(v) for k, v in diag.items() if k.startswith("input.")}
-    for key in ("pose.non_finite", "pose.out_of_order", "pose.from_future", "pose.too_fast",
-                "pose.absurd", "water_level.non_finite", "water_level.jump", "pose.silent"):
-        assert counts[f"input.{key}"] >= 1, (key, counts)
-    assert counts["input.pose.accepted"] == 1 and counts["input.water_level.accepted"] == 2
+    counts = _counts(client)
+    for key in bad:
+        assert counts[key] >= 1, (key, counts)
+    assert counts["pose.out_of_order"] >= fine["pose.out_of_order"] + 1, counts
+    assert counts["pose.accepted"] == 1, counts
+    assert counts["water_level.accepted"] == fine["water_level.accepted"] + 1, counts  # the jump
     assert diag["_level"] == 1 and "holding" in diag["_message"]
     assert diag["model"] == "ok"
     for m in client.received["/tether/nodes"][-50:]:
         assert all(np.isfinite([p.position.x, p.position.z]).all() for p in m.poses)
     assert np.isfinite(_force_z(client.received["/tether/top_force"])).all()
     assert client.sim_time() > t + 2.0                     # it kept going
-    for _ in range(20):                                     # the input is back
-        client.pose(0.05, 4.0, stamp=client.sim_time() + 0.02)
+    t_back = client.sim_time()                              # the input is back (unstamped)
+
+    def recovered():
+        diag = client.diagnostics()
+        return (int(diag["input.pose.accepted"]) > 10 and diag["_level"] == 0
+                and client.sim_time() >= t_back + 1.0
+                and abs(client.received["/tether/top_pose"][-1].pose.position.x - 0.05) < 1e-3)
+    end = time.monotonic() + 30
+    while not recovered() and time.monotonic() < end:
+        client.pose(0.05, 4.0)
         client.spin(0.05)
     diag = client.diagnostics()
     assert int(diag["input.pose.accepted"]) > 10 and diag["_level"] == 0, diag["_message"]
@@ -150,17 +195,27 @@ def test_sigint_finishes_the_recording_and_rosbags_reads_every_topic(session, tm
     _, client, start = session
     bag = tmp_path / "flight"
     proc = start({"real_time_factor": 2.0, "record": str(bag), "diagnostics_rate": 10.0})
-    for _ in range(30):
+
+    def received():                        # taken or refused, every received message counts once
+        counts = _counts(client)
+        return {k: sum(v for key, v in counts.items() if key.startswith(f"{k}.")
+                       and not key.endswith((".silent", ".jump")))
+                for k in ("pose", "water_level")}
+    # one of each first, sent until the node has it (DDS may lose a first message before both
+    # ends have matched): from then on it gets every one
+    assert client.deliver(lambda: client.pose(0.0, 4.0), lambda: _counts(client)
+                          and _counts(client)["pose.accepted"] >= 1, 20)
+    assert client.deliver(lambda: client.water(0.0), lambda: _counts(client)
+                          and _counts(client)["water_level.accepted"] >= 1, 20)
+    sent = received()
+    for _ in range(29):
         client.pose(0.0, 4.0)
         client.water(0.0)
+        sent = {k: v + 1 for k, v in sent.items()}
         client.spin(0.05)
-    # what the node says it took (DDS may lose a first pose before both ends have matched)
-    assert client.spin_until(lambda: int(client.diagnostics()["input.pose.accepted"]) >= 25, 20)
-    client.spin(0.3)
-    diag = client.diagnostics()            # taken or refused, every received message counts once
-    taken = {k: sum(int(v) for key, v in diag.items() if key.startswith(f"input.{k}.")
-                    and not key.endswith((".silent", ".jump")))
-             for k in ("pose", "water_level")}
+    assert client.spin_until(lambda: received() == sent, 20), (received(), sent)
+    assert client.spin_until(lambda: client.sim_time() > 1.05, 30)   # > 100 samples
+    taken = received()
     assert stop(proc, signal.SIGINT) == 0
     counts = _read_bag(bag)
     expected = set(Client.OUTPUTS) | {"/drone/pose", "/water_level"}
@@ -184,7 +239,7 @@ def test_sigkill_leaves_a_prefix_that_reads(session, tmp_path):
     _, client, start = session
     bag = tmp_path / "killed"
     proc = start({"real_time_factor": 4.0, "record": str(bag)})
-    client.spin(4.0)                            # a few chunks' worth
+    assert client.spin_until(lambda: client.sim_time() > 3.0, 60)     # a few chunks' worth
     proc.kill()
     proc.wait()
     from vbvfe_ros.io.reader import TruncatedRecordingWarning, tether_arrays
@@ -332,13 +387,20 @@ def test_lowering_the_drone_into_the_water_makes_body_b_appear(session):
     in air).  A client lowers the drone at 0.5 m/s to 6 m (in lockstep): body B is born at
     the bottom when the payload enters, and the junction then follows the water line."""
     _, client, start = session
-    start({"lockstep": True, "top.fixed": [0.0, 0.0, 12.0]})
-    t0 = client.sim_time()
-    for k in range(1, 751):                    # 12 m -> 6 m at 0.5 m/s, then 3 s of hover
+
+    def send(k, t0):                           # 12 m -> 6 m at 0.5 m/s, then 3 s of hover
         t = t0 + 0.02 * k
         client.pose(0.0, max(12.0 - 0.5 * (t - t0), 6.0), stamp=t)
-        assert client.spin_until(lambda: client.sim_time() >= t - 1e-9, 10.0)
-    client.spin(0.6)
+        return lambda: client.sim_time() >= t - 1e-9
+
+    start({"lockstep": True, "top.fixed": [0.0, 0.0, 12.0]}, first=lambda t0: send(1, t0))
+    t0 = client.first_time()
+    for k in range(2, 751):
+        assert client.spin_until(send(k, t0), 10.0)
+    # the markers of the last sample (published after its /clock)
+    assert client.spin_until(lambda: client.received["/tether/markers"] and _time(
+        client.received["/tether/markers"][-1].markers[0].header) >= client.sim_time() - 1e-6,
+        10.0)
     b = np.array([m.data for m in client.received["/tether/boundary"]])
     assert b[0, 1] == 0.0 and b[0, 0] == pytest.approx(10.0)      # one body, all in air
     born = np.nonzero(b[:, 1] > 0)[0]
