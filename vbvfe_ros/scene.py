@@ -84,8 +84,9 @@ def _media(scenario):
 
 
 AUTO_SAFETY = 0.8
-#: the longest step of generalized-α with method.dt: auto (s): tip error 0.07 % of L on model I
-#: at N = 40 (bench/results_speed_vs_error.md)
+#: the longest step of generalized-α with method.dt: auto (s): on model I at N = 40 its tip is
+#: within 9.6e-3 % of L of N = 160 over 0.5 s, RK4's within 6.2e-3 % (N sets most of it;
+#: bench/results_speed_vs_error.md)
 IMPLICIT_AUTO_DT = 0.01
 
 
