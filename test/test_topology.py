@@ -224,3 +224,29 @@ def test_the_top_input_and_the_water_level_survive_every_change():
     assert sim.status == "ok" and sim.water_level == -2.5
     junction = out.positions[-1, out.bodies[-1, 0], 1]
     assert abs(junction + 2.5) < 1e-2, junction
+
+
+@pytest.mark.parametrize("integrator", ["rk4", "generalized-alpha"])
+def test_a_body_that_vanishes_between_two_samples_is_reported(integrator):
+    """Body A (one element of 1.25 m) shrinks at 1000 m/s: it vanishes 1.25 ms in, at a
+    control point between two samples.  The advance returns no sample and the tether says
+    why, rather than "ok" from a state that cannot be stepped."""
+    from vbvfe_ros.model import Tether, TetherParams, initial
+    from vbvfe_ros.model.topology import AirWaterTether
+
+    class Still:                                 # a tracker that leaves α alone
+        min_length = 0.0
+
+        def update(self, *args, **kwargs):
+            pass
+
+    t = Tether(TetherParams(length=10.0, elements=(1, 7), length_a=1.25, alpha=-1000.0,
+                            dt=1e-5, top=(0.0, 4.0), diameter=1e-3, density=1780.0,
+                            youngs_modulus=1.3e9, integrator=integrator))
+    initial.straight(t, 20.0)
+    model = AirWaterTether(t, Still(), control_period=0.005)
+    model.control = lambda: None                 # the topology as it is
+    out = model.advance(np.array([0.02]))
+    assert len(out.t) == 0
+    assert model.tether.status == "body vanished"
+    assert model.tether.t < 0.005

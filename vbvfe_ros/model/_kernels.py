@@ -1025,12 +1025,12 @@ def _advance(t, q, v, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work,
             if galpha:
                 ok, k, its, done = _ga_interval(t, h, q, v, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c,
                                         W, mass, work, tension, react, ga, band, fac)
-                nsteps += k - 1
                 W[W_GA_ITERS] += its
                 W[W_GA_STEPS] += k
                 if not ok:
                     I[I_GA_VALID] = 0
-                    return STATUS_NEWTON, t + done, s, nsteps
+                    return STATUS_NEWTON, t + done, s, nsteps + k
+                nsteps += k - 1                   # (+1 below)
             elif verlet:
                 _verlet_step(t, h, q, v, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass,
                              work, tension, react, ka, wv, wq)

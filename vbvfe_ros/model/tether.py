@@ -355,6 +355,10 @@ class Tether:
         self._step(self._scratch_t, self._scratch_sample)
         return self.status == "ok"
 
+    def empty_samples(self):
+        """No sample, in this tether's shape."""
+        return Samples.empty(0, self.n_nodes, self.n_elements)
+
     def _step(self, ts, out):
         """K._advance through ts into out's arrays; returns the samples written."""
         implicit = self.I[K.I_INTEGRATOR] == K.GALPHA

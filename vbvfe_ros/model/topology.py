@@ -212,9 +212,9 @@ class AirWaterTether:
                 end = ts if ts - now <= self.control_period * (1.0 + 1e-9) \
                     else now + self.control_period
                 if end != ts:                     # a control point between samples
-                    if not self.tether.step_to(end):
-                        return (Samples.concat(parts) if parts
-                                else self._post(self.tether.sample_now().head(0)))
+                    if not self.tether.step_to(end):  # (no sample_now here: it would step
+                        return (Samples.concat(parts) if parts   # again and say "ok")
+                                else self._post(self.tether.empty_samples()))
                     continue
                 out = self.tether.advance(np.array([end]))
                 if self.tether.status != "ok":
