@@ -29,7 +29,6 @@ sys.path.insert(0, HERE)
 from common import MODEL_ONE_LINE, write_report  # noqa: E402
 import dataclasses  # noqa: E402
 import vbvfe_ros.simulation as simulation  # noqa: E402
-from vbvfe_ros.model.remesh import field_at  # noqa: E402
 from vbvfe_ros.scenario import load_scenario  # noqa: E402
 from vbvfe_ros.model import Samples, Tether, TetherParams, initial, solve_equilibrium  # noqa
 from vbvfe_ros.model.tracking import WaterLineTracker, crossing_arclength  # noqa: E402
@@ -96,13 +95,13 @@ def drone_run(elements=None, topology=None):
     out = sim.advance(times)
     wall = time.perf_counter() - w0
     assert sim.status == "ok", sim.status
-    return Samples.concat([out]), sim.t / wall, sim.steps_taken, sim
+    return out, sim.t / wall, sim.steps_taken, sim
 
 
 def drone_section():
     scenario = load_scenario(DRONE)
     n = sum(scenario.method.elements)
-    ref, ref_rtf, ref_steps, ref_sim = drone_run(elements=2 * n)
+    ref, ref_rtf, ref_steps, _ = drone_run(elements=2 * n)
     # the reference re-run at the VB-VFE material points is not needed for the tip and force
     z = ref.positions[:, -1, 1]
     wet = z < scenario.water.level_at(0.0)

@@ -1,5 +1,10 @@
 """The paper's numerical models as model parameters (shared by the tests)."""
+from pathlib import Path
+
 from vbvfe_ros.model import Tether, TetherParams, straight
+
+#: the shipped air–water scene
+DRONE_SCENE = Path(__file__).resolve().parents[1] / "config" / "scenarios" / "drone_lowering.yaml"
 
 FLUOROCARBON = dict(diameter=1e-3, density=1780.0, youngs_modulus=1.3e9)
 

@@ -117,10 +117,9 @@ def test_a_recording_through_the_birth_of_body_b_analyses_against_the_reference(
     """The drone scene to 8 s, past the payload's entry (one body of 60, then 51 + 9): each
     node is compared at its own material point, from the element counts of /tether/bodies;
     the recording ends mid-descent, so the reference's top must not brake at the end."""
-    from vbvfe_ros.analysis.compare import analyse_recording
     from vbvfe_ros.io.reader import tether_arrays
     from vbvfe_ros.runner import run_scenario
-    from vbvfe_ros.scenario import load_scenario, parse_scenario
+    from vbvfe_ros.scenario import parse_scenario
     d = load_scenario(os.path.join(ROOT, "config", "scenarios", "drone_lowering.yaml")).to_dict()
     d["duration"] = 8.0
     rec = tmp_path / "dl.mcap"

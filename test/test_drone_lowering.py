@@ -1,7 +1,6 @@
 """The drone lowering scene (config/scenarios/drone_lowering.yaml): VB-VFE with water-line
 tracking and bodies that vanish and return, against the conventional ANCF with a fine mesh."""
 import dataclasses
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -10,7 +9,8 @@ from vbvfe_ros.model.remesh import field_at
 from vbvfe_ros.scenario import load_scenario
 from vbvfe_ros.simulation import Simulation
 
-SCENE = Path(__file__).resolve().parents[1] / "config" / "scenarios" / "drone_lowering.yaml"
+from model_cases import DRONE_SCENE as SCENE
+
 REFERENCE_ELEMENTS = 2      # × the scene's N, conventional ANCF, its own dt: auto
 ENTRY = 2.0                 # s, the entry transient from the payload's touching the water
 
@@ -22,20 +22,10 @@ def _conventional(scenario, n):
     return Simulation(dataclasses.replace(scenario, method=method))
 
 
-def _run(sim, scenario):
-    rate = scenario.output.rate
-    times = np.arange(1, int(round(scenario.duration * rate)) + 1) / rate
-    out = sim.advance(times)
-    assert sim.status == "ok", sim.status
-    return out
-
-
 @pytest.fixture(scope="module")
-def runs():
-    scenario = load_scenario(SCENE)
+def runs(drone_scene):
+    scenario, vb, out, _ = drone_scene
     n = sum(scenario.method.elements)
-    vb = Simulation(scenario)
-    out = _run(vb, scenario)
     ref = _conventional(scenario, REFERENCE_ELEMENTS * n)
     # the reference sampled at the VB-VFE's material points (its nodes at each sample)
     eps_worst = np.zeros(len(out))

@@ -115,7 +115,7 @@ def _forces_reference(t, lens):
 
 @pytest.mark.parametrize("elements", [(40,), (7, 5)])
 def test_gathered_element_forces_match_the_scatter(elements):
-    t = _tether(elements) if len(elements) == 2 else _tether(elements)
+    t = _tether(elements)
     lens = _lens(t)
     f = np.full_like(t.q, np.nan)          # every row is written
     tension = np.zeros(t.n_elements)

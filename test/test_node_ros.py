@@ -14,7 +14,7 @@ import pytest
 rclpy = pytest.importorskip("rclpy")
 
 from analytical import hover_top_force  # noqa: E402
-from ros_client import (PARAMS_FILE, ROOT, Client, new_domain, node_env,  # noqa: E402
+from ros_client import (ROOT, Client, executable, new_domain, node_env,  # noqa: E402
                         start_node, stop)
 from vbvfe_ros.node.params import configure  # noqa: E402
 
@@ -260,7 +260,7 @@ def test_sigkill_leaves_a_prefix_that_reads(session, tmp_path):
 # --- the package as `ros2 run` finds it ---------------------------------------------------
 @pytest.fixture(scope="module")
 def colcon_install(tmp_path_factory):
-    colcon = os.path.join(os.path.dirname(sys.executable), "colcon")
+    colcon = executable("colcon")
     if not os.path.exists(colcon):
         pytest.skip("colcon is not installed (pip install '.[test]')")
     ws = tmp_path_factory.mktemp("ws")
@@ -352,7 +352,6 @@ def test_a_lockstep_replay_reproduces_the_recording_bit_for_bit(tmp_path):
     from vbvfe_ros.io.reader import raw_messages
     mission = tmp_path / "mission.yaml"
     mission.write_text(MISSION)
-    exe = os.path.join(os.path.dirname(sys.executable), "{}")
     lockstep = {**HOVER, "lockstep": True, "real_time_factor": 0.0}
     bags = []
     for name in ("a", "b"):
@@ -360,10 +359,10 @@ def test_a_lockstep_replay_reproduces_the_recording_bit_for_bit(tmp_path):
         bag = tmp_path / name
         node = start_node(domain, {**lockstep, "record": str(bag)}, log=str(tmp_path / f"{name}.log"))
         if name == "a":
-            done = _run([exe.format("mission_node"), "--ros-args", "-p", f"scenario:={mission}",
+            done = _run([executable("mission_node"), "--ros-args", "-p", f"scenario:={mission}",
                          "-p", "linger:=0.5"], domain)
         else:
-            done = _run([exe.format("vbvfe-replay"), str(bags[0]), "--lockstep"], domain)
+            done = _run([executable("vbvfe-replay"), str(bags[0]), "--lockstep"], domain)
         assert done.returncode == 0, done.stdout + done.stderr
         assert stop(node) == 0
         bags.append(bag)

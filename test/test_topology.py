@@ -105,29 +105,9 @@ def test_changing_alpha_keeps_the_material_velocity():
 
 
 @pytest.fixture(scope="module")
-def scene_changes():
+def scene_changes(drone_scene):
     """Every change of topology of the drone lowering scene, as (kind, old, new) states."""
-    import copy
-    from pathlib import Path
-    from vbvfe_ros.model import topology
-    from vbvfe_ros.scenario import load_scenario
-    pairs = []
-    original = topology.AirWaterTether._change
-
-    def keep(self, kind, new):
-        pairs.append((kind, copy.deepcopy(self.tether), copy.deepcopy(new)))
-        original(self, kind, new)
-
-    topology.AirWaterTether._change = keep
-    try:
-        scenario = load_scenario(Path(__file__).resolve().parents[1] / "config" / "scenarios"
-                                 / "drone_lowering.yaml")
-        sim = Simulation(scenario)
-        sim.advance(np.arange(1, int(scenario.duration * 100) + 1) / 100)
-    finally:
-        topology.AirWaterTether._change = original
-    assert sim.status == "ok"
-    return pairs
+    return drone_scene[3]
 
 
 @pytest.mark.slow
