@@ -1023,8 +1023,9 @@ def _advance(t, q, v, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work,
             else:
                 h = rem / np.ceil(rem / hn - 1e-9)
             if galpha:
-                ok, k, its, done = _ga_interval(t, h, q, v, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c,
-                                        W, mass, work, tension, react, ga, band, fac)
+                ok, k, its, done = _ga_interval(t, h, q, v, P, I, sch_t, sch_la, sch_alpha,
+                                                tr_t, tr_c, W, mass, work, tension, react, ga,
+                                                band, fac)
                 W[W_GA_ITERS] += its
                 W[W_GA_STEPS] += k
                 if not ok:
@@ -1414,8 +1415,10 @@ def _ga_step(t, h, q, v, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, wo
     am, af, gam, bet = ga_coefficients(P[P_RHOINF])
     bp = h * h * bet * (1.0 - af) / (1.0 - am)
     gp = h * gam * (1.0 - af) / (1.0 - am)
+    # the largest correction allowed: a position moves by Δ, a gradient row moves the
+    # points of its elements by l Δr'; rows below ja are body A's (the junction's included)
     tolx = P[P_GA_TOL] * P[P_L]
-    ja = 2 * I[I_NA] + 2                          # the rows of body A (the junction's included)
+    ja = 2 * I[I_NA] + 2
     qdd = ga[GA_QDD]
     an = ga[GA_A]
     x = ga[GA_X]
@@ -1476,9 +1479,10 @@ def _ga_step(t, h, q, v, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, wo
             r[ib, 1] = gb1
         _band_solve(fac, r)
         err = 0.0
+        lim_a = tolx / W[0]                       # the body lengths at t + h (_accel)
+        lim_b = tolx / W[1]
         for i in range(n):
-            # a gradient row moves the points of its elements by l Δr'
-            lim = (tolx / (W[0] if i < ja else W[1])) if (i & 1) else tolx
+            lim = (lim_a if i < ja else lim_b) if (i & 1) else tolx
             for c in range(2):
                 dx = r[i, c]
                 x[i, c] -= dx

@@ -81,13 +81,20 @@ def rebalanced(tether, ratio=2.0):
     the step, which follows the shortest element, stays bounded."""
     if tether.n_b == 0:
         return tether
+    na = balanced_elements(tether, ratio)
+    return tether if na is None else remeshed(tether, na)
+
+
+def balanced_elements(tether, ratio):
+    """N_A of a two-body tether whose element lengths l_A / l_B have left [1/ratio, ratio]:
+    round(N L_A / L), at least 1 each; None while they are within, or when that is N_A."""
     la, lb, _ = tether.body_lengths()
     rel = (la / tether.n_a) / (lb / tether.n_b)
     if 1.0 / ratio <= rel <= ratio:
-        return tether
+        return None
     n = tether.n_elements
     na = int(min(max(round(n * la / tether.params.length), 1), n - 1))
-    return tether if na == tether.n_a else remeshed(tether, na)
+    return None if na == tether.n_a else na
 
 
 # --- the material field (ALE convention) and the state mapping at a change of topology -----
@@ -174,56 +181,3 @@ def kinetic_energy(tether, s=None, w=None):
         ke += 0.5 * tether.params.payload_mass * np.sum(tether.v[-2] ** 2)
     return float(ke)
 
-
-def _stretch_points(tether, s, samples=64):
-    """For material points s, the ξ on their element at which the element's own curve has
-    covered the same share of its geometric length as s of its material length: where each
-    element's stretch is spread evenly.  In the mean-length axial form only an element's mean
-    stretch has stiffness, so the stretch may wiggle inside it (the cubic's |r_s| by a few
-    per cent at the element scale); sampled at its ξ, that wiggle becomes the strain of the
-    new elements (tension noise at EA × a few per cent), sampled at this ξ it does not."""
-    nodes = tether.node_arclength()
-    ne = tether.n_elements
-    k = np.clip(np.searchsorted(nodes, s, side="right") - 1, 0, ne - 1)
-    u = np.clip((s - nodes[k]) / (nodes[k + 1] - nodes[k]), 0.0, 1.0)
-    la, lb, _ = tether.body_lengths()
-    xi = np.linspace(0.0, 1.0, samples + 1)
-    d1 = element.shape_d1(xi)                                   # (m, 4)
-    q = tether.q
-    xis = np.empty_like(u)
-    for kk in np.unique(k):
-        l = la / tether.n_a if kk < tether.n_a else lb / tether.n_b
-        i0 = 2 * kk
-        e = np.stack([q[i0], l * q[i0 + 1], q[i0 + 2], l * q[i0 + 3]])   # (4, 2)
-        speed = np.linalg.norm(d1 @ e, axis=1)                   # |r_ξ| at the samples
-        arc = np.r_[0.0, np.cumsum(0.5 * (speed[1:] + speed[:-1]))]
-        sel = k == kk
-        xis[sel] = np.interp(u[sel] * arc[-1], arc, xi)
-    return k, xis
-
-
-def map_state_by_stretch(old, new):
-    """As map_state, but each new node sits where the old curve has covered the share of its
-    element's geometric length that the node has of the element's material length
-    (_stretch_points), its gradient along the old curve there with the old element's mean
-    stretch, its velocity the old material velocity there.  So every new element has the
-    length and strain of the material it covers (to the variation of the strain over one
-    old element), whatever the old elements' inner stretch wiggles."""
-    s = new.node_arclength()
-    k, xi = _stretch_points(old, s)
-    nodes = old.node_arclength()
-    sp = nodes[k] + xi * (nodes[k + 1] - nodes[k])               # the old points used
-    r, rs, rss, vel, vs = _element_eval(old, sp, k)
-    # the old element's mean stretch (the mean length over its unstretched length)
-    l = nodes[k + 1] - nodes[k]
-    i0 = 2 * k
-    sl = l[:, None]
-    e = np.stack([old.q[i0], sl * old.q[i0 + 1], old.q[i0 + 2], sl * old.q[i0 + 3]], axis=1)
-    mean = np.sqrt(np.einsum("nac,ab,nbc->n", e, element.K_AXIAL, e)) / l
-    # exact at the old nodes (both sides of a node agree), by element elsewhere
-    at_node = np.isclose(xi, 0.0, atol=1e-12) | np.isclose(xi, 1.0, atol=1e-12)
-    tangent = rs / np.linalg.norm(rs, axis=1)[:, None]
-    grad = np.where(at_node[:, None], rs, tangent * mean[:, None])
-    c = mesh_speed(new, s)[:, None]
-    new.q[0::2], new.q[1::2] = r, grad
-    new.v[0::2], new.v[1::2] = vel + c * rs, vs + c * rss

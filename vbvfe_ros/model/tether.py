@@ -203,12 +203,12 @@ class Tether:
         self.tension = np.zeros(self.n_elements)
         self.react = np.zeros(ND)
         self._scratch = [np.zeros((n, ND)) for _ in range(5)]
-        # generalized-α: (q̈_n, a_n, …) and Newton's band and factors; _ga_key is the state
-        # they belong to (any other change of t, q or v starts them afresh)
+        # generalized-α: (q̈_n, a_n, …) and Newton's band and factors; they belong to the
+        # state (_ga_t, _ga_q, _ga_v) (any other change of t, q or v starts them afresh)
         self._ga = np.zeros((9, n, ND))
         self._band = np.zeros((ND * n, K.GA_BW + 1))
         self._fac = np.zeros((ND * n + 2 * K.GA_BW, K.GA_BW + 1))
-        self._ga_key = None
+        self._ga_t = None
         self._scratch_sample = None       # the one-row output of step_to
         self._scratch_t = np.zeros(1)
         self._ga_q = np.zeros_like(self.q)
@@ -267,26 +267,22 @@ class Tether:
         by −Δṡ r' at every change of α (a tracker changes α every control step)."""
         if self.n_b == 0:
             raise ValueError("a single-body tether has no moving boundary")
-        la_now, _, alpha_now = self.body_lengths()
+        la_now, lb_now, alpha_now = self.body_lengths()
         la = la_now if length_a is None else float(length_a)
         self.sch_t = np.array([self.t])
         self.sch_la = np.array([la])
         self.sch_alpha = np.array([float(alpha)])
         if keep_material and length_a is None and float(alpha) != alpha_now:
             current = self._ga_current()
-            self._slide(float(alpha) - alpha_now)
+            # node k slides by Δṡ_k: the same material velocities (K._slide)
+            K._slide(self.q, self.v, self.I, la_now, lb_now, float(alpha) - alpha_now)
             if current:                  # the same material state: generalized-α goes on
-                self._keep_ga_key()
+                self._mark_ga_state()
 
     def _node_speeds(self, alpha):
         """ṡ of every node for the boundary speed α (0 at the top and the bottom)."""
         return np.r_[np.arange(self.n_a + 1) * (alpha / self.n_a),
                      (np.arange(1, self.n_b + 1) - self.n_b) * (-alpha / self.n_b)]
-
-    def _slide(self, dalpha):
-        """Node velocities for a change dalpha of α at the same material velocities."""
-        la, lb, _ = self.body_lengths()
-        K._slide(self.q, self.v, self.I, la, lb, dalpha)
 
     def top_motion(self, t):
         out = np.zeros(12)
@@ -371,7 +367,7 @@ class Tether:
             out.boundary, self.lv_t, self.lv_z, self._ga, self._band, self._fac)
         self.t = t
         if implicit:
-            self._keep_ga_key()
+            self._mark_ga_state()
         self.steps_taken += nsteps
         self.status = STATUS[status]
         return done
@@ -379,9 +375,8 @@ class Tether:
     def _ga_current(self):
         """Whether the generalized-α state belongs to the state now (nothing outside the
         stepper changed t, q or v since the last advance)."""
-        key = self._ga_key
-        return (key is not None and key[0] == self.t and K.same_state(key[1], self.q)
-                and K.same_state(key[2], self.v))
+        return (self._ga_t == self.t and K.same_state(self._ga_q, self.q)
+                and K.same_state(self._ga_v, self.v))
 
     def newton_stats(self):
         """Generalized-α since this tether was built: steps, Newton iterations a step and
@@ -391,11 +386,11 @@ class Tether:
         return {"steps": int(steps), "iterations_per_step": self.W[K.W_GA_ITERS] * per,
                 "factored_per_step": self.W[K.W_GA_FACTORED] * per}
 
-    def _keep_ga_key(self):
+    def _mark_ga_state(self):
         """The state the generalized-α state belongs to is the state now."""
         np.copyto(self._ga_q, self.q)
         np.copyto(self._ga_v, self.v)
-        self._ga_key = (self.t, self._ga_q, self._ga_v)
+        self._ga_t = self.t
 
     def run(self, duration, rate):
         """Samples at 0, 1/rate, …, duration (the first at the current time)."""

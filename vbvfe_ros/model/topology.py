@@ -33,11 +33,9 @@ import dataclasses
 import numpy as np
 
 from . import _kernels as K
-from .remesh import map_state
+from .remesh import balanced_elements, map_state
 from .tether import Samples, Tether
 from .tracking import crossing_arclength
-
-ONE_DRY, ONE_WET, TWO = "one body (dry)", "one body (wet)", "two bodies"
 
 
 def rebuilt(old, elements, length_a=None, alpha=0.0):
@@ -122,12 +120,6 @@ class AirWaterTether:
             sc = crossing_arclength(tether, tether.P[K.P_HW])
             self._wet = sc < 0.5 * tether.params.length
 
-    @property
-    def form(self):
-        if self.tether.n_b:
-            return TWO
-        return ONE_WET if self._wet else ONE_DRY
-
     def body_lengths(self):
         """(L_A, L_B, α): L_B = 0 for one body in air, L_A = 0 for one body in water."""
         la, lb, alpha = self.tether.body_lengths()
@@ -162,8 +154,7 @@ class AirWaterTether:
             if min(sc, length - sc) >= self.birth * l0:
                 k = int(np.clip(round(sc / l0), 1, self.n_elements - 1))
                 self._change("birth", split(t, k))
-                self.tracker._last = t.t          # α ramps from 0 at the slew rate
-                self.tracker._integral = 0.0
+                self.tracker.restart(t.t)         # α ramps from 0 at the slew rate
                 return "birth"
             self._wet = sc < 0.5 * length
             return None
@@ -172,12 +163,10 @@ class AirWaterTether:
             self._wet = la < lb
             self._change("absorption", merged(t))
             return "absorption"
-        rel = (la / t.n_a) / (lb / t.n_b)
-        if not 1.0 / self.ratio <= rel <= self.ratio:
-            na = int(np.clip(round(self.n_elements * la / length), 1, self.n_elements - 1))
-            if na != t.n_a:
-                self._change("move", moved(t, na))
-                return "move"
+        na = balanced_elements(t, self.ratio)
+        if na is not None:
+            self._change("move", moved(t, na))
+            return "move"
         return None
 
     def control(self):

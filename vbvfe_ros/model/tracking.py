@@ -41,6 +41,11 @@ class WaterLineTracker:
         self.min_length = min_length
         self._last = None
 
+    def restart(self, t):
+        """A new junction at time t: α slews from its value then, without the integral."""
+        self._last = t
+        self._integral = 0.0
+
     def update(self, tether, level, level_rate=0.0):
         """Set the tether's α from now on; returns (α, s_c).  level_rate: dh/dt of the water
         (m/s), fed forward with the top's motion."""
