@@ -33,7 +33,7 @@ def test_force_kernel_equals_matrix_form(axial):
     lens[0] = l
     f = np.zeros((4, 2))
     tension = np.zeros(1)
-    K._element_forces(q, np.zeros_like(q), t.P, t.I, lens, f, tension, np.zeros((22, 4)))
+    K._element_forces(q, np.zeros_like(q), t.P, t.I, lens, f, tension, np.zeros((22, 4)), False)
 
     ea, ei, m = p.axial_stiffness, p.bending_stiffness, p.mass_per_length * l
     if axial == "mean-length":
@@ -59,7 +59,7 @@ def test_mean_length_force_is_the_gradient_of_the_energy_and_paper_form_is_not()
         lens = np.zeros(64)
         lens[0] = t.params.length
         f = np.zeros((4, 2))
-        K._element_forces(q0, np.zeros_like(q0), t.P, t.I, lens, f, np.zeros(1), np.zeros((22, 4)))
+        K._element_forces(q0, np.zeros_like(q0), t.P, t.I, lens, f, np.zeros(1), np.zeros((22, 4)), False)
         grad = np.zeros_like(q0)
         out = np.zeros(4)
         for i in range(4):

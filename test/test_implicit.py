@@ -81,7 +81,7 @@ def test_newtons_matrix_is_the_mass_and_the_tangent_stiffness(elements, water):
 
     def force(q, v=t.v):
         f = np.zeros_like(q)
-        K._element_forces(q, v, P, I, W, f, np.zeros(t.n_elements), t.work)
+        K._element_forces(q, v, P, I, W, f, np.zeros(t.n_elements), t.work, False)
         return f.reshape(2 * n)
 
     free = np.arange(2, 2 * n)                    # the top position is prescribed

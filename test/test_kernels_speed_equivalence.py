@@ -3,7 +3,8 @@
 - the ALE convective terms, written from the integer entries of the convective matrices and
   vectorised per body and direction, against the 4x4 products with element.CONV_A, CONV_B;
 - the element forces, gathered per node, against the element-by-element scatter;
-- the mass solve with its fused scalings against a dense solve of the assembled matrix.
+- the mass solve with its fused scalings and VFE terms against a dense solve of the assembled
+  matrix.
 """
 import numpy as np
 import pytest
@@ -35,7 +36,7 @@ def _lens(t, time=0.7):
 
 
 def _ale_reference(t, lens):
-    """The element-by-element 4x4 products of the ALE terms (the formula of _ale_terms)."""
+    """The element-by-element 4x4 products of the ALE terms (the formula of _ale_rows)."""
     ca0 = element.CONV_A[0] - element.CONV_A[0].T
     ca1 = element.CONV_A[1] - element.CONV_A[1].T
     cb0, cb1, cb2 = element.CONV_B
@@ -59,39 +60,30 @@ def _ale_reference(t, lens):
     return f
 
 
-def _node_arrays(t, w):
-    nn = t.n_nodes
-    w[0, :nn] = t.q[0::2, 0]
-    w[1, :nn] = t.q[0::2, 1]
-    w[2, :nn] = t.q[1::2, 0]
-    w[3, :nn] = t.q[1::2, 1]
-    w[16, :nn] = t.v[0::2, 0]
-    w[17, :nn] = t.v[0::2, 1]
-    w[18, :nn] = t.v[1::2, 0]
-    w[19, :nn] = t.v[1::2, 1]
+def _ale_part(t, lens):
+    """The ALE terms of the force pass: the forces with them less the forces without."""
+    w = np.zeros_like(t.work)
+    f, f0 = np.zeros_like(t.q), np.zeros_like(t.q)
+    tension = np.zeros(t.n_elements)
+    K._element_forces(t.q, t.v, t.P, t.I, lens, f, tension, w, True)
+    K._element_forces(t.q, t.v, t.P, t.I, lens, f0, tension, w, False)
+    return f, f0
 
 
 @pytest.mark.parametrize("elements", [(7, 5), (20, 20), (1, 3)])
 def test_ale_terms_match_the_convective_matrix_products(elements):
     t = _tether(elements)
     lens = _lens(t)
-    w = np.zeros_like(t.work)
-    _node_arrays(t, w)
-    f = np.zeros_like(t.q)
-    K._ale_terms(t.q, t.v, t.P, t.I, lens, f, w)
+    f, f0 = _ale_part(t, lens)
     ref = _ale_reference(t, lens)
     assert np.abs(ref).max() > 0.0
-    np.testing.assert_allclose(f, ref, rtol=0, atol=1e-12 * np.abs(ref).max())
+    np.testing.assert_allclose(f - f0, ref, rtol=0, atol=1e-12 * np.abs(f0).max())
 
 
 def test_ale_terms_vanish_without_boundary_motion():
     t = _tether((6, 6), alpha=0.0)
-    lens = _lens(t)
-    w = np.zeros_like(t.work)
-    _node_arrays(t, w)
-    f = np.zeros_like(t.q)
-    K._ale_terms(t.q, t.v, t.P, t.I, lens, f, w)
-    assert not f.any()
+    f, f0 = _ale_part(t, _lens(t))
+    np.testing.assert_allclose(f, f0, rtol=0, atol=1e-14 * np.abs(f0).max())
 
 
 def _forces_reference(t, lens):
@@ -119,7 +111,7 @@ def test_gathered_element_forces_match_the_scatter(elements):
     lens = _lens(t)
     f = np.full_like(t.q, np.nan)          # every row is written
     tension = np.zeros(t.n_elements)
-    K._element_forces(t.q, t.v, t.P, t.I, lens, f, tension, np.zeros_like(t.work))
+    K._element_forces(t.q, t.v, t.P, t.I, lens, f, tension, np.zeros_like(t.work), False)
     ref = _forces_reference(t, lens)
     np.testing.assert_allclose(f, ref, rtol=0, atol=1e-11 * np.abs(ref).max())
 
@@ -161,7 +153,14 @@ def test_mass_solve_matches_a_dense_solve(case):
     b[0] = x[0]
     if t.params.bottom == "pinned":
         b[n - 2] = 0.0                     # prescribed row: holds the acceleration (0)
-    a = b.copy()
-    W = lens.copy()
-    K._mass_solve(a, t.P, t.I, W, t.mass)
-    np.testing.assert_allclose(a, x, rtol=0, atol=1e-9 * np.abs(x).max())
+    # and the VFE terms ȳ taken off in its passes: body i's r_i v on position rows,
+    # 3 r_i v' + r_i² q' on gradient rows (A owns the junction node)
+    ra, rb = (0.3, -0.2) if t.n_b else (0.0, 0.0)
+    r = np.where(np.arange(n) // 2 <= t.n_a, ra, rb)[:, None]
+    ybar = r * t.v
+    ybar[1::2] = 3.0 * r[1::2] * t.v[1::2] + r[1::2] ** 2 * t.q[1::2]
+    for ry, expected in (((0.0, 0.0), x), ((ra, rb), x - ybar)):
+        a = b.copy()
+        W = lens.copy()
+        K._mass_solve(a, t.P, t.I, W, t.mass, t.q, t.v, *ry)
+        np.testing.assert_allclose(a, expected, rtol=0, atol=1e-9 * np.abs(x).max())

@@ -212,8 +212,93 @@ def _solve(band, x, r0, r1, s_in, s_even, s_odd):
 
 
 @njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
-def _mass_solve(a, P, I, W, mass):
-    """a <- M(t)⁻¹ a without refactorising (DESIGN §4: per body, the mass matrix is constant).
+def _forward(band, x, r0, count, step, s_in):
+    """x <- D⁻¹ L⁻¹ S_in x on the rows r0, r0 + step, … (count of them) of a block factored
+    in that order (band as in _factor); S_in scales the odd (slope) rows by s_in.  Both
+    columns, the last three values of the chain in registers (see _solve)."""
+    a1 = a2 = a3 = b1 = b2 = b3 = 0.0
+    for k in range(count):
+        i = r0 + step * k
+        sc = s_in if (i & 1) else 1.0
+        ya = x[i, 0] * sc - band[i, 5] * a3 - band[i, 4] * a2 - band[i, 3] * a1
+        yb = x[i, 1] * sc - band[i, 5] * b3 - band[i, 4] * b2 - band[i, 3] * b1
+        a3, a2, a1 = a2, a1, ya
+        b3, b2, b1 = b2, b1, yb
+        d = band[i, 6]
+        x[i, 0] = ya * d
+        x[i, 1] = yb * d
+
+
+@njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
+def _backward(band, x, r0, count, step, s_even, s_odd, r, q, v):
+    """x <- S_out L⁻ᵀ x − ȳ on the same rows as _forward, run from its last row back
+    (r0 here is _forward's last row, step the opposite); S_out scales the even rows by
+    s_even, the odd by s_odd, and ȳ = r v (even rows), 3 r v + r² q (odd rows) is the VFE
+    term of _vfe_velocity_terms (r = 0: none)."""
+    kv3 = 3.0 * r
+    kq3 = r * r
+    a1 = a2 = a3 = b1 = b2 = b3 = 0.0
+    for k in range(count):
+        i = r0 + step * k
+        ya = x[i, 0] - band[i, 2] * a3 - band[i, 1] * a2 - band[i, 0] * a1
+        yb = x[i, 1] - band[i, 2] * b3 - band[i, 1] * b2 - band[i, 0] * b1
+        a3, a2, a1 = a2, a1, ya
+        b3, b2, b1 = b2, b1, yb
+        odd = i & 1
+        so = s_odd if odd else s_even
+        kv = kv3 if odd else r
+        kq = kq3 if odd else 0.0
+        x[i, 0] = ya * so - (kv * v[i, 0] + kq * q[i, 0])
+        x[i, 1] = yb * so - (kv * v[i, 1] + kq * q[i, 1])
+
+
+@njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
+def _mass_solve_twisted(a, P, I, W, mass, q, v, ra, rb):
+    """_mass_solve of two bodies without a payload (row 0 already scaled), with one forward
+    and one backward sweep a body and no pass over Z: body A's interior is factored
+    top-down and body B's bottom-up, so both eliminations end next to the junction.
+    With L D Lᵀ the unit-length interior block of a body in its order and X = L⁻¹ M̄_ij
+    (nonzero on its last two rows, mass[:, 8:10]): u = D⁻¹ L⁻¹ D⁻¹ a_i (forward), the
+    junction's right-hand side takes D_j Xᵀ u of each body, and the interior is
+    x_i = (1/l_i) D⁻¹ L⁻ᵀ (u − l_i D⁻¹ X D_j x_J) (backward, ȳ taken off in it); the Schur
+    complement of the junction is that of _mass_solve."""
+    n = a.shape[0]
+    ja = I[I_JA]
+    la = W[0]
+    lb = W[1]
+    ila = 1.0 / la
+    ilb = 1.0 / lb
+    _forward(mass, a, 0, ja, 1, ila)
+    _forward(mass, a, n - 1, n - ja - 2, -1, ilb)
+    s00 = la * P[P_J + 0] + lb * P[P_J + 3]
+    s01 = la * la * P[P_J + 1] + lb * lb * P[P_J + 4]
+    s11 = la * la * la * P[P_J + 2] + lb * lb * lb * P[P_J + 5]
+    det = s00 * s11 - s01 * s01
+    i0, i1, k0, k1 = ja - 2, ja - 1, ja + 2, ja + 3      # the rows next to the junction
+    for c in range(2):
+        ta0 = mass[i0, 8] * a[i0, c] + mass[i1, 8] * a[i1, c]
+        ta1 = mass[i0, 9] * a[i0, c] + mass[i1, 9] * a[i1, c]
+        tb0 = mass[k0, 8] * a[k0, c] + mass[k1, 8] * a[k1, c]
+        tb1 = mass[k0, 9] * a[k0, c] + mass[k1, 9] * a[k1, c]
+        r0 = a[ja, c] - ta0 - tb0
+        r1 = a[ja + 1, c] - la * ta1 - lb * tb1
+        x0 = (s11 * r0 - s01 * r1) / det
+        x1 = (s00 * r1 - s01 * r0) / det
+        xa1 = la * x1
+        xb1 = lb * x1
+        a[i0, c] -= la * mass[i0, 6] * (mass[i0, 8] * x0 + mass[i0, 9] * xa1)
+        a[i1, c] -= la * mass[i1, 6] * (mass[i1, 8] * x0 + mass[i1, 9] * xa1)
+        a[k0, c] -= lb * mass[k0, 6] * (mass[k0, 8] * x0 + mass[k0, 9] * xb1)
+        a[k1, c] -= lb * mass[k1, 6] * (mass[k1, 8] * x0 + mass[k1, 9] * xb1)
+        a[ja, c] = x0 - ra * v[ja, c]                  # body A owns the junction
+        a[ja + 1, c] = x1 - (3.0 * ra * v[ja + 1, c] + ra * ra * q[ja + 1, c])
+    _backward(mass, a, ja - 1, ja, -1, ila, ila * ila, ra, q, v)
+    _backward(mass, a, ja + 2, n - ja - 2, 1, ilb, ilb * ilb, rb, q, v)
+
+
+@njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
+def _mass_solve(a, P, I, W, mass, q, v, ra, rb):
+    """a <- M(t)⁻¹ a − ȳ without refactorising (DESIGN §4: per body, the mass matrix is constant).
     Body i's block is l_i D M̄_i D with M̄_i the assembly of ρA M̄ at unit length and
     D = diag(1, l_i, …) on (position, gradient) rows; the payload adds m_p e eᵀ to the body
     that holds the bottom node (Sherman–Morrison: w = M̄⁻¹ e, e at the bottom position row).
@@ -221,7 +306,9 @@ def _mass_solve(a, P, I, W, mass):
     complement: with Z = M̄_ii⁻¹ M̄_ij, S̄ = M̄_jj − M̄_ji Z (unit length, precomputed),
     S_i = l_i D_j S̄_i D_j, D_j = diag(1, l_i).  Prescribed rows carry identity rows in M̄
     and hold the prescribed acceleration on entry.  The D⁻¹ scalings ride in the sweeps of
-    _solve and in the final per-body loops (one pass a body for both columns)."""
+    _solve and in the final per-body loops (one pass a body for both columns), and so does
+    ȳ, the VFE terms of _vfe_velocity_terms (body i: r_i v on position rows, 3 r_i v' +
+    r_i² q' on gradient rows, r_i = l̇_i / l_i; ra = rb = 0: none).  One body: no ȳ."""
     n = a.shape[0]
     ja = I[I_JA]
     la = W[0]
@@ -245,7 +332,10 @@ def _mass_solve(a, P, I, W, mass):
         else:
             _solve(mass, a, 0, n, il, il, il * il)
         return
-    mu = P[P_MP] / lb if pay else 0.0
+    if not pay:
+        _mass_solve_twisted(a, P, I, W, mass, q, v, ra, rb)
+        return
+    mu = P[P_MP] / lb
     mu = mu / (1.0 + mu * P[P_J + 6])                    # μ / (1 + μ γ)
     ila = 1.0 / la
     ilb = 1.0 / lb
@@ -290,24 +380,34 @@ def _mass_solve(a, P, I, W, mass):
         x1 = (s00 * r1 - s01 * r0) / det
         W[52 + 2 * c] = x0
         W[53 + 2 * c] = x1
-        a[ja, c] = x0
-        a[ja + 1, c] = x1
+        a[ja, c] = x0 - ra * v[ja, c]                  # body A owns the junction
+        a[ja + 1, c] = x1 - (3.0 * ra * v[ja + 1, c] + ra * ra * q[ja + 1, c])
     # interiors: x_i = D⁻¹ [ y'_i / l_i − Z_i(t) D_j x_J ] with y'_i = y_i − μ' w (wᵀ-row of
     # y at ib) the payload's Sherman–Morrison term and Z_B(t) v = Z_B v − μ' w (ζ·v); one
-    # pass a body for both columns, the slope rows scaled by 1/l_i in it
+    # pass a body for both columns, the slope rows scaled by 1/l_i and ȳ taken off in it
+    # (ȳ = kv v + kq q: kv = r, kq = 0 on position rows, 3 r and r² on gradient rows)
     v0a = W[52]
     v1a = la * W[53]
     v0b = W[54]
     v1b = la * W[55]
+    kva3 = 3.0 * ra
+    kqa = ra * ra
     for ii in range(0, ja):
         i = np.uint64(ii)
-        so = ila if (ii & 1) else 1.0
-        a[i, 0] = (a[i, 0] * ila - mass[i, 8] * v0a - mass[i, 9] * v1a) * so
-        a[i, 1] = (a[i, 1] * ila - mass[i, 8] * v0b - mass[i, 9] * v1b) * so
+        odd = ii & 1
+        so = ila if odd else 1.0
+        kv = kva3 if odd else ra
+        kq = kqa if odd else 0.0
+        a[i, 0] = ((a[i, 0] * ila - mass[i, 8] * v0a - mass[i, 9] * v1a) * so
+                   - (kv * v[i, 0] + kq * q[i, 0]))
+        a[i, 1] = ((a[i, 1] * ila - mass[i, 8] * v0b - mass[i, 9] * v1b) * so
+                   - (kv * v[i, 1] + kq * q[i, 1]))
     v0a = W[52]
     v1a = lb * W[53]
     v0b = W[54]
     v1b = lb * W[55]
+    kvb3 = 3.0 * rb
+    kqb = rb * rb
     if ib >= 0 and mu != 0.0:
         y0 = mu * a[ib, 0]
         y1 = mu * a[ib, 1]
@@ -315,18 +415,26 @@ def _mass_solve(a, P, I, W, mass):
         zvb = mu * (z0 * v0b + z1 * v1b)
         for ii in range(ja + 2, n):
             i = np.uint64(ii)
-            so = ilb if (ii & 1) else 1.0
+            odd = ii & 1
+            so = ilb if odd else 1.0
+            kv = kvb3 if odd else rb
+            kq = kqb if odd else 0.0
             wi = mass[i, 10]
-            a[i, 0] = ((a[i, 0] - y0 * wi) * ilb - mass[i, 8] * v0a - mass[i, 9] * v1a
-                       + zva * wi) * so
-            a[i, 1] = ((a[i, 1] - y1 * wi) * ilb - mass[i, 8] * v0b - mass[i, 9] * v1b
-                       + zvb * wi) * so
+            a[i, 0] = (((a[i, 0] - y0 * wi) * ilb - mass[i, 8] * v0a - mass[i, 9] * v1a
+                        + zva * wi) * so - (kv * v[i, 0] + kq * q[i, 0]))
+            a[i, 1] = (((a[i, 1] - y1 * wi) * ilb - mass[i, 8] * v0b - mass[i, 9] * v1b
+                        + zvb * wi) * so - (kv * v[i, 1] + kq * q[i, 1]))
     else:
         for ii in range(ja + 2, n):
             i = np.uint64(ii)
-            so = ilb if (ii & 1) else 1.0
-            a[i, 0] = (a[i, 0] * ilb - mass[i, 8] * v0a - mass[i, 9] * v1a) * so
-            a[i, 1] = (a[i, 1] * ilb - mass[i, 8] * v0b - mass[i, 9] * v1b) * so
+            odd = ii & 1
+            so = ilb if odd else 1.0
+            kv = kvb3 if odd else rb
+            kq = kqb if odd else 0.0
+            a[i, 0] = ((a[i, 0] * ilb - mass[i, 8] * v0a - mass[i, 9] * v1a) * so
+                       - (kv * v[i, 0] + kq * q[i, 0]))
+            a[i, 1] = ((a[i, 1] * ilb - mass[i, 8] * v0b - mass[i, 9] * v1b) * so
+                       - (kv * v[i, 1] + kq * q[i, 1]))
 
 
 @njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
@@ -392,6 +500,26 @@ def _gather_rows(f, w, ne):
     f[2 * ne, 1] = w[10, ne - 1]
     f[2 * ne + 1, 0] = -w[8, ne - 1]
     f[2 * ne + 1, 1] = -w[9, ne - 1]
+
+
+@njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
+def _gather_rows_ale(f, w, ne):
+    """_gather_rows with the ALE rows of _ale_rows (w[22:30]) added in the same pass."""
+    f[0, 0] = w[22, 0] - w[4, 0]
+    f[0, 1] = w[26, 0] - w[5, 0]
+    f[1, 0] = w[23, 0] - w[6, 0]
+    f[1, 1] = w[27, 0] - w[7, 0]
+    for ii in range(1, ne):
+        i = np.uint64(ii)
+        p = i - np.uint64(1)
+        f[2 * i, 0] = (w[4, p] - w[4, i]) + (w[22, i] + w[24, p])
+        f[2 * i, 1] = (w[10, p] - w[5, i]) + (w[26, i] + w[28, p])
+        f[2 * i + 1, 0] = (-w[8, p] - w[6, i]) + (w[23, i] + w[25, p])
+        f[2 * i + 1, 1] = (-w[9, p] - w[7, i]) + (w[27, i] + w[29, p])
+    f[2 * ne, 0] = w[4, ne - 1] + w[24, ne - 1]
+    f[2 * ne, 1] = w[10, ne - 1] + w[28, ne - 1]
+    f[2 * ne + 1, 0] = w[25, ne - 1] - w[8, ne - 1]
+    f[2 * ne + 1, 1] = w[29, ne - 1] - w[9, ne - 1]
 
 
 @njit(cache=True, **_FAST, error_model="numpy")
@@ -596,13 +724,14 @@ def _payload_forces(q, v, P, I, f):
 
 
 @njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
-def _element_forces(q, v, P, I, lens, f, tension, w):
+def _element_forces(q, v, P, I, lens, f, tension, w, ale):
     """f <- generalised forces of the right-hand side (planar: columns x, z), without the
     VFE inertia terms (_vfe_velocity_terms); tension[k] <- axial tension of element k;
-    w (22, n) is scratch.  Gravity (less buoyancy in water), axial (Eq. 17 as printed, or the
-    mean length s), bending, drag and the payload.  The state is copied to node arrays, the
-    element rows computed in a vectorised loop (_axial_rows), then gathered into f per node
-    (_gather_rows); drag and the payload are added after.
+    w (22, n) is scratch ((30, n) with ale).  Gravity (less buoyancy in water), axial
+    (Eq. 17 as printed, or the mean length s), bending, drag and the payload; with ale the
+    ALE terms too (_ale_rows).  The state is copied to node arrays, the element rows
+    computed in vectorised loops (_axial_rows, _ale_rows), then gathered into f per node in
+    one pass (_gather_rows, _gather_rows_ale); drag and the payload are added after.
     Straight-line calls, one per body: with a loop over the bodies around them the compiler
     stops vectorising (0.67 µs -> 0.32 µs at N = 40)."""
     na = I[I_NA]
@@ -618,10 +747,13 @@ def _element_forces(q, v, P, I, lens, f, tension, w):
         w[1, i] = q[2 * i, 1]
         w[2, i] = q[2 * i + 1, 0]
         w[3, i] = q[2 * i + 1, 1]
-        w[16, i] = v[2 * i, 0]                   # v's node arrays: the ALE terms
-        w[17, i] = v[2 * i, 1]
-        w[18, i] = v[2 * i + 1, 0]
-        w[19, i] = v[2 * i + 1, 1]
+    if ale:                                      # v's node arrays: the ALE terms only
+        for ii in range(ne + 1):
+            i = np.uint64(ii)
+            w[16, i] = v[2 * i, 0]
+            w[17, i] = v[2 * i, 1]
+            w[18, i] = v[2 * i + 1, 0]
+            w[19, i] = v[2 * i + 1, 1]
     water = I[I_WATER] == WATER_BODY_B
     la = lens[0]
     _axial_rows(w, 0, na, la, ea, ei, rhoa * la * g, paper, tension)
@@ -631,7 +763,18 @@ def _element_forces(q, v, P, I, lens, f, tension, w):
         area = np.pi * P[P_DIAM] ** 2 / 4.0
         mgb = lb * g * (rhoa - (P[P_RHOW] * area if water else 0.0))
         _axial_rows(w, na, ne, lb, ea, ei, mgb, paper, tension)
-    _gather_rows(f, w, ne)
+    if ale:
+        # a body at rest (l̇ = 0) gives r = 0: zero rows
+        ma = rhoa * la
+        _ale_rows(w, 0, 0, na, 0, la, lens[2], ma)
+        _ale_rows(w, 1, 0, na, 0, la, lens[2], ma)
+        if ne > na:
+            mb = P[P_RHOA_B] * lens[1]
+            _ale_rows(w, 0, na, ne, na - ne, lens[1], lens[3], mb)
+            _ale_rows(w, 1, na, ne, na - ne, lens[1], lens[3], mb)
+        _gather_rows_ale(f, w, ne)
+    else:
+        _gather_rows(f, w, ne)
     if I[I_WATER] == WATER_SPLIT:
         _split_loads(q, v, P, I, lens, f, w)
     elif P[P_AIR_RHO] > 0.0:
@@ -648,32 +791,19 @@ def _element_forces(q, v, P, I, lens, f, tension, w):
 
 
 @njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
-def _vfe_velocity_terms(q, v, P, I, lens, f, y, w):
+def _vfe_velocity_terms(q, v, P, I, lens, f):
     """The VFE inertia terms of Eq. (16) (ṁ M̄ ė, and 2 m M̄ Ṫ q̇ from ë = T q̈ + 2 Ṫ q̇) as a
     mass-matrix product: per element they are m Tᵀ M̄ T ŷ with ŷ = (r v, 3 r v' + r² q') on
     (position, gradient) rows and r = l̇/l of the element's body.  So M q̈ = F − Σ_i M_i ŷ_i,
     and with ȳ = ŷ of the body that owns each row (A owns the junction) q̈ = M⁻¹ F' − ȳ, where
     F' = F − M_B[:, J] (ŷ_B − ŷ_A)_J + m_p ȳ_bottom e (the payload is no element).
-    y[c, i] <- ȳ; f <- F'.  No M̄ products per element: the terms cost O(n) scalar work.
-    w: the force kernel's scratch (for the ALE terms)."""
+    f <- F' here; ȳ is taken off in the passes of _mass_solve.  No M̄ products per element:
+    the terms cost O(1) here and O(n) scalar work there."""
     na = I[I_NA]
     ne = na + I[I_NB]
     ja = 2 * na
     ra = lens[2] / lens[0]
     rb = lens[3] / lens[1] if ne > na else 0.0
-    # per node (position row, gradient row), one branch-free loop a body: A owns nodes
-    # 0..N_A (the junction), B the rest
-    for body in range(2):
-        r = ra if body == 0 else rb
-        n0 = 0 if body == 0 else na + 1
-        n1 = na + 1 if body == 0 else ne + 1
-        for kk in range(n0, n1):
-            i = np.uint64(2 * kk)
-            j = i + np.uint64(1)
-            y[0, i] = r * v[i, 0]
-            y[1, i] = r * v[i, 1]
-            y[0, j] = 3.0 * r * v[j, 0] + r * r * q[j, 0]
-            y[1, j] = 3.0 * r * v[j, 1] + r * r * q[j, 1]
     if ne > na and ra != rb:
         lb = lens[1]
         for c in range(2):
@@ -685,17 +815,22 @@ def _vfe_velocity_terms(q, v, P, I, lens, f, y, w):
                 f[ja + r, c] -= lb * dr * (P[P_JB + 2 * r] * d0 + P[P_JB + 2 * r + 1] * d1)
     if I[I_BOTTOM] == BOTTOM_PAYLOAD:
         ib = 2 * ne
-        f[ib, 0] += P[P_MP] * y[0, ib]
-        f[ib, 1] += P[P_MP] * y[1, ib]
-    if I[I_VFE] == VFE_ALE:
-        _ale_terms(q, v, P, I, lens, f, w)
+        r = rb if ne > na else ra                  # the body that holds the bottom
+        f[ib, 0] += P[P_MP] * (r * v[ib, 0])
+        f[ib, 1] += P[P_MP] * (r * v[ib, 1])
 
 
 @njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
 def _ale_rows(w, c, k0, k1, j0, l, ld, m):
-    """The ALE rows of direction c (x: 0, z: 1) of the elements [k0, k1) of one body (see
-    _ale_terms) into w[4+4c:8+4c] (the slope rows already × l), from the node arrays of q in
-    w[0:4] and of v in w[16:20]; j = j0 + (k − k0).  Per element the matrices
+    """The terms that the material's kinetic energy adds to Eq. (16) when the nodes slide
+    along the material (vfe: ale): the material velocity is v = S ė − c(ξ) S_ξ e with
+    c = (l̇/l)(j + ξ), j the element's index counted from the body's fixed end (the top for
+    A, the bottom for B, negative there).  T = ½ m ∫|v|² dξ gives, on the right-hand side,
+    m (C1 − C1ᵀ) ė + m C2 e with C1 = ∫ c Sᵀ S_ξ, C2 = ∫ c² S_ξᵀ S_ξ (the terms in ṁ and Ċ1
+    cancel for a constant α).
+    Here: the rows of direction c (x: 0, z: 1) of the elements [k0, k1) of one body into
+    w[22+4c:26+4c] (the slope rows already × l; gathered by _gather_rows_ale), from the node
+    arrays of q in w[0:4] and of v in w[16:20]; j = j0 + (k − k0).  Per element the matrices
     r (j CA0 + CA1) (antisymmetric: 6 entries, a..) and r² (j² CB0 + 2 j CB1 + CB2) (b..) are
     formed from their integer entries (420 × the matrices of element.CONV_A, CONV_B: the
     equivalence test checks them); rows 0 and 2 of the CB matrices are opposite, so their
@@ -734,49 +869,10 @@ def _ale_rows(w, c, k0, k1, j0, l, ld, m):
         g1 = -a01 * d0 + a12 * d2 + a13 * d3 + (b01 * s + b11 * e1 + b13 * e3)
         g2 = -a02 * d0 - a12 * d1 + a23 * d3 - (b00 * s + b01 * e1 + b03 * e3)
         g3 = -a03 * d0 - a13 * d1 - a23 * d2 + (b03 * s + b13 * e1 + b33 * e3)
-        w[4 + 4 * c, k] = g0
-        w[5 + 4 * c, k] = l * g1
-        w[6 + 4 * c, k] = g2
-        w[7 + 4 * c, k] = l * g3
-
-
-@njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
-def _ale_terms(q, v, P, I, lens, f, w):
-    """The terms that the material's kinetic energy adds to Eq. (16) when the nodes slide
-    along the material: the material velocity is v = S ė − c(ξ) S_ξ e with c = (l̇/l)(j + ξ),
-    j the element's index counted from the body's fixed end (the top for A, the bottom for
-    B, negative there).  T = ½ m ∫|v|² dξ gives, on the right-hand side,
-    m (C1 − C1ᵀ) ė + m C2 e with C1 = ∫ c Sᵀ S_ξ, C2 = ∫ c² S_ξᵀ S_ξ (the terms in ṁ and Ċ1
-    cancel for a constant α).  w (22, n) is scratch; w[0:4] and w[16:20] hold the node
-    arrays of q and v (copied by _element_forces).  The element rows are computed per body (_ale_rows) and gathered
-    per node (element k − 1's rows 2, 3 and element k's rows 0, 1)."""
-    na = I[I_NA]
-    nb = I[I_NB]
-    ne = na + nb
-    la = lens[0]
-    lb = lens[1]
-    lda = lens[2]
-    ldb = lens[3] if nb > 0 else 0.0
-    if lda == 0.0 and ldb == 0.0:
-        return
-    # a body at rest (l̇ = 0) gives r = 0: zero rows
-    _ale_rows(w, 0, 0, na, 0, la, lda, P[P_RHOA] * la)
-    _ale_rows(w, 1, 0, na, 0, la, lda, P[P_RHOA] * la)
-    if nb > 0:
-        _ale_rows(w, 0, na, ne, -nb, lb, ldb, P[P_RHOA_B] * lb)
-        _ale_rows(w, 1, na, ne, -nb, lb, ldb, P[P_RHOA_B] * lb)
-    for c in range(2):
-        f[0, c] += w[4 + 4 * c, 0]
-        f[1, c] += w[5 + 4 * c, 0]
-        f[2 * ne, c] += w[6 + 4 * c, ne - 1]
-        f[2 * ne + 1, c] += w[7 + 4 * c, ne - 1]
-    for ii in range(1, ne):
-        i = np.uint64(ii)
-        p = i - np.uint64(1)
-        f[2 * i, 0] += w[4, i] + w[6, p]
-        f[2 * i + 1, 0] += w[5, i] + w[7, p]
-        f[2 * i, 1] += w[8, i] + w[10, p]
-        f[2 * i + 1, 1] += w[9, i] + w[11, p]
+        w[22 + 4 * c, k] = g0
+        w[23 + 4 * c, k] = l * g1
+        w[24 + 4 * c, k] = g2
+        w[25 + 4 * c, k] = l * g3
 
 
 @njit(cache=True, **_FAST, error_model="numpy")
@@ -785,7 +881,7 @@ def _accel(t, q, v, a, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work
     """a <- q̈ at time t; writes the prescribed rows of q and v (top, pinned bottom) and
     react <- the force the tether exerts on the top support.
     mass (n, 11): the constant mass-matrix structures (factors, Z, w; see _mass_solve);
-    work (22, n) is scratch.  W: [0:7] body lengths (see _body_lengths), [16:20] the mass row of the top
+    work (30, n) is scratch.  W: [0:7] body lengths (see _body_lengths), [16:20] the mass row of the top
     position, [24:36] top position/velocity/acceleration, [40:56] junction scratch."""
     ne = I[I_NA] + I[I_NB]
     nd = q.shape[1]
@@ -806,35 +902,38 @@ def _accel(t, q, v, a, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work
         q[ib, nd - 1] = P[P_BZ]
         for c in range(nd):
             v[ib, c] = 0.0
-    _element_forces(q, v, P, I, W, a, tension, work)
+    # the VFE terms (a body of changing length; one body never changes): the ALE rows in
+    # the force pass, ȳ in the mass solve's passes (see _vfe_velocity_terms)
+    vfe = W[2] != 0.0 or W[3] != 0.0
+    _element_forces(q, v, P, I, W, a, tension, work, vfe and I[I_VFE] == VFE_ALE)
     split = I[I_WATER] == WATER_SPLIT
     if split:
         _split_mass(P, I, W, work, mass)
-    vfe = W[2] != 0.0 or W[3] != 0.0
+    ra = rb = 0.0
     if vfe:
-        _vfe_velocity_terms(q, v, P, I, W, a, work[14:16], work)
+        _vfe_velocity_terms(q, v, P, I, W, a)
+        ra = W[2] / W[0]
+        rb = W[3] / W[1] if I[I_NB] > 0 else 0.0
     for c in range(nd):
-        # solved for z = q̈ + ȳ (see _vfe_velocity_terms): prescribed rows hold a_p + ȳ_p
-        ac = W[32 + c] + (work[14 + c, 0] if vfe else 0.0)
+        # solved for z = q̈ + ȳ: prescribed rows hold a_p + ȳ_p
+        ac = W[32 + c] + ra * v[0, c]
         react[c] = a[0, c]                      # completed after the solve
         for j in range(1, 4):                   # prescribed top acceleration moved right
             a[j, c] -= W[16 + j] * ac
         a[0, c] = ac
         if pinned:
-            a[ib, c] = work[14 + c, ib] if vfe else 0.0
+            a[ib, c] = rb * v[ib, c]
     if split:
         _solve(mass, a, 0, a.shape[0], 1.0, 1.0, 1.0)
     else:
-        _mass_solve(a, P, I, W, mass)
+        _mass_solve(a, P, I, W, mass, q, v, ra, rb)
     for c in range(nd):
-        s = react[c]                            # F_0 − (M ȳ)_0 − Σ M[0, j] q̈_j = F_0 − Σ M[0, j] z_j
+        # F_0 − (M ȳ)_0 − Σ M[0, j] q̈_j = F_0 − Σ M[0, j] z_j, z = q̈ + ȳ (rows 0..3: body A)
+        s = react[c]
         for j in range(4):
-            s -= W[16 + j] * a[j, c]
+            ya = 3.0 * ra * v[j, c] + ra * ra * q[j, c] if (j & 1) else ra * v[j, c]
+            s -= W[16 + j] * (a[j, c] + ya)
         react[c] = s
-    if vfe:
-        for i in range(a.shape[0]):
-            a[i, 0] -= work[14, i]
-            a[i, 1] -= work[15, i]
 
 
 @njit(cache=True, **_FAST, error_model="numpy")
@@ -873,45 +972,45 @@ def _nominal_dt(t, P, I, W):
 @njit(cache=True, **_FAST, error_model="numpy")
 def _rk4_step(t, h, q, v, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work, tension,
               react, wq, wv, ka, sq, sa):
-    """One classical RK4 step of (q, v) in place; wq, wv, ka, sq, sa are scratch arrays.
-    The vector updates are branch-free loops over flat views (the same loops over the (n, 2)
-    arrays: 0.72 µs a step at N = 40, flat: 0.28 µs; with the stage logic inside them: +3 µs),
-    and stages 2 and 3 are written out (a loop over them: +4 µs a step for VB-VFE 20+20)."""
+    """One classical RK4 step of (q, v) in place; wq, wv (the stage states) and sq, sa, ka
+    (k1, k2, then k3 and k4) are scratch arrays.  For q̇ = v, v̇ = a the step is
+    q + h v + (h²/6)(k1 + k2 + k3), v + (h/6)(k1 + 2 (k2 + k3) + k4): the stages keep their
+    k and only the stage states are written between them (k2 + k3 folded into sa before
+    ka takes k4), 9 stores an entry a step instead of 14.  The vector updates are
+    branch-free loops over flat views (the same loops over the (n, 2) arrays: 0.72 µs a
+    step at N = 40, flat: 0.28 µs; with the stage logic inside them: +3 µs), and the
+    stages are written out (a loop over them: +4 µs a step for VB-VFE 20+20)."""
     n = q.size
     qf = q.reshape(n)
     vf = v.reshape(n)
     wqf = wq.reshape(n)
     wvf = wv.reshape(n)
     kf = ka.reshape(n)
-    sqf = sq.reshape(n)
-    saf = sa.reshape(n)
+    k1 = sq.reshape(n)
+    k2 = sa.reshape(n)
     hh = 0.5 * h
-    _accel(t, q, v, ka, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work, tension, react)
+    _accel(t, q, v, sq, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work, tension, react)
     for i in range(n):
-        sqf[i] = vf[i]
-        saf[i] = kf[i]
         wqf[i] = qf[i] + hh * vf[i]
-        wvf[i] = vf[i] + hh * kf[i]
-    _accel(t + hh, wq, wv, ka, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work,
+        wvf[i] = vf[i] + hh * k1[i]
+    _accel(t + hh, wq, wv, sa, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work,
            tension, react)
     for i in range(n):
-        sqf[i] += 2.0 * wvf[i]
-        saf[i] += 2.0 * kf[i]
         wqf[i] = qf[i] + hh * wvf[i]
-        wvf[i] = vf[i] + hh * kf[i]
+        wvf[i] = vf[i] + hh * k2[i]
     _accel(t + hh, wq, wv, ka, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work,
            tension, react)
     for i in range(n):
-        sqf[i] += 2.0 * wvf[i]
-        saf[i] += 2.0 * kf[i]
         wqf[i] = qf[i] + h * wvf[i]
         wvf[i] = vf[i] + h * kf[i]
+        k2[i] += kf[i]
     _accel(t + h, wq, wv, ka, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work,
            tension, react)
     h6 = h / 6.0
+    hh6 = h * h6
     for i in range(n):
-        qf[i] += h6 * (sqf[i] + wvf[i])
-        vf[i] += h6 * (saf[i] + kf[i])
+        qf[i] += h * vf[i] + hh6 * (k1[i] + k2[i])
+        vf[i] += h6 * (k1[i] + 2.0 * k2[i] + kf[i])
 
 
 @njit(cache=True, **_FAST, error_model="numpy")

@@ -8,6 +8,7 @@ from dataclasses import dataclass
 import math
 
 import numpy as np
+import scipy.linalg
 from scipy.interpolate import CubicSpline
 
 from . import _kernels as K
@@ -198,7 +199,7 @@ class Tether:
         self.q = np.zeros((n, ND))
         self.v = np.zeros((n, ND))
         self.W = np.zeros(64)
-        self.work = np.zeros((22, n))     # scratch of the force kernel
+        self.work = np.zeros((30, n))     # scratch of the force kernel
         self.mass = _mass_structures(self)
         self.tension = np.zeros(self.n_elements)
         self.react = np.zeros(ND)
@@ -454,7 +455,9 @@ def _unit_mass(n_el, rhoa):
 def _mass_structures(tether):
     """The constant data of the mass solve (see _kernels._mass_solve): factors of each body's
     unit-length interior block, Z = M̄_ii⁻¹ M̄_ij, the payload column w = M̄_ii⁻¹ e, and the
-    2x2 Schur parts S̄ = M̄_jj − M̄_ji Z in P[P_J:]; I[I_JA] = first junction row (or -1)."""
+    2x2 Schur parts S̄ = M̄_jj − M̄_ji Z in P[P_J:]; I[I_JA] = first junction row (or -1).
+    Two bodies without a payload: body B's factors bottom-up and, in place of Z, X = L⁻¹ M̄_ij
+    on the two rows of each body next to the junction (_kernels._mass_solve_twisted)."""
     P, I = tether.P, tether.I
     na, nb = tether.n_a, tether.n_b
     n = 2 * tether.n_nodes
@@ -477,6 +480,9 @@ def _mass_structures(tether):
         blocks = [(0, ja, ma[:ja, :ja], ma[:ja, ja:ja + 2]),
                   (ja + 2, n, mb[2:, 2:], mb[2:, :2])]
         jj = [ma[ja:ja + 2, ja:ja + 2], mb[:2, :2]]
+    # without a payload the bodies are solved "twisted" (see _kernels._mass_solve_twisted):
+    # A factored top-down, B bottom-up, so that both end at the junction
+    twisted = nb > 0 and not payload
     for b, (r0, r1, mii, mij) in enumerate(blocks):
         mii = mii.copy()
         mij = None if mij is None else mij.copy()
@@ -489,6 +495,28 @@ def _mass_structures(tether):
             mii[p - r0, p - r0] = 1.0
             if mij is not None:
                 mij[p - r0, :] = 0.0
+        if twisted:
+            up = b == 1                           # body B: its rows in reverse
+            order = np.arange(r1 - r0)[::-1] if up else np.arange(r1 - r0)
+            m_o, mij_o = mii[np.ix_(order, order)], mij[order]
+            fac = np.zeros((r1 - r0, 7))
+            band_o = np.zeros((r1 - r0, 4))
+            for j in range(4):
+                idx = np.arange(j, r1 - r0)
+                band_o[idx, j] = m_o[idx, idx - j]
+            K._factor(band_o, fac, 0, r1 - r0)
+            mass[r0 + order, :7] = fac
+            # X = L⁻¹ M̄_ij (unit lower L of the ordered block): nonzero on its last two rows,
+            # the two next to the junction
+            low = np.eye(r1 - r0)
+            for j in range(1, 4):
+                idx = np.arange(j, r1 - r0)
+                low[idx, idx - j] = fac[idx, 2 + j]
+            x = scipy.linalg.solve_triangular(low, mij_o, lower=True, unit_diagonal=True)
+            mass[r0 + order[-2:], 8:10] = x[-2:]
+            s = jj[b] - mij.T @ np.linalg.solve(mii, mij)
+            P[K.P_J + 3 * b:K.P_J + 3 * b + 3] = s[0, 0], s[0, 1], s[1, 1]
+            continue
         for j in range(4):
             idx = np.arange(j, r1 - r0)
             mband[r0 + idx, j] = mii[idx, idx - j]
