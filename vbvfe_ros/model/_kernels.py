@@ -21,7 +21,7 @@ increments and decrements of the array arguments and views at every kernel call 
 0.4 µs a right-hand side at N = 40, a third of an RK4 step.
 """
 import numpy as np
-from numba import njit
+from numba import literally, njit
 
 
 def _without_refcounts():
@@ -212,44 +212,68 @@ def _solve(band, x, r0, r1, s_in, s_even, s_odd):
 
 
 @njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
-def _forward(band, x, r0, count, step, s_in):
-    """x <- D⁻¹ L⁻¹ S_in x on the rows r0, r0 + step, … (count of them) of a block factored
-    in that order (band as in _factor); S_in scales the odd (slope) rows by s_in.  Both
-    columns, the last three values of the chain in registers (see _solve)."""
+def _forward(band, x, node0, count, step, s_in):
+    """x <- D⁻¹ L⁻¹ S_in x on the rows of the nodes node0, node0 + step, … (count of them)
+    of a block factored in that order (band as in _factor): a node's position row first
+    going down the line (step 1), its gradient row first going up (step −1); S_in scales
+    the gradient rows by s_in.  Both columns, the last three values of the chain in
+    registers (see _solve), a node an iteration; step is compiled in (a literal), so the
+    row parities and the unscaled rows' factor 1 are fixed in the code."""
+    step = literally(step)
+    o = 0 if step > 0 else 1                     # the first row's offset in its node
+    s1 = 1.0 if step > 0 else s_in
+    s2 = s_in if step > 0 else 1.0
     a1 = a2 = a3 = b1 = b2 = b3 = 0.0
     for k in range(count):
-        i = r0 + step * k
-        sc = s_in if (i & 1) else 1.0
-        ya = x[i, 0] * sc - band[i, 5] * a3 - band[i, 4] * a2 - band[i, 3] * a1
-        yb = x[i, 1] * sc - band[i, 5] * b3 - band[i, 4] * b2 - band[i, 3] * b1
+        i = 2 * (node0 + step * k) + o
+        ya = x[i, 0] * s1 - band[i, 5] * a3 - band[i, 4] * a2 - band[i, 3] * a1
+        yb = x[i, 1] * s1 - band[i, 5] * b3 - band[i, 4] * b2 - band[i, 3] * b1
         a3, a2, a1 = a2, a1, ya
         b3, b2, b1 = b2, b1, yb
         d = band[i, 6]
         x[i, 0] = ya * d
         x[i, 1] = yb * d
+        j = i + 1 - 2 * o
+        ya = x[j, 0] * s2 - band[j, 5] * a3 - band[j, 4] * a2 - band[j, 3] * a1
+        yb = x[j, 1] * s2 - band[j, 5] * b3 - band[j, 4] * b2 - band[j, 3] * b1
+        a3, a2, a1 = a2, a1, ya
+        b3, b2, b1 = b2, b1, yb
+        d = band[j, 6]
+        x[j, 0] = ya * d
+        x[j, 1] = yb * d
 
 
 @njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
-def _backward(band, x, r0, count, step, s_even, s_odd, r, q, v):
-    """x <- S_out L⁻ᵀ x − ȳ on the same rows as _forward, run from its last row back
-    (r0 here is _forward's last row, step the opposite); S_out scales the even rows by
-    s_even, the odd by s_odd, and ȳ = r v (even rows), 3 r v + r² q (odd rows) is the VFE
-    term of _vfe_velocity_terms (r = 0: none)."""
-    kv3 = 3.0 * r
-    kq3 = r * r
+def _backward(band, x, node0, count, step, s_even, s_odd, r, q, v):
+    """x <- S_out L⁻ᵀ x − ȳ on the same rows as _forward, run from its last node back
+    (node0 here is _forward's last node, step the opposite); S_out scales the position
+    rows by s_even, the gradient rows by s_odd, and ȳ = r v (position rows), 3 r v + r² q
+    (gradient rows) is the VFE term of _vfe_velocity_terms (r = 0: none); step is
+    compiled in (see _forward)."""
+    step = literally(step)
+    up = step > 0                                # the first row of a node: its position row
+    o = 0 if up else 1
+    s1 = s_even if up else s_odd
+    s2 = s_odd if up else s_even
+    kv1 = r if up else 3.0 * r
+    kv2 = 3.0 * r if up else r
+    rr = r * r
     a1 = a2 = a3 = b1 = b2 = b3 = 0.0
     for k in range(count):
-        i = r0 + step * k
+        i = 2 * (node0 + step * k) + o
         ya = x[i, 0] - band[i, 2] * a3 - band[i, 1] * a2 - band[i, 0] * a1
         yb = x[i, 1] - band[i, 2] * b3 - band[i, 1] * b2 - band[i, 0] * b1
         a3, a2, a1 = a2, a1, ya
         b3, b2, b1 = b2, b1, yb
-        odd = i & 1
-        so = s_odd if odd else s_even
-        kv = kv3 if odd else r
-        kq = kq3 if odd else 0.0
-        x[i, 0] = ya * so - (kv * v[i, 0] + kq * q[i, 0])
-        x[i, 1] = yb * so - (kv * v[i, 1] + kq * q[i, 1])
+        x[i, 0] = ya * s1 - (kv1 * v[i, 0] if up else kv1 * v[i, 0] + rr * q[i, 0])
+        x[i, 1] = yb * s1 - (kv1 * v[i, 1] if up else kv1 * v[i, 1] + rr * q[i, 1])
+        j = i + 1 - 2 * o
+        ya = x[j, 0] - band[j, 2] * a3 - band[j, 1] * a2 - band[j, 0] * a1
+        yb = x[j, 1] - band[j, 2] * b3 - band[j, 1] * b2 - band[j, 0] * b1
+        a3, a2, a1 = a2, a1, ya
+        b3, b2, b1 = b2, b1, yb
+        x[j, 0] = ya * s2 - (kv2 * v[j, 0] + rr * q[j, 0] if up else kv2 * v[j, 0])
+        x[j, 1] = yb * s2 - (kv2 * v[j, 1] + rr * q[j, 1] if up else kv2 * v[j, 1])
 
 
 @njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
@@ -268,8 +292,10 @@ def _mass_solve_twisted(a, P, I, W, mass, q, v, ra, rb):
     lb = W[1]
     ila = 1.0 / la
     ilb = 1.0 / lb
-    _forward(mass, a, 0, ja, 1, ila)
-    _forward(mass, a, n - 1, n - ja - 2, -1, ilb)
+    na = ja // 2
+    nn = n // 2
+    _forward(mass, a, 0, na, 1, ila)
+    _forward(mass, a, nn - 1, nn - na - 1, -1, ilb)
     s00 = la * P[P_J + 0] + lb * P[P_J + 3]
     s01 = la * la * P[P_J + 1] + lb * lb * P[P_J + 4]
     s11 = la * la * la * P[P_J + 2] + lb * lb * lb * P[P_J + 5]
@@ -292,8 +318,8 @@ def _mass_solve_twisted(a, P, I, W, mass, q, v, ra, rb):
         a[k1, c] -= lb * mass[k1, 6] * (mass[k1, 8] * x0 + mass[k1, 9] * xb1)
         a[ja, c] = x0 - ra * v[ja, c]                  # body A owns the junction
         a[ja + 1, c] = x1 - (3.0 * ra * v[ja + 1, c] + ra * ra * q[ja + 1, c])
-    _backward(mass, a, ja - 1, ja, -1, ila, ila * ila, ra, q, v)
-    _backward(mass, a, ja + 2, n - ja - 2, 1, ilb, ilb * ilb, rb, q, v)
+    _backward(mass, a, na - 1, na, -1, ila, ila * ila, ra, q, v)
+    _backward(mass, a, na + 1, nn - na - 1, 1, ilb, ilb * ilb, rb, q, v)
 
 
 @njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
@@ -457,11 +483,13 @@ def _axial_rows(w, k0, k1, l, ea, ei, mg, paper, tension):
         bx = l * w[2, k1u]
         bz = l * w[3, k1u]
         # mean length s² = eᵀ K̄_l e, K̄_l = (1/30)[[36,3,-36,3],[3,4,-3,-1],[-36,-3,36,-3],
-        # [3,-1,-3,4]]; or the chord d of Eq. (17)
-        s_mean = np.sqrt((36.0 * (dx * dx + dz * dz) - 6.0 * (dx * (ax + bx) + dz * (az + bz))
-                          + 4.0 * (ax * ax + az * az + bx * bx + bz * bz)
-                          - 2.0 * (ax * bx + az * bz)) * (1.0 / 30.0))
-        s = pf * np.sqrt(dx * dx + dz * dz) + (1.0 - pf) * s_mean
+        # [3,-1,-3,4]]; or the chord d of Eq. (17): the squares blended, one square root
+        # (a root costs as much as the rest of the element)
+        d2 = dx * dx + dz * dz
+        s2 = (36.0 * d2 - 6.0 * (dx * (ax + bx) + dz * (az + bz))
+              + 4.0 * (ax * ax + az * az + bx * bx + bz * bz)
+              - 2.0 * (ax * bx + az * bz)) * (1.0 / 30.0)
+        s = np.sqrt(pf * d2 + (1.0 - pf) * s2)
         cax = eal - ea / s                       # (EA/l)(s - l)/s
         tension[k] = eal * (s - l)
         # r0 = A Δ + B (a + b), r1 = C Δ + D a + E b, r3 = C Δ + E a + D b; ∫S = [½, 1/12, ½, −1/12]
