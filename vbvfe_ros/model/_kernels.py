@@ -11,9 +11,10 @@ with e = T q, T = diag(1, l, 1, l): ë = T q̈ + 2 Ṫ q̇.  Assembly by virtual
 The scalar mass matrix Σ m Tᵀ M̄ T (+ payload) is banded (half-bandwidth 3) and shared by the
 directions.  Per body it is l_i D M̄_i D with a constant M̄_i, so each body's block is factored
 once and the bodies are coupled through a 2x2 Schur complement at the junction
-(_mass_solve); the VFE terms become a mass-matrix product (_vfe_velocity_terms).  Only the
-conventional reference across the water line refactorises, at every evaluation
-(_split_mass).  Prescribed rows (top position, pinned bottom) are replaced by identity rows.
+(_mass_solve; without a payload A is factored top-down and B bottom-up, _mass_solve_twisted);
+the VFE terms become a mass-matrix product (_vfe_velocity_terms).  Only the conventional
+reference across the water line refactorises, at every evaluation (_split_mass).  Prescribed
+rows (top position, pinned bottom) are replaced by identity rows.
 
 Every kernel is compiled without numba's reference-counting runtime (_nrt=False): nothing
 here allocates, every array is the caller's (borrowed for the call), and the atomic
@@ -361,6 +362,7 @@ def _mass_solve(a, P, I, W, mass, q, v, ra, rb):
     if not pay:
         _mass_solve_twisted(a, P, I, W, mass, q, v, ra, rb)
         return
+    # two bodies and the payload at the bottom of B
     mu = P[P_MP] / lb
     mu = mu / (1.0 + mu * P[P_J + 6])                    # μ / (1 + μ γ)
     ila = 1.0 / la
@@ -375,17 +377,16 @@ def _mass_solve(a, P, I, W, mass, q, v, ra, rb):
     ca = P[P_RHOA]
     cb = P[P_RHOA_B]
     fa = 1.0 if I[I_NA] > 1 else 0.0              # row ja − 2 is the prescribed top
-    fb = 0.0 if (I[I_NB] == 1 and I[I_BOTTOM] == BOTTOM_PINNED) else 1.0   # the pinned bottom
     for c in range(2):
         ya0 = fa * a[ja - 2, c]
         ya1 = a[ja - 1, c]
-        yb0 = fb * a[ja + 2, c]
+        yb0 = a[ja + 2, c]
         yb1 = a[ja + 3, c]
         W[40 + 3 * c] = ca * (_M[0, 2] * ya0 + _M[1, 2] * ya1)
         W[41 + 3 * c] = ca * (_M[0, 3] * ya0 + _M[1, 3] * ya1)
         W[46 + 3 * c] = cb * (_M[2, 0] * yb0 + _M[3, 0] * yb1)
         W[47 + 3 * c] = cb * (_M[2, 1] * yb0 + _M[3, 1] * yb1)
-        W[48 + 3 * c] = a[ib, c] if (ib >= 0 and mu != 0.0) else 0.0
+        W[48 + 3 * c] = a[ib, c]
     # Schur complement of the junction, S = S_A + S_B(t), S̄_B(t) = S̄_B + μ' ζᵀζ
     z0 = P[P_J + 7]
     z1 = P[P_J + 8]
@@ -434,33 +435,22 @@ def _mass_solve(a, P, I, W, mass, q, v, ra, rb):
     v1b = lb * W[55]
     kvb3 = 3.0 * rb
     kqb = rb * rb
-    if ib >= 0 and mu != 0.0:
-        y0 = mu * a[ib, 0]
-        y1 = mu * a[ib, 1]
-        zva = mu * (z0 * v0a + z1 * v1a)
-        zvb = mu * (z0 * v0b + z1 * v1b)
-        for ii in range(ja + 2, n):
-            i = np.uint64(ii)
-            odd = ii & 1
-            so = ilb if odd else 1.0
-            kv = kvb3 if odd else rb
-            kq = kqb if odd else 0.0
-            wi = mass[i, 10]
-            a[i, 0] = (((a[i, 0] - y0 * wi) * ilb - mass[i, 8] * v0a - mass[i, 9] * v1a
-                        + zva * wi) * so - (kv * v[i, 0] + kq * q[i, 0]))
-            a[i, 1] = (((a[i, 1] - y1 * wi) * ilb - mass[i, 8] * v0b - mass[i, 9] * v1b
-                        + zvb * wi) * so - (kv * v[i, 1] + kq * q[i, 1]))
-    else:
-        for ii in range(ja + 2, n):
-            i = np.uint64(ii)
-            odd = ii & 1
-            so = ilb if odd else 1.0
-            kv = kvb3 if odd else rb
-            kq = kqb if odd else 0.0
-            a[i, 0] = ((a[i, 0] * ilb - mass[i, 8] * v0a - mass[i, 9] * v1a) * so
-                       - (kv * v[i, 0] + kq * q[i, 0]))
-            a[i, 1] = ((a[i, 1] * ilb - mass[i, 8] * v0b - mass[i, 9] * v1b) * so
-                       - (kv * v[i, 1] + kq * q[i, 1]))
+    # (μ' = 0, a payload of no mass: the same numbers as without the terms)
+    y0 = mu * a[ib, 0]
+    y1 = mu * a[ib, 1]
+    zva = mu * (z0 * v0a + z1 * v1a)
+    zvb = mu * (z0 * v0b + z1 * v1b)
+    for ii in range(ja + 2, n):
+        i = np.uint64(ii)
+        odd = ii & 1
+        so = ilb if odd else 1.0
+        kv = kvb3 if odd else rb
+        kq = kqb if odd else 0.0
+        wi = mass[i, 10]
+        a[i, 0] = (((a[i, 0] - y0 * wi) * ilb - mass[i, 8] * v0a - mass[i, 9] * v1a
+                    + zva * wi) * so - (kv * v[i, 0] + kq * q[i, 0]))
+        a[i, 1] = (((a[i, 1] - y1 * wi) * ilb - mass[i, 8] * v0b - mass[i, 9] * v1b
+                    + zvb * wi) * so - (kv * v[i, 1] + kq * q[i, 1]))
 
 
 @njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
@@ -908,7 +898,7 @@ def _accel(t, q, v, a, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work
            react):
     """a <- q̈ at time t; writes the prescribed rows of q and v (top, pinned bottom) and
     react <- the force the tether exerts on the top support.
-    mass (n, 11): the constant mass-matrix structures (factors, Z, w; see _mass_solve);
+    mass (n, 15): the constant mass-matrix structures (factors, Z or X, w; see _mass_solve);
     work (30, n) is scratch.  W: [0:7] body lengths (see _body_lengths), [16:20] the mass row of the top
     position, [24:36] top position/velocity/acceleration, [40:56] junction scratch."""
     ne = I[I_NA] + I[I_NB]
