@@ -145,13 +145,16 @@ def drone_section():
               for a, b, c, d, e, f, g, _ in rows]
     vb, fixed, conv = rows[0], rows[1], rows[2]
     us = [41.0 / r[1] / r[2] * 1e6 for r in rows]
+    why = ("the VFE/ALE inertia terms cost more than the split element's refactorisation of "
+           "the banded mass matrix that they avoid" if us[0] > us[2] else
+           "the split element's refactorisation of the banded mass matrix, which VB-VFE "
+           "avoids, costs more than its VFE/ALE inertia terms")
     lines += [
         "",
         f"At equal N = {n}: VB-VFE runs {vb[1] / conv[1]:.2f}× the conventional ANCF's speed "
-        f"({vb[2] / conv[2]:.2f}× its steps, {us[0]:.1f} against {us[2]:.1f} µs a step: the "
-        "VFE/ALE inertia terms cost more than the split element's refactorisation of the "
-        "banded mass matrix that they avoid). The conventional ANCF at N/2 is more accurate "
-        "than VB-VFE at N against this (conventional) reference.",
+        f"({vb[2] / conv[2]:.2f}× its steps, {us[0]:.1f} against {us[2]:.1f} µs a step: "
+        f"{why}). The conventional ANCF at N/2 is more accurate than VB-VFE at N against "
+        "this (conventional) reference.",
         "",
         f"Moving elements: without it, body B keeps the {fixed[7]} elements it was born with "
         "while it grows to 6 m and body A's elements shrink with L_A, so the step shrinks: "
