@@ -335,7 +335,8 @@ def _mass_solve(a, P, I, W, mass, q, v, ra, rb):
     and hold the prescribed acceleration on entry.  The D⁻¹ scalings ride in the sweeps of
     _solve and in the final per-body loops (one pass a body for both columns), and so does
     ȳ, the VFE terms of _vfe_velocity_terms (body i: r_i v on position rows, 3 r_i v' +
-    r_i² q' on gradient rows, r_i = l̇_i / l_i; ra = rb = 0: none).  One body: no ȳ."""
+    r_i² q' on gradient rows, r_i = l̇_i / l_i; ra = rb = 0: none).  One body: no ȳ.
+    Two bodies without a payload: _mass_solve_twisted (no Z, no final per-body loops)."""
     n = a.shape[0]
     ja = I[I_JA]
     la = W[0]
