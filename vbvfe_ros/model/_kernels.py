@@ -227,21 +227,14 @@ def _forward(band, x, node0, count, step, s_in):
     a1 = a2 = a3 = b1 = b2 = b3 = 0.0
     for k in range(count):
         i = 2 * (node0 + step * k) + o
-        ya = x[i, 0] * s1 - band[i, 5] * a3 - band[i, 4] * a2 - band[i, 3] * a1
-        yb = x[i, 1] * s1 - band[i, 5] * b3 - band[i, 4] * b2 - band[i, 3] * b1
-        a3, a2, a1 = a2, a1, ya
-        b3, b2, b1 = b2, b1, yb
-        d = band[i, 6]
-        x[i, 0] = ya * d
-        x[i, 1] = yb * d
-        j = i + 1 - 2 * o
-        ya = x[j, 0] * s2 - band[j, 5] * a3 - band[j, 4] * a2 - band[j, 3] * a1
-        yb = x[j, 1] * s2 - band[j, 5] * b3 - band[j, 4] * b2 - band[j, 3] * b1
-        a3, a2, a1 = a2, a1, ya
-        b3, b2, b1 = b2, b1, yb
-        d = band[j, 6]
-        x[j, 0] = ya * d
-        x[j, 1] = yb * d
+        for i, sc in ((i, s1), (i + 1 - 2 * o, s2)):          # the node's two rows
+            ya = x[i, 0] * sc - band[i, 5] * a3 - band[i, 4] * a2 - band[i, 3] * a1
+            yb = x[i, 1] * sc - band[i, 5] * b3 - band[i, 4] * b2 - band[i, 3] * b1
+            a3, a2, a1 = a2, a1, ya
+            b3, b2, b1 = b2, b1, yb
+            d = band[i, 6]
+            x[i, 0] = ya * d
+            x[i, 1] = yb * d
 
 
 @njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
@@ -262,19 +255,14 @@ def _backward(band, x, node0, count, step, s_even, s_odd, r, q, v):
     a1 = a2 = a3 = b1 = b2 = b3 = 0.0
     for k in range(count):
         i = 2 * (node0 + step * k) + o
-        ya = x[i, 0] - band[i, 2] * a3 - band[i, 1] * a2 - band[i, 0] * a1
-        yb = x[i, 1] - band[i, 2] * b3 - band[i, 1] * b2 - band[i, 0] * b1
-        a3, a2, a1 = a2, a1, ya
-        b3, b2, b1 = b2, b1, yb
-        x[i, 0] = ya * s1 - (kv1 * v[i, 0] if up else kv1 * v[i, 0] + rr * q[i, 0])
-        x[i, 1] = yb * s1 - (kv1 * v[i, 1] if up else kv1 * v[i, 1] + rr * q[i, 1])
-        j = i + 1 - 2 * o
-        ya = x[j, 0] - band[j, 2] * a3 - band[j, 1] * a2 - band[j, 0] * a1
-        yb = x[j, 1] - band[j, 2] * b3 - band[j, 1] * b2 - band[j, 0] * b1
-        a3, a2, a1 = a2, a1, ya
-        b3, b2, b1 = b2, b1, yb
-        x[j, 0] = ya * s2 - (kv2 * v[j, 0] + rr * q[j, 0] if up else kv2 * v[j, 0])
-        x[j, 1] = yb * s2 - (kv2 * v[j, 1] + rr * q[j, 1] if up else kv2 * v[j, 1])
+        # the node's two rows: (row, S_out, ȳ's factor of v, whether ȳ has r² q)
+        for i, so, kv, grad in ((i, s1, kv1, not up), (i + 1 - 2 * o, s2, kv2, up)):
+            ya = x[i, 0] - band[i, 2] * a3 - band[i, 1] * a2 - band[i, 0] * a1
+            yb = x[i, 1] - band[i, 2] * b3 - band[i, 1] * b2 - band[i, 0] * b1
+            a3, a2, a1 = a2, a1, ya
+            b3, b2, b1 = b2, b1, yb
+            x[i, 0] = ya * so - (kv * v[i, 0] + rr * q[i, 0] if grad else kv * v[i, 0])
+            x[i, 1] = yb * so - (kv * v[i, 1] + rr * q[i, 1] if grad else kv * v[i, 1])
 
 
 @njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
