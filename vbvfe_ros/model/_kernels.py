@@ -730,6 +730,17 @@ def _payload_forces(q, v, P, I, f):
         f[ib, 1] -= c * speed * v[ib, 1]
 
 
+@njit(cache=True, **_FAST, error_model="numpy")
+def _node_arrays(x, w, r0, nn):
+    """w[r0:r0+4, :nn] <- the node arrays (x, z, x', z') of the state rows x (n, 2)."""
+    for ii in range(nn):
+        i = np.uint64(ii)
+        w[r0, i] = x[2 * i, 0]
+        w[r0 + 1, i] = x[2 * i, 1]
+        w[r0 + 2, i] = x[2 * i + 1, 0]
+        w[r0 + 3, i] = x[2 * i + 1, 1]
+
+
 @njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
 def _element_forces(q, v, P, I, lens, f, tension, w, ale):
     """f <- generalised forces of the right-hand side (planar: columns x, z), without the
@@ -748,19 +759,9 @@ def _element_forces(q, v, P, I, lens, f, tension, w, ale):
     ea = P[P_EA]
     ei = P[P_EI]
     paper = I[I_AXIAL] == AXIAL_PAPER
-    for ii in range(ne + 1):
-        i = np.uint64(ii)
-        w[0, i] = q[2 * i, 0]
-        w[1, i] = q[2 * i, 1]
-        w[2, i] = q[2 * i + 1, 0]
-        w[3, i] = q[2 * i + 1, 1]
+    _node_arrays(q, w, 0, ne + 1)
     if ale:                                      # v's node arrays: the ALE terms only
-        for ii in range(ne + 1):
-            i = np.uint64(ii)
-            w[16, i] = v[2 * i, 0]
-            w[17, i] = v[2 * i, 1]
-            w[18, i] = v[2 * i + 1, 0]
-            w[19, i] = v[2 * i + 1, 1]
+        _node_arrays(v, w, 16, ne + 1)
     water = I[I_WATER] == WATER_BODY_B
     la = lens[0]
     _axial_rows(w, 0, na, la, ea, ei, rhoa * la * g, paper, tension)
