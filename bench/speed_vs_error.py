@@ -46,9 +46,10 @@ IMPLICIT = ((2e-2, 0.5), (1e-2, 0.8), (1e-2, 0.5), (5e-3, 0.8), (2e-3, 0.8))
 
 
 def model(case, n, dt, integrator, rho_inf=0.8):
+    """ρ∞ is read by generalized-α only."""
     c = CASES[case]
-    extra = {"rho_inf": rho_inf} if integrator == "generalized-alpha" else {}
-    t = Tether(TetherParams(elements=(n,), dt=dt, integrator=integrator, **c["line"], **extra))
+    t = Tether(TetherParams(elements=(n,), dt=dt, integrator=integrator, rho_inf=rho_inf,
+                            **c["line"]))
     straight(t, c["angle"])
     return t
 
@@ -67,13 +68,15 @@ def _timed(case, n, dt, integrator, repeats, duration, rate, rho_inf=0.8):
 
 def line_case(case, duration, ns, repeats, rate=50):
     """Rows (integrator, N, Δt, RTF, ε*, drift) of one ANCF case (the integrator's name
-    carries ρ∞ for generalized-α)."""
+    carries ρ∞ for generalized-α), the reference's N, and the explicit rows' stability
+    limits {(integrator, N): Δt}."""
     length = CASES[case]["line"]["length"]
     n_ref = 2 * max(ns)
     ref = model(case, n_ref, 1e-5, "rk4")
     ref = model(case, n_ref, 0.2 * ref.stable_step(1.0), "rk4")
     tip_ref = ref.run(duration, rate).positions[:, -1]
     rows = []
+    limits = {}
 
     def row(name, n, dt, rtf, t, out, e0):
         if t.status != "ok":
@@ -87,7 +90,7 @@ def line_case(case, duration, ns, repeats, rate=50):
 
     for integrator in ("rk4", "verlet"):
         for n in ns:
-            limit = model(case, n, 1e-5, integrator).stable_step(1.0)
+            limit = limits[integrator, n] = model(case, n, 1e-5, integrator).stable_step(1.0)
             for frac in (0.8, 0.4, 0.1):
                 row(integrator, n, frac * limit,
                     *_timed(case, n, frac * limit, integrator, repeats, duration, rate))
@@ -95,7 +98,7 @@ def line_case(case, duration, ns, repeats, rate=50):
         for n in ns:
             row(f"generalized-alpha ρ∞ {rho:g}", n, dt,
                 *_timed(case, n, dt, "generalized-alpha", repeats, duration, rate, rho))
-    return rows, n_ref
+    return rows, n_ref, limits
 
 
 def drone_case(duration):
@@ -195,11 +198,11 @@ def model_one_long(repeats, duration=5.0, n=40, rate=50):
     return rows
 
 
-def fitted_exponents(case, rows):
+def fitted_exponents(rows, limits):
     out = []
     for integrator in ("rk4", "verlet"):
-        sel = [(n, r) for i, n, dt, r, e, d in rows if i == integrator and np.isfinite(r) and abs(
-            dt / model(case, n, 1e-5, integrator).stable_step(1.0) - 0.8) < 1e-6]
+        sel = [(n, r) for i, n, dt, r, e, d in rows if i == integrator and np.isfinite(r)
+               and abs(dt / limits[integrator, n] - 0.8) < 1e-6]
         out += _exponent(sel, f"{integrator}: cost per simulated second at 0.8 × the limit",
                          "explicit: the step ∝ 1/N, the work per step ∝ N, so N²")
     for dt, rho in IMPLICIT:
@@ -237,14 +240,14 @@ def main():
              "largest N.", ""]
     panels = {}
     for case in CASES:
-        rows, n_ref = line_case(case, args.duration, ns, repeats)
+        rows, n_ref, limits = line_case(case, args.duration, ns, repeats)
         panels[case] = rows
         lines += [f"## {case} (reference N = {n_ref})", "",
                   "| integrator | N | Δt (s) | RTF | tip ε* max (%) | energy drift (J) |",
                   "|---|---|---|---|---|---|"]
         lines += [f"| {i} | {n} | {dt:.3g} | {r:.3g} | {e:.2e} | {d:.1e} |"
                   for i, n, dt, r, e, d in rows]
-        lines += [""] + fitted_exponents(case, rows) + [""]
+        lines += [""] + fitted_exponents(rows, limits) + [""]
     long_rows = model_one_long(repeats)
     lines += ["## model I, N = 40, 5 s (the targets)", "",
               "Against RK4 with N = 160 at 0.2 × its limit over the same 5 s.  Targets: explicit "

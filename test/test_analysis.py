@@ -1,18 +1,16 @@
 """vbvfe-analyze: ε* and σ* of a recording against a fine conventional reference."""
 import json
-import os
 
 import numpy as np
 import pytest
 import yaml
 from rosbags import highlevel, typesys
 
+from model_cases import DRONE_SCENE
 from vbvfe_ros import runner
 from vbvfe_ros.analysis import analyse_recording
 from vbvfe_ros.analysis.cli import main as analyze
 from vbvfe_ros.scenario import load_scenario
-
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 
 def _record(tmp_path, name, alpha, duration):
@@ -120,7 +118,7 @@ def test_a_recording_through_the_birth_of_body_b_analyses_against_the_reference(
     from vbvfe_ros.io.reader import tether_arrays
     from vbvfe_ros.runner import run_scenario
     from vbvfe_ros.scenario import parse_scenario
-    d = load_scenario(os.path.join(ROOT, "config", "scenarios", "drone_lowering.yaml")).to_dict()
+    d = load_scenario(DRONE_SCENE).to_dict()
     d["duration"] = 8.0
     rec = tmp_path / "dl.mcap"
     assert run_scenario(parse_scenario(d), rec)["status"] == "ok"

@@ -76,7 +76,7 @@ def test_hover_pose_and_water_level_settle_to_the_static_pull_and_every_topic_ar
         _counts(client)
     t_sim = client.sim_time()
     forces = client.received["/tether/top_force"]
-    stamps = np.array([m.header.stamp.sec + 1e-9 * m.header.stamp.nanosec for m in forces])
+    stamps = np.array([_time(m.header) for m in forces])
     late = _force_z(forces)[stamps > t_sim - 3.0]
     expected = hover_top_force(configure(HOVER).values, 4.5)
     assert abs(late.mean() / expected - 1) < 0.01, (late.mean(), expected)
@@ -203,10 +203,8 @@ def test_sigint_finishes_the_recording_and_rosbags_reads_every_topic(session, tm
                 for k in ("pose", "water_level")}
     # one of each first, sent until the node has it (DDS may lose a first message before both
     # ends have matched): from then on it gets every one
-    assert client.deliver(lambda: client.pose(0.0, 4.0), lambda: _counts(client)
-                          and _counts(client)["pose.accepted"] >= 1, 20)
-    assert client.deliver(lambda: client.water(0.0), lambda: _counts(client)
-                          and _counts(client)["water_level.accepted"] >= 1, 20)
+    assert client.deliver(lambda: client.pose(0.0, 4.0), lambda: _counts(client).get("pose.accepted", 0) >= 1, 20)
+    assert client.deliver(lambda: client.water(0.0), lambda: _counts(client).get("water_level.accepted", 0) >= 1, 20)
     sent = received()
     for _ in range(29):
         client.pose(0.0, 4.0)

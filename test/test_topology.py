@@ -211,6 +211,7 @@ def test_a_body_that_vanishes_between_two_samples_is_reported(integrator):
     """Body A (one element of 1.25 m) shrinks at 1000 m/s: it vanishes 1.25 ms in, at a
     control point between two samples.  The advance returns no sample and the tether says
     why, rather than "ok" from a state that cannot be stepped."""
+    from model_cases import FLUOROCARBON
     from vbvfe_ros.model import Tether, TetherParams, initial
     from vbvfe_ros.model.topology import AirWaterTether
 
@@ -221,8 +222,7 @@ def test_a_body_that_vanishes_between_two_samples_is_reported(integrator):
             pass
 
     t = Tether(TetherParams(length=10.0, elements=(1, 7), length_a=1.25, alpha=-1000.0,
-                            dt=1e-5, top=(0.0, 4.0), diameter=1e-3, density=1780.0,
-                            youngs_modulus=1.3e9, integrator=integrator))
+                            dt=1e-5, top=(0.0, 4.0), integrator=integrator, **FLUOROCARBON))
     initial.straight(t, 20.0)
     model = AirWaterTether(t, Still(), control_period=0.005)
     model.control = lambda: None                 # the topology as it is

@@ -48,10 +48,14 @@ def tether_params(scenario) -> TetherParams:
         step = "courant" if _tracking(scenario) else m.time_map
     else:
         step = "fixed"
+    dt = m.dt
+    if dt == "auto":       # explicit: the stable step of the state, set by build_tether
+        dt = min(1.0 / scenario.output.rate, IMPLICIT_AUTO_DT) if m.integrator == \
+            "generalized-alpha" else 1e-5
     return TetherParams(
         length=tether.length, diameter=tether.diameter, density=tether.density,
         youngs_modulus=tether.youngs_modulus, gravity=scenario.gravity,
-        elements=tuple(m.elements), dt=1e-5 if m.dt == "auto" else m.dt,
+        elements=tuple(m.elements), dt=dt,
         integrator=m.integrator, vfe=m.vfe,
         **({} if m.rho_inf is None else {"rho_inf": m.rho_inf}),
         length_a=m.initial_length_a if vbvfe else None,
@@ -83,29 +87,24 @@ def _media(scenario):
     return out
 
 
+#: method.dt: auto, explicit: this × the stability limit of the integrator at the initial
+#: state (ω_max by power iteration)
 AUTO_SAFETY = 0.8
-#: the longest step of generalized-α with method.dt: auto (s): on model I at N = 40 its tip is
-#: within 9.6e-3 % of L of N = 160 over 0.5 s, RK4's within 6.2e-3 % (N sets most of it;
-#: bench/results_speed_vs_error.md)
+#: method.dt: auto, generalized-α (no stability limit): one step a sample, at most this (s):
+#: on model I at N = 40 its tip is within 9.6e-3 % of L of N = 160 over 0.5 s, RK4's within
+#: 6.2e-3 % (N sets most of it; bench/results_speed_vs_error.md)
 IMPLICIT_AUTO_DT = 0.01
-
-
-def auto_step(tether, output_rate):
-    """method.dt: auto.  Explicit: 0.8 × the stability limit of the integrator at the
-    tether's state (ω_max by power iteration).  Generalized-α has no stability limit: one step
-    a sample, at most IMPLICIT_AUTO_DT."""
-    if tether.params.integrator == "generalized-alpha":
-        return min(1.0 / output_rate, IMPLICIT_AUTO_DT)
-    return tether.stable_step(AUTO_SAFETY)
 
 
 def build_tether(scenario) -> Tether:
     """The tether of a scenario in its initial state (t = 0).  With method.dt: auto the first
-    step is auto_step's; the dimensionless step then follows the short body from there."""
+    step is AUTO_SAFETY × the explicit integrator's limit there (so the tether is built
+    again with it), or generalized-α's (tether_params); the dimensionless step then follows
+    the short body from there."""
     params = _initial_topology(tether_params(scenario), scenario)
     tether = _initial_state(Tether(params), scenario)
-    if scenario.method.dt == "auto":
-        params = dataclasses.replace(tether.params, dt=auto_step(tether, scenario.output.rate))
+    if scenario.method.dt == "auto" and not tether.implicit:
+        params = dataclasses.replace(tether.params, dt=tether.stable_step(AUTO_SAFETY))
         tether = _initial_state(Tether(params), scenario)
     return tether
 

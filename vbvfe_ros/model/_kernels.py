@@ -213,6 +213,13 @@ def _solve(band, x, r0, r1, s_in, s_even, s_odd):
 
 
 @njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
+def _ybar(q, v, i, c, r):
+    """ȳ of row i, direction c, for a body of rate r = l̇/l (the VFE term of
+    _vfe_velocity_terms): r v on a position row, 3 r v + r² q on a gradient row."""
+    return 3.0 * r * v[i, c] + r * r * q[i, c] if (i & 1) else r * v[i, c]
+
+
+@njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
 def _forward(band, x, node0, count, step, s_in):
     """x <- D⁻¹ L⁻¹ S_in x on the rows of the nodes node0, node0 + step, … (count of them)
     of a block factored in that order (band as in _factor): a node's position row first
@@ -285,7 +292,7 @@ def _mass_solve_twisted(a, P, I, W, mass, q, v, ra, rb):
     nn = n // 2
     _forward(mass, a, 0, na, 1, ila)
     _forward(mass, a, nn - 1, nn - na - 1, -1, ilb)
-    s00 = la * P[P_J + 0] + lb * P[P_J + 3]
+    s00 = la * P[P_J + 0] + lb * P[P_J + 3]             # the Schur complement of _mass_solve
     s01 = la * la * P[P_J + 1] + lb * lb * P[P_J + 4]
     s11 = la * la * la * P[P_J + 2] + lb * lb * lb * P[P_J + 5]
     det = s00 * s11 - s01 * s01
@@ -305,8 +312,8 @@ def _mass_solve_twisted(a, P, I, W, mass, q, v, ra, rb):
         a[i1, c] -= la * mass[i1, 6] * (mass[i1, 8] * x0 + mass[i1, 9] * xa1)
         a[k0, c] -= lb * mass[k0, 6] * (mass[k0, 8] * x0 + mass[k0, 9] * xb1)
         a[k1, c] -= lb * mass[k1, 6] * (mass[k1, 8] * x0 + mass[k1, 9] * xb1)
-        a[ja, c] = x0 - ra * v[ja, c]                  # body A owns the junction
-        a[ja + 1, c] = x1 - (3.0 * ra * v[ja + 1, c] + ra * ra * q[ja + 1, c])
+        a[ja, c] = x0 - _ybar(q, v, ja, c, ra)          # body A owns the junction
+        a[ja + 1, c] = x1 - _ybar(q, v, ja + 1, c, ra)
     _backward(mass, a, na - 1, na, -1, ila, ila * ila, ra, q, v)
     _backward(mass, a, na + 1, nn - na - 1, 1, ilb, ilb * ilb, rb, q, v)
 
@@ -396,50 +403,37 @@ def _mass_solve(a, P, I, W, mass, q, v, ra, rb):
         x1 = (s00 * r1 - s01 * r0) / det
         W[52 + 2 * c] = x0
         W[53 + 2 * c] = x1
-        a[ja, c] = x0 - ra * v[ja, c]                  # body A owns the junction
-        a[ja + 1, c] = x1 - (3.0 * ra * v[ja + 1, c] + ra * ra * q[ja + 1, c])
+        a[ja, c] = x0 - _ybar(q, v, ja, c, ra)          # body A owns the junction
+        a[ja + 1, c] = x1 - _ybar(q, v, ja + 1, c, ra)
     # interiors: x_i = D⁻¹ [ y'_i / l_i − Z_i(t) D_j x_J ] with y'_i = y_i − μ' w (wᵀ-row of
     # y at ib) the payload's Sherman–Morrison term and Z_B(t) v = Z_B v − μ' w (ζ·v); one
     # pass a body for both columns, the slope rows scaled by 1/l_i and ȳ taken off in it
-    # (ȳ = kv v + kq q: kv = r, kq = 0 on position rows, 3 r and r² on gradient rows)
     v0a = W[52]
     v1a = la * W[53]
     v0b = W[54]
     v1b = la * W[55]
-    kva3 = 3.0 * ra
-    kqa = ra * ra
-    for ii in range(0, ja):
-        i = np.uint64(ii)
-        odd = ii & 1
-        so = ila if odd else 1.0
-        kv = kva3 if odd else ra
-        kq = kqa if odd else 0.0
+    for i in range(0, ja):
+        so = ila if (i & 1) else 1.0
         a[i, 0] = ((a[i, 0] * ila - mass[i, 8] * v0a - mass[i, 9] * v1a) * so
-                   - (kv * v[i, 0] + kq * q[i, 0]))
+                   - _ybar(q, v, i, 0, ra))
         a[i, 1] = ((a[i, 1] * ila - mass[i, 8] * v0b - mass[i, 9] * v1b) * so
-                   - (kv * v[i, 1] + kq * q[i, 1]))
+                   - _ybar(q, v, i, 1, ra))
     v0a = W[52]
     v1a = lb * W[53]
     v0b = W[54]
     v1b = lb * W[55]
-    kvb3 = 3.0 * rb
-    kqb = rb * rb
     # (μ' = 0, a payload of no mass: the same numbers as without the terms)
     y0 = mu * a[ib, 0]
     y1 = mu * a[ib, 1]
     zva = mu * (z0 * v0a + z1 * v1a)
     zvb = mu * (z0 * v0b + z1 * v1b)
-    for ii in range(ja + 2, n):
-        i = np.uint64(ii)
-        odd = ii & 1
-        so = ilb if odd else 1.0
-        kv = kvb3 if odd else rb
-        kq = kqb if odd else 0.0
+    for i in range(ja + 2, n):
+        so = ilb if (i & 1) else 1.0
         wi = mass[i, 10]
         a[i, 0] = (((a[i, 0] - y0 * wi) * ilb - mass[i, 8] * v0a - mass[i, 9] * v1a
-                    + zva * wi) * so - (kv * v[i, 0] + kq * q[i, 0]))
+                    + zva * wi) * so - _ybar(q, v, i, 0, rb))
         a[i, 1] = (((a[i, 1] - y1 * wi) * ilb - mass[i, 8] * v0b - mass[i, 9] * v1b
-                    + zvb * wi) * so - (kv * v[i, 1] + kq * q[i, 1]))
+                    + zvb * wi) * so - _ybar(q, v, i, 1, rb))
 
 
 @njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
@@ -799,19 +793,17 @@ def _element_forces(q, v, P, I, lens, f, tension, w, ale):
 
 
 @njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
-def _vfe_velocity_terms(q, v, P, I, lens, f):
+def _vfe_velocity_terms(q, v, P, I, lens, f, ra, rb):
     """The VFE inertia terms of Eq. (16) (ṁ M̄ ė, and 2 m M̄ Ṫ q̇ from ë = T q̈ + 2 Ṫ q̇) as a
     mass-matrix product: per element they are m Tᵀ M̄ T ŷ with ŷ = (r v, 3 r v' + r² q') on
     (position, gradient) rows and r = l̇/l of the element's body.  So M q̈ = F − Σ_i M_i ŷ_i,
     and with ȳ = ŷ of the body that owns each row (A owns the junction) q̈ = M⁻¹ F' − ȳ, where
     F' = F − M_B[:, J] (ŷ_B − ŷ_A)_J + m_p ȳ_bottom e (the payload is no element).
     f <- F' here; ȳ is taken off in the passes of _mass_solve.  No M̄ products per element:
-    the terms cost O(1) here and O(n) scalar work there."""
+    the terms cost O(1) here and O(n) scalar work there.  ra, rb: l̇/l of A and B."""
     na = I[I_NA]
     ne = na + I[I_NB]
     ja = 2 * na
-    ra = lens[2] / lens[0]
-    rb = lens[3] / lens[1] if ne > na else 0.0
     if ne > na and ra != rb:
         lb = lens[1]
         for c in range(2):
@@ -919,18 +911,18 @@ def _accel(t, q, v, a, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work
         _split_mass(P, I, W, work, mass)
     ra = rb = 0.0
     if vfe:
-        _vfe_velocity_terms(q, v, P, I, W, a)
         ra = W[2] / W[0]
         rb = W[3] / W[1] if I[I_NB] > 0 else 0.0
+        _vfe_velocity_terms(q, v, P, I, W, a, ra, rb)
     for c in range(nd):
         # solved for z = q̈ + ȳ: prescribed rows hold a_p + ȳ_p
-        ac = W[32 + c] + ra * v[0, c]
+        ac = W[32 + c] + _ybar(q, v, 0, c, ra)
         react[c] = a[0, c]                      # completed after the solve
         for j in range(1, 4):                   # prescribed top acceleration moved right
             a[j, c] -= W[16 + j] * ac
         a[0, c] = ac
         if pinned:
-            a[ib, c] = rb * v[ib, c]
+            a[ib, c] = _ybar(q, v, ib, c, rb)
     if split:
         _solve(mass, a, 0, a.shape[0], 1.0, 1.0, 1.0)
     else:
@@ -939,8 +931,7 @@ def _accel(t, q, v, a, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work
         # F_0 − (M ȳ)_0 − Σ M[0, j] q̈_j = F_0 − Σ M[0, j] z_j, z = q̈ + ȳ (rows 0..3: body A)
         s = react[c]
         for j in range(4):
-            ya = 3.0 * ra * v[j, c] + ra * ra * q[j, c] if (j & 1) else ra * v[j, c]
-            s -= W[16 + j] * (a[j, c] + ya)
+            s -= W[16 + j] * (a[j, c] + _ybar(q, v, j, c, ra))
         react[c] = s
 
 
@@ -1390,7 +1381,7 @@ def _band_ldl(band, fac):
     GA_BW rows before and after (1/D = 1, L = 0) so that every loop has the constant trip
     count of the band: row p + i holds 1/D_i in column 0 and L[i, i − j] in column j.
     Written out for the half-bandwidth 7 (t_j = L[i, i−j] D_i−j in registers, one division
-    a row): 9 µs -> 2.5 µs (loops) -> ? µs at N = 40.
+    a row): 9 µs with loops over the band, 2.4 µs written out, at N = 40.
     Returns False if a pivot is not positive (or not finite)."""
     nd = band.shape[0]
     p = GA_BW

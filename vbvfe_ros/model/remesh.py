@@ -81,14 +81,15 @@ def rebalanced(tether, ratio=2.0):
     the step, which follows the shortest element, stays bounded."""
     if tether.n_b == 0:
         return tether
-    na = balanced_elements(tether, ratio)
+    la, lb, _ = tether.body_lengths()
+    na = balanced_elements(tether, ratio, la, lb)
     return tether if na is None else remeshed(tether, na)
 
 
-def balanced_elements(tether, ratio):
-    """N_A of a two-body tether whose element lengths l_A / l_B have left [1/ratio, ratio]:
-    round(N L_A / L), at least 1 each; None while they are within, or when that is N_A."""
-    la, lb, _ = tether.body_lengths()
+def balanced_elements(tether, ratio, la, lb):
+    """N_A of a two-body tether of body lengths la, lb (now) whose element lengths l_A / l_B
+    have left [1/ratio, ratio]: round(N L_A / L), at least 1 each; None while they are
+    within, or when that is N_A."""
     rel = (la / tether.n_a) / (lb / tether.n_b)
     if 1.0 / ratio <= rel <= ratio:
         return None

@@ -20,7 +20,7 @@ def static_residual(tether, q):
     lens[2] = lens[3] = 0.0
     f = np.zeros_like(q)
     K._element_forces(q, np.zeros_like(q), tether.P, tether.I, lens, f, tether.tension,
-                      np.zeros((22, q.shape[0])), False)
+                      tether.work, False)
     return f
 
 

@@ -210,7 +210,7 @@ class Tether:
         self._band = np.zeros((ND * n, K.GA_BW + 1))
         self._fac = np.zeros((ND * n + 2 * K.GA_BW, K.GA_BW + 1))
         self._ga_t = None
-        self._scratch_sample = None       # the one-row output of step_to
+        self._scratch_sample = Samples.empty(1, self.n_nodes, self.n_elements)   # step_to's
         self._scratch_t = np.zeros(1)
         self._ga_q = np.zeros_like(self.q)
         self._ga_v = np.zeros_like(self.v)
@@ -346,8 +346,6 @@ class Tether:
     def step_to(self, t_end):
         """Step to t_end without keeping a sample (a control point between samples); True
         while the status is ok."""
-        if self._scratch_sample is None:
-            self._scratch_sample = Samples.empty(1, self.n_nodes, self.n_elements)
         self._scratch_t[0] = t_end
         self._step(self._scratch_t, self._scratch_sample)
         return self.status == "ok"
@@ -356,9 +354,14 @@ class Tether:
         """No sample, in this tether's shape."""
         return Samples.empty(0, self.n_nodes, self.n_elements)
 
+    @property
+    def implicit(self):
+        """True for generalized-α (no stability limit; Newton statistics)."""
+        return self.I[K.I_INTEGRATOR] == K.GALPHA
+
     def _step(self, ts, out):
         """K._advance through ts into out's arrays; returns the samples written."""
-        implicit = self.I[K.I_INTEGRATOR] == K.GALPHA
+        implicit = self.implicit
         if implicit and not self._ga_current():
             self.I[K.I_GA_VALID] = 0
         status, t, done, nsteps = K._advance(
@@ -452,6 +455,15 @@ def _unit_mass(n_el, rhoa):
     return m
 
 
+def _lower_band(m):
+    """The lower band (half-bandwidth 3) of a dense matrix: band[i, j] = m[i, i - j]."""
+    band = np.zeros((m.shape[0], 4))
+    for j in range(4):
+        idx = np.arange(j, m.shape[0])
+        band[idx, j] = m[idx, idx - j]
+    return band
+
+
 def _mass_structures(tether):
     """The constant data of the mass solve (see _kernels._mass_solve): factors of each body's
     unit-length interior block, Z = M̄_ii⁻¹ M̄_ij, the payload column w = M̄_ii⁻¹ e, and the
@@ -466,7 +478,6 @@ def _mass_structures(tether):
     payload = I[K.I_BOTTOM] == K.BOTTOM_PAYLOAD
     ib = n - 2                                    # the bottom position row
     mass = np.zeros((n, 15))                      # [11:15]: the assembled band (split water)
-    mband = np.zeros((n, 4))
     ma = _unit_mass(na, rhoa)
     P[K.P_J + 9:K.P_J + 13] = ma[0, :4]          # the top row before it becomes prescribed
     if nb == 0:
@@ -495,45 +506,35 @@ def _mass_structures(tether):
             mii[p - r0, p - r0] = 1.0
             if mij is not None:
                 mij[p - r0, :] = 0.0
-        if twisted:
-            up = b == 1                           # body B: its rows in reverse
-            order = np.arange(r1 - r0)[::-1] if up else np.arange(r1 - r0)
-            m_o, mij_o = mii[np.ix_(order, order)], mij[order]
-            fac = np.zeros((r1 - r0, 7))
-            band_o = np.zeros((r1 - r0, 4))
-            for j in range(4):
-                idx = np.arange(j, r1 - r0)
-                band_o[idx, j] = m_o[idx, idx - j]
-            K._factor(band_o, fac, 0, r1 - r0)
-            mass[r0 + order, :7] = fac
-            # X = L⁻¹ M̄_ij (unit lower L of the ordered block): nonzero on its last two rows,
-            # the two next to the junction
-            low = np.eye(r1 - r0)
-            for j in range(1, 4):
-                idx = np.arange(j, r1 - r0)
-                low[idx, idx - j] = fac[idx, 2 + j]
-            x = scipy.linalg.solve_triangular(low, mij_o, lower=True, unit_diagonal=True)
-            mass[r0 + order[-2:], 8:10] = x[-2:]
-            s = jj[b] - mij.T @ np.linalg.solve(mii, mij)
-            P[K.P_J + 3 * b:K.P_J + 3 * b + 3] = s[0, 0], s[0, 1], s[1, 1]
-            continue
-        for j in range(4):
-            idx = np.arange(j, r1 - r0)
-            mband[r0 + idx, j] = mii[idx, idx - j]
-        K._factor(mband, mass, r0, r1)
-        if payload and r1 == n:
-            e = np.zeros(r1 - r0)
+        m = r1 - r0
+        order = np.arange(m)[::-1] if (twisted and b == 1) else np.arange(m)
+        fac = np.zeros((m, 7))
+        K._factor(_lower_band(mii[np.ix_(order, order)]), fac, 0, m)
+        mass[r0 + order, :7] = fac
+        if payload and r1 == n:                   # (not twisted: the order is top-down)
+            e = np.zeros(m)
             e[ib - r0] = 1.0
             w = np.linalg.solve(mii, e)
             mass[r0:r1, 10] = w
             P[K.P_J + 6] = w[ib - r0]
-        if mij is not None:
-            z = np.linalg.solve(mii, mij)
-            mass[r0:r1, 8:10] = z
-            s = jj[b] - mij.T @ z
-            P[K.P_J + 3 * b:K.P_J + 3 * b + 3] = s[0, 0], s[0, 1], s[1, 1]
-            if payload and r1 == n:
-                P[K.P_J + 7:K.P_J + 9] = z[ib - r0]
+        if mij is None:
+            continue
+        z = np.linalg.solve(mii, mij)
+        s = jj[b] - mij.T @ z
+        P[K.P_J + 3 * b:K.P_J + 3 * b + 3] = s[0, 0], s[0, 1], s[1, 1]
+        if twisted:
+            # X = L⁻¹ M̄_ij (unit lower L of the ordered block): nonzero on its last two
+            # rows, the two next to the junction
+            low = np.eye(m)
+            for j in range(1, 4):
+                idx = np.arange(j, m)
+                low[idx, idx - j] = fac[idx, 2 + j]
+            x = scipy.linalg.solve_triangular(low, mij[order], lower=True, unit_diagonal=True)
+            mass[r0 + order[-2:], 8:10] = x[-2:]
+            continue
+        mass[r0:r1, 8:10] = z
+        if payload and r1 == n:
+            P[K.P_J + 7:K.P_J + 9] = z[ib - r0]
     return mass
 
 

@@ -163,7 +163,7 @@ class AirWaterTether:
             self._wet = la < lb
             self._change("absorption", merged(t))
             return "absorption"
-        na = balanced_elements(t, self.ratio)
+        na = balanced_elements(t, self.ratio, la, lb)
         if na is not None:
             self._change("move", moved(t, na))
             return "move"
@@ -189,27 +189,28 @@ class AirWaterTether:
     def sample_now(self):
         return self._post(self.tether.sample_now())
 
+    def _to_sample(self, ts):
+        """The control points up to ts (no sample kept at them), then the sample at ts; None
+        when the tether fails on the way."""
+        while True:
+            self.control()
+            now = self.tether.t
+            if ts - now <= self.control_period * (1.0 + 1e-9):
+                out = self.tether.advance(np.array([ts]))
+                return self._post(out) if self.tether.status == "ok" else None
+            if not self.tether.step_to(now + self.control_period):
+                return None
+
     def advance(self, sample_times):
         """Step through the given times (> now, increasing): at every sample and at least every
         control_period in between, the control (level, topology, α).  On divergence stops and
         returns the samples reached."""
         parts = []
         for ts in np.atleast_1d(np.asarray(sample_times, dtype=float)):
-            while True:
-                self.control()
-                now = self.tether.t
-                end = ts if ts - now <= self.control_period * (1.0 + 1e-9) \
-                    else now + self.control_period
-                if end != ts:                     # a control point between samples
-                    if not self.tether.step_to(end):  # (no sample_now here: it would step
-                        return (Samples.concat(parts) if parts   # again and say "ok")
-                                else self._post(self.tether.empty_samples()))
-                    continue
-                out = self.tether.advance(np.array([end]))
-                if self.tether.status != "ok":
-                    return Samples.concat(parts) if parts else self._post(out)
-                parts.append(self._post(out))
+            out = self._to_sample(ts)
+            if out is None:
                 break
+            parts.append(out)
         if not parts:
-            return self._post(self.tether.sample_now().head(0))
+            return self._post(self.tether.empty_samples())
         return parts[0] if len(parts) == 1 else Samples.concat(parts)

@@ -137,7 +137,7 @@ class SimCore:
                   else f"{self.sim.water_level:.6g}",
                   "steps": str(self.sim.steps_taken), "model": self.stopped or "ok"}
         tether = self.sim.tether
-        if tether.params.integrator == "generalized-alpha":
+        if tether.implicit:
             values["newton_iterations_per_step"] = \
                 f"{tether.newton_stats()['iterations_per_step']:.3g}"
         values.update({f"input.{k}": str(v) for k, v in self.counts.items()})
