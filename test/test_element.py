@@ -16,7 +16,7 @@ def test_constants_by_quadrature_match_closed_forms():
 
 def _one_element(axial):
     p = TetherParams(length=2.0, diameter=0.01, density=1000.0, youngs_modulus=1e7,
-                     elements=(1,), dt=1e-5, gravity=9.81, axial=axial)
+                     elements=(1,), dt=1e-5, gravity=9.81, axial=axial, compression=True)
     return Tether(p)
 
 

@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from model_cases import FLUOROCARBON, model_one
+from model_cases import FLUOROCARBON, line_damping, model_one
 from test_media import PAYLOAD, WATER, _static_pull
 from vbvfe_ros.model import Tether, TetherParams, initial, solve_equilibrium
 from vbvfe_ros.model import _kernels as K
@@ -165,7 +165,8 @@ def test_descending_in_water_with_a_moving_boundary_at_250_times_the_explicit_st
     down at 1 m/s, α = −1 m/s) at Δt = 5 ms instead of RK4's 20 µs: the VFE and ALE terms,
     the drag and the added mass are on the right-hand side, not in Newton's matrix.  Once
     steady, the payload follows the RK4 run within 1 mm (the start, where the top
-    accelerates at g and the line goes slack, differs by a few mm)."""
+    accelerates at g and the line goes slack, differs by a few mm).  A real line, damped as
+    the scenarios' default (ζ = 0.02): the snap after the slack start rings on without."""
     v, tau, la0 = 1.0, 0.1, 3.0
     times = np.arange(0.0, 3.0001, 0.02)
     z = la0 - v * (times - tau * (1 - np.exp(-times / tau)))
@@ -175,7 +176,8 @@ def test_descending_in_water_with_a_moving_boundary_at_250_times_the_explicit_st
         t = Tether(TetherParams(length=10.0, elements=(6, 24), length_a=la0, alpha=-v, dt=dt,
                                 top=top, water_level=0.0, payload_drag_area=1e-3,
                                 payload_drag_coefficient=1.0, integrator=integrator,
-                                **FLUOROCARBON, **WATER, **PAYLOAD, **kw))
+                                **FLUOROCARBON, **WATER, **PAYLOAD, **line_damping(0.02),
+                                **kw))
         initial.straight(t, 0.0)
         solve_equilibrium(t)
         out = t.run(2.0, 100)

@@ -12,7 +12,8 @@ import pytest
 from vbvfe_ros.model import Tether, TetherParams, element
 from vbvfe_ros.model import _kernels as K
 
-LINE = dict(length=10.0, diameter=1e-3, density=1780.0, youngs_modulus=1.3e9, dt=1e-5)
+LINE = dict(length=10.0, diameter=1e-3, density=1780.0, youngs_modulus=1.3e9, dt=1e-5,
+            compression=True)          # the formulas of the elastic beam
 
 
 def _tether(elements=(7, 5), **kw):

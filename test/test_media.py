@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from model_cases import FLUOROCARBON
+from model_cases import FLUOROCARBON, line_damping
 from vbvfe_ros.model import Tether, TetherParams, initial, solve_equilibrium
 from vbvfe_ros.model._kernels import submerged_fraction
 
@@ -70,7 +70,10 @@ def test_smooth_blend_of_the_payload_buoyancy():
 
 def test_descending_at_constant_speed_drag_balances_in_closed_form():
     """Line and payload in water, the top driven straight down at v: once steady, the pull
-    on the drone is weight − buoyancy − ½ρπD C_dt v² L_B − ½ρ C_d A v² (within 1 %)."""
+    on the drone is weight − buoyancy − ½ρπD C_dt v² L_B − ½ρ C_d A v² (within 1 %).  The
+    top starts at g, so the line goes slack and snaps taut: a real line (the scenarios'
+    default damping, ζ = 0.02) has stopped ringing by the window; without damping it rings
+    through it."""
     v, tau, la0 = 1.0, 0.1, 3.0
     times = np.arange(0.0, 3.0001, 0.02)
     z = la0 - v * (times - tau * (1 - np.exp(-times / tau)))       # smooth start, then v
@@ -78,7 +81,7 @@ def test_descending_at_constant_speed_drag_balances_in_closed_form():
     t = Tether(TetherParams(length=10.0, elements=(6, 24), length_a=la0, alpha=-v, dt=2e-5,
                             step="reanchored", top=top, water_level=0.0,
                             payload_drag_area=1e-3, payload_drag_coefficient=1.0,
-                            **FLUOROCARBON, **WATER, **PAYLOAD))
+                            **FLUOROCARBON, **WATER, **PAYLOAD, **line_damping(0.02)))
     initial.straight(t, 0.0)
     solve_equilibrium(t)
     out = t.run(2.0, 500)

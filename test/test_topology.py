@@ -224,9 +224,10 @@ def test_a_body_that_vanishes_between_two_samples_is_reported(integrator):
     t = Tether(TetherParams(length=10.0, elements=(1, 7), length_a=1.25, alpha=-1000.0,
                             dt=1e-5, top=(0.0, 4.0), integrator=integrator, **FLUOROCARBON))
     initial.straight(t, 20.0)
+    t.set_material_rest()      # nodes at rest would be a material at 1000 m/s (the guard)
     model = AirWaterTether(t, Still(), control_period=0.005)
     model.control = lambda: None                 # the topology as it is
     out = model.advance(np.array([0.02]))
     assert len(out.t) == 0
-    assert model.tether.status == "body vanished"
+    assert model.tether.status == "body vanished", model.tether.failure
     assert model.tether.t < 0.005

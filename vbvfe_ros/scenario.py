@@ -39,6 +39,12 @@ BOTTOM_TYPES = ("free", "pinned", "payload")
 INITIAL_SHAPES = ("straight", "sine", "equilibrium")
 
 
+#: the water-line tracker's defaults (method.alpha_max, m/s; method.alpha_slew, m/s²): they
+#: follow a 5 m/s water crossing and 0.5 m waves at 0.5 Hz (1.6 m/s, 4.9 m/s²)
+ALPHA_MAX = 8.0
+ALPHA_SLEW = 50.0
+
+
 class ScenarioError(ValueError):
     """A scenario is invalid.  ``key`` is the dotted key path (for a file that is not valid
     YAML, the file name), ``message`` says what is wrong, ``source`` names the file."""
@@ -90,9 +96,12 @@ class TetherSpec:
     diameter: float         # m
     density: float          # kg/m^3
     youngs_modulus: float   # Pa
+    compression: bool = False                     # True: the paper's beam, which pushes
+    damping_ratio: Optional[float] = None         # of the first axial mode; None: the default
+    damping_coefficient: Optional[float] = None   # N s, instead of damping_ratio
 
     def to_dict(self) -> dict:
-        return dataclasses.asdict(self)
+        return _drop_none(dataclasses.asdict(self))
 
 
 @dataclass(frozen=True, eq=False)
@@ -168,6 +177,7 @@ class MethodSpec(_ArrayFields):
     integrator: str
     dt: Union[float, str]                 # initial dimensional step, s, or "auto"
     alpha_max: Optional[float] = None     # |alpha| limit of the tracker, m/s ("track" only)
+    alpha_slew: Optional[float] = None    # |dalpha/dt| limit of the tracker, m/s² ("track" only)
     vfe: str = "ale"                      # ale | paper: the VFE kinetic energy
     track_time: Optional[float] = None    # time constant of the tracker, s ("track" only)
     rho_inf: Optional[float] = None       # spectral radius ρ∞ (generalized-alpha only)
@@ -186,6 +196,7 @@ class MethodSpec(_ArrayFields):
 
     def to_dict(self) -> dict:
         vbvfe = self.formulation == "vb-vfe"
+        tracking = vbvfe and isinstance(self.alpha, str)
         alpha = self.alpha.tolist() if isinstance(self.alpha, np.ndarray) else self.alpha
         return _drop_none({
             "formulation": self.formulation,
@@ -197,8 +208,10 @@ class MethodSpec(_ArrayFields):
             "time_map": self.time_map,
             "integrator": self.integrator,
             "dt": self.dt,
-            "alpha_max": self.alpha_max,
-            "track_time": self.track_time,
+            # the tracker's keys only where it tracks (a copy made ANCF keeps no stale one)
+            "alpha_max": self.alpha_max if tracking else None,
+            "alpha_slew": self.alpha_slew if tracking else None,
+            "track_time": self.track_time if tracking else None,
             "rho_inf": self.rho_inf,
             "vfe": self.vfe if vbvfe else None,
         })
@@ -447,10 +460,18 @@ _TOP_LEVEL_KEYS = ("duration", "gravity", "tether", "top", "bottom", "initial", 
 
 def _parse_tether(root: Mapping) -> TetherSpec:
     path = "tether"
-    node = _section(root, path, "", ("length", "diameter", "density", "youngs_modulus"),
+    node = _section(root, path, "", ("length", "diameter", "density", "youngs_modulus",
+                                     "compression", "damping_ratio", "damping_coefficient"),
                     required=True)
-    return TetherSpec(*(_float(node, k, path, gt=0.0)
-                        for k in ("length", "diameter", "density", "youngs_modulus")))
+    material = (_float(node, k, path, gt=0.0)
+                for k in ("length", "diameter", "density", "youngs_modulus"))
+    if "damping_ratio" in node and "damping_coefficient" in node:
+        raise ScenarioError(_join(path, "damping_coefficient"),
+                            "give damping_ratio or damping_coefficient, not both")
+    return TetherSpec(*material, compression=_bool(node, "compression", path, False),
+                      damping_ratio=_float(node, "damping_ratio", path, None, ge=0.0, lt=1.0),
+                      damping_coefficient=_float(node, "damping_coefficient", path, None,
+                                                 ge=0.0))
 
 
 def _parse_top(root: Mapping) -> TopSpec:
@@ -528,7 +549,8 @@ def _parse_method(root: Mapping, duration: float, tether: TetherSpec) -> MethodS
     path = "method"
     node = _section(root, path, "", ("formulation", "elements", "initial_length_a", "alpha",
                                      "axial", "dimensionless", "time_map", "integrator", "dt",
-                                     "alpha_max", "track_time", "vfe", "rho_inf"),
+                                     "alpha_max", "alpha_slew", "track_time", "vfe",
+                                     "rho_inf"),
                     required=True)
     formulation = _choice(node, "formulation", path, FORMULATIONS, default="vb-vfe")
     vbvfe = formulation == "vb-vfe"
@@ -542,8 +564,11 @@ def _parse_method(root: Mapping, duration: float, tether: TetherSpec) -> MethodS
     elements = tuple(_integer(n, f"{where}[{i}]", ge=1) for i, n in enumerate(value))
 
     if vbvfe:
-        length_a = _float(node, "initial_length_a", path, gt=0.0)
-        if length_a >= tether.length:
+        # with tracking the junction starts on the water line (scene): optional there
+        tracked = node.get("alpha") == "track"
+        length_a = _float(node, "initial_length_a", path, None if tracked else _REQUIRED,
+                          gt=0.0)
+        if length_a is not None and length_a >= tether.length:
             raise ScenarioError(_join(path, "initial_length_a"),
                                 f"must be < tether.length ({tether.length!r}) (got {length_a!r})")
         alpha = _get(node, "alpha", path, 0.0)
@@ -568,10 +593,14 @@ def _parse_method(root: Mapping, duration: float, tether: TetherSpec) -> MethodS
         alpha = 0.0
 
     tracking = isinstance(alpha, str)
-    for key in ("alpha_max", "track_time"):
+    for key in ("alpha_max", "alpha_slew", "track_time"):
         if key in node and not tracking:
             raise ScenarioError(_join(path, key), "only allowed with method.alpha: track")
-    alpha_max = _float(node, "alpha_max", path, default=0.5, gt=0.0) if tracking else None
+    # defaults that follow a 5 m/s crossing and 0.5 m waves at 0.5 Hz (1.6 m/s, 4.9 m/s²)
+    alpha_max = (_float(node, "alpha_max", path, default=ALPHA_MAX, gt=0.0) if tracking
+                 else None)
+    alpha_slew = (_float(node, "alpha_slew", path, default=ALPHA_SLEW, gt=0.0) if tracking
+                  else None)
     track_time = _float(node, "track_time", path, default=0.3, gt=0.0) if tracking else None
     if tracking and node.get("time_map", "reanchored") == "global":
         raise ScenarioError(_join(path, "time_map"), "global assumes a constant alpha; "
@@ -601,6 +630,7 @@ def _parse_method(root: Mapping, duration: float, tether: TetherSpec) -> MethodS
         dt=dt,
         rho_inf=rho_inf,
         alpha_max=alpha_max,
+        alpha_slew=alpha_slew,
         track_time=track_time,
         vfe=_choice(node, "vfe", path, ("ale", "paper"), default="ale"),
     )

@@ -3,7 +3,7 @@ import dataclasses
 
 import numpy as np
 
-from .model import Tether, TetherParams, initial, solve_equilibrium
+from .model import Tether, TetherParams, axial_damping, initial, solve_equilibrium
 from .model.tracking import WaterLineTracker, crossing_arclength
 
 #: a tracking scenario starts with two bodies when both parts are this many elements long
@@ -31,7 +31,28 @@ def water_tracker(scenario):
         return None
     m = scenario.method
     return WaterLineTracker(alpha_max=m.alpha_max, time_constant=m.track_time,
-                            integral_time=4.0 * m.track_time)
+                            slew=m.alpha_slew, integral_time=4.0 * m.track_time)
+
+
+#: tether.damping_ratio when a payload hangs on the line and the scenario gives none: the
+#: first axial mode's damping ratio of a polymer line, ζ = tan δ / 2 with the loss factor
+#: tan δ ≈ 0.03–0.05 that dynamic mechanical analysis gives for PVDF (fluorocarbon) and
+#: polyamide monofilaments at 1–10 Hz and room temperature.  The paper's models (no payload)
+#: have none.
+DEFAULT_DAMPING_RATIO = 0.02
+
+
+def _damping(scenario):
+    """The line's axial damping coefficient c (N s) of the scenario."""
+    tether, bottom = scenario.tether, scenario.bottom
+    if tether.damping_coefficient is not None:
+        return tether.damping_coefficient
+    ratio = tether.damping_ratio
+    if ratio is None:
+        ratio = DEFAULT_DAMPING_RATIO if bottom.type == "payload" else 0.0
+    area = np.pi * tether.diameter ** 2 / 4.0
+    return axial_damping(ratio, tether.youngs_modulus * area, tether.length,
+                         tether.density * area, bottom.mass or 0.0, bottom.type)
 
 
 def tether_params(scenario) -> TetherParams:
@@ -62,7 +83,8 @@ def tether_params(scenario) -> TetherParams:
         alpha=_alpha(m) if vbvfe else 0.0,
         axial=m.axial, top=top, bottom=scenario.bottom.type,
         bottom_point=_xz(scenario.bottom.point) if scenario.bottom.point is not None else None,
-        payload_mass=scenario.bottom.mass or 0.0, step=step, **_media(scenario))
+        payload_mass=scenario.bottom.mass or 0.0, step=step,
+        compression=tether.compression, damping=_damping(scenario), **_media(scenario))
 
 
 def _media(scenario):
@@ -102,10 +124,31 @@ def build_tether(scenario) -> Tether:
     again with it), or generalized-α's (tether_params); the dimensionless step then follows
     the short body from there."""
     params = _initial_topology(tether_params(scenario), scenario)
-    tether = _initial_state(Tether(params), scenario)
+    tether = _on_water_line(_initial_state(Tether(params), scenario), scenario)
     if scenario.method.dt == "auto" and not tether.implicit:
-        params = dataclasses.replace(tether.params, dt=tether.stable_step(AUTO_SAFETY))
+        params = dataclasses.replace(tether.params, dt=tether.stable_step(AUTO_SAFETY),
+                                     auto_step=AUTO_SAFETY)
         tether = _initial_state(Tether(params), scenario)
+    return tether
+
+
+def _on_water_line(tether, scenario, tries=4):
+    """With tracking and two bodies: the junction where the initial state crosses the water
+    (its stretch and the water's loads move the crossing off a first guess; a tracker that
+    slides the boundary there later rings the line).  The state is made again with L_A at
+    the crossing until it moves by less than 1e-9 L."""
+    if not _tracking(scenario) or tether.n_b == 0:
+        return tether
+    length = tether.params.length
+    for _ in range(tries):
+        sc = crossing_arclength(tether, tether.water_level_at(0.0))
+        la = tether.body_lengths()[0]
+        if abs(sc - la) <= 1e-9 * length:
+            break
+        if not BIRTH * length / tether.n_elements <= sc <= length - BIRTH * length / tether.n_elements:
+            break                       # the crossing is too near an end for two bodies
+        tether = _initial_state(Tether(dataclasses.replace(tether.params, length_a=sc)),
+                                scenario)
     return tether
 
 
@@ -121,7 +164,7 @@ def _initial_topology(params, scenario):
     initial.straight(guess, scenario.initial.angle_deg or 0.0)
     sc = crossing_arclength(guess, guess.water_level_at(0.0))
     if min(sc, params.length - sc) >= BIRTH * params.length / n:
-        return params
+        return params if params.length_a is not None else dataclasses.replace(params, length_a=sc)
     return one
 
 

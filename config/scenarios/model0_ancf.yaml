@@ -9,6 +9,7 @@ tether:
   diameter: 0.05
   density: 5540.0
   youngs_modulus: 0.7e6
+  compression: true          # the paper's elastic beam pushes when compressed
 top:
   fixed: [0.0, 0.0, 0.0]      # pivot at the origin
 bottom:

@@ -7,6 +7,7 @@ tether:                       # fluorocarbon line
   diameter: 0.001
   density: 1780.0
   youngs_modulus: 1.3e9
+  compression: true          # the paper's elastic beam pushes when compressed
 top:
   fixed: [0.0, 0.0, 0.0]      # pivot at the origin
 bottom:

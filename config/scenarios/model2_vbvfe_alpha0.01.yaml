@@ -8,6 +8,7 @@ tether:
   diameter: 0.001
   density: 5540.0
   youngs_modulus: 0.7e6
+  compression: true          # the paper's elastic beam pushes when compressed
 top:
   fixed: [0.0, 0.0, 0.0]      # pin at the origin
 bottom:

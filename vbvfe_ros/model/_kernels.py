@@ -54,12 +54,26 @@ P_J = 16
 P_JB = 44
 # generalized-α: the spectral radius ρ∞ and Newton's tolerance (× L on positions)
 P_RHOINF, P_GA_TOL = 56, 57
-NP_FLOAT = 60
+# an element of a line is taut while longer than TAUT × its rest length: a line unstretched
+# to round-off counts as taut, not as a pattern of slack and taut elements set by the last
+# bit (with damping that pattern made a stiff, unstable dashpot of the taut ones)
+TAUT = 1.0 - 1e-9
+# the line's axial damping c (N s): Kelvin–Voigt on its mean strain rate, N_v = c ε̄̇
+# (_element_forces); the largest strain and node speed the physics guard accepts (_unphysical)
+P_DAMP, P_STRAIN_MAX, P_SPEED_MAX = 58, 59, 60
+# generalized-α: the local error a step may leave (m, on positions; _ga_step)
+P_GA_ERR = 61
+NP_FLOAT = 64
 # int parameter slots
 I_NA, I_NB, I_AXIAL, I_BOTTOM, I_STEP, I_JA, I_WATER, I_INTEGRATOR, I_VFE = range(9)
 # 1 while the generalized-α state (q̈_n, a_n) belongs to (t, q, v); the caller clears it
 I_GA_VALID = 9
-NP_INT = 10
+# 1: a line that goes slack (no axial force in compression); 0: the paper's elastic beam
+I_SLACK = 10
+# at most this many steps an _advance call (then it returns STATUS_YIELD: the caller checks
+# its signals and calls again); 0: no limit
+I_MAX_STEPS = 11
+NP_INT = 12
 AXIAL_MEAN_LENGTH, AXIAL_PAPER = 0, 1
 BOTTOM_FREE, BOTTOM_PINNED, BOTTOM_PAYLOAD = 0, 1, 2
 STEP_FIXED, STEP_REANCHORED, STEP_GLOBAL, STEP_COURANT = 0, 1, 2, 3
@@ -67,6 +81,16 @@ RK4, VERLET, GALPHA = 0, 1, 2
 # VFE kinetic energy: the paper's ½ m ėᵀM̄ė, or the material's (ALE: nodes slide along it)
 VFE_PAPER, VFE_ALE = 0, 1
 STATUS_OK, STATUS_DIVERGED, STATUS_BODY_VANISHED, STATUS_NEWTON = 0, 1, 2, 3
+# the physics guard tripped (_unphysical: W[W_GUARD:W_GUARD+3] say what, where and how much);
+# the step budget of one call is spent (not a failure: call again)
+STATUS_UNPHYSICAL, STATUS_YIELD = 4, 5
+# W slots of the guard: the check that tripped (GUARD_*), the element or node, its value
+W_GUARD = 56
+GUARD_NONE, GUARD_FINITE, GUARD_STRAIN, GUARD_SPEED = 0, 1, 2, 3
+# W slot: the explicit step being taken (0: implicit, or none), for the damping's limit
+W_STEP = 59
+# the line's dashpot is held to h (c/L) gᵀM⁻¹g ≤ DAMP_CFL (_element_forces)
+DAMP_CFL = 1.0
 # water: none; body B in water (VB-VFE); or the conventional split at the crossing (one body)
 WATER_NONE, WATER_BODY_B, WATER_SPLIT = 0, 1, 2
 
@@ -437,10 +461,13 @@ def _mass_solve(a, P, I, W, mass, q, v, ra, rb):
 
 
 @njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
-def _axial_rows(w, k0, k1, l, ea, ei, mg, paper, tension):
+def _axial_rows(w, k0, k1, l, ea, ei, mg, paper, tension, nv, slack):
     """Element rows of cax K̄_l e + cb K̄_t e + m g ∫S for the elements [k0, k1) of one body,
     from the node arrays w[0:4] = (x, z, x', z') into w[4:11] = (r0x, r0z, r1x, r1z, r3x,
-    r3z, r2z); r2x = −r0x.  Unit-stride and branch-free, so the loop is vectorised (0.1 µs
+    r3z, r2z); r2x = −r0x.  The axial force is N = EA (s − l)/l + nv (nv: the line's damping
+    force, _element_forces) and cax = N/s; with slack (1.0) an element carries N only while
+    it is longer than its rest length and N > 0 (a line does not push); with 0.0 it is the
+    paper's elastic beam.  Unit-stride and branch-free, so the loop is vectorised (0.1 µs
     for 40 elements against 0.4–0.5 µs for the scalar loop over the (n, 2) state; the
     unsigned index spares the wraparound select that keeps the compiler from it)."""
     eal = ea / l
@@ -463,8 +490,11 @@ def _axial_rows(w, k0, k1, l, ea, ei, mg, paper, tension):
               + 4.0 * (ax * ax + az * az + bx * bx + bz * bz)
               - 2.0 * (ax * bx + az * bz)) * (1.0 / 30.0)
         s = np.sqrt(pf * d2 + (1.0 - pf) * s2)
-        cax = eal - ea / s                       # (EA/l)(s - l)/s
-        tension[k] = eal * (s - l)
+        n = eal * (s - l) + nv
+        taut = 1.0 if s > TAUT * l else 0.0
+        n = slack * (taut * max(n, 0.0)) + (1.0 - slack) * n
+        cax = n / s                              # (EA/l)(s - l)/s without damping
+        tension[k] = n
         # r0 = A Δ + B (a + b), r1 = C Δ + D a + E b, r3 = C Δ + E a + D b; ∫S = [½, 1/12, ½, −1/12]
         ca = -1.2 * cax - 12.0 * cb
         cbb = 0.1 * cax + 6.0 * cb
@@ -479,6 +509,94 @@ def _axial_rows(w, k0, k1, l, ea, ei, mg, paper, tension):
         w[7, k] = l * (cc * dz + cd * az + ce * bz + mg * (1.0 / 12.0))
         w[8, k] = l * (cc * dx + ce * ax + cd * bx)
         w[9, k] = l * (cc * dz + ce * az + cd * bz - mg * (1.0 / 12.0))
+
+
+@njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
+def _stretch_rate(w, k0, k1, l, ld, paper, slack):
+    """Σ ṡ_k over the elements [k0, k1) of one body that carry axial force (with slack,
+    those longer than their rest length l; else all): ṡ the rate of the element's length
+    measure s (the mean length √(eᵀK̄_l e), or the chord with paper), from the node arrays of
+    q in w[0:4] and of v in w[16:20]; ė = (v_k, l̇ r'_k + l v'_k, …).  Unit-stride and
+    branch-free (a reduction the compiler vectorises).  The gradient ∂s/∂e of each taut
+    element (rows r0, a, r1, b of x, then of z: 0 for a slack one) goes to w[30:38] for
+    _damping_mobility."""
+    pf = 1.0 if paper else 0.0
+    rate = 0.0
+    for kk in range(k0, k1):
+        k = np.uint64(kk)
+        k1u = k + np.uint64(1)
+        dx = w[0, k1u] - w[0, k]
+        dz = w[1, k1u] - w[1, k]
+        ax = l * w[2, k]
+        az = l * w[3, k]
+        bx = l * w[2, k1u]
+        bz = l * w[3, k1u]
+        ddx = w[16, k1u] - w[16, k]
+        ddz = w[17, k1u] - w[17, k]
+        dax = ld * w[2, k] + l * w[18, k]
+        daz = ld * w[3, k] + l * w[19, k]
+        dbx = ld * w[2, k1u] + l * w[18, k1u]
+        dbz = ld * w[3, k1u] + l * w[19, k1u]
+        d2 = dx * dx + dz * dz
+        s2 = (36.0 * d2 - 6.0 * (dx * (ax + bx) + dz * (az + bz))
+              + 4.0 * (ax * ax + az * az + bx * bx + bz * bz)
+              - 2.0 * (ax * bx + az * bz)) * (1.0 / 30.0)
+        # s ṡ = ½ d(s²)/dt
+        dd = dx * ddx + dz * ddz
+        ds2 = (36.0 * dd - 3.0 * (ddx * (ax + bx) + ddz * (az + bz)
+                                  + dx * (dax + dbx) + dz * (daz + dbz))
+               + 4.0 * (ax * dax + az * daz + bx * dbx + bz * dbz)
+               - (dax * bx + daz * bz + ax * dbx + az * dbz)) * (1.0 / 30.0)
+        s = np.sqrt(pf * d2 + (1.0 - pf) * s2)
+        on = 1.0 - slack * (0.0 if s > TAUT * l else 1.0)
+        rate += on * (pf * dd + (1.0 - pf) * ds2) / s
+        # ∂s/∂e: the chord's (pf) or the mean length's (K̄_l e)/s
+        c = on / s
+        mb = 1.0 - pf
+        w[30, k] = c * (-pf * dx + mb * (-36.0 * dx + 3.0 * (ax + bx)) * (1.0 / 30.0))
+        w[31, k] = c * mb * (-3.0 * dx + 4.0 * ax - bx) * (1.0 / 30.0)
+        w[32, k] = c * mb * (-3.0 * dx - ax + 4.0 * bx) * (1.0 / 30.0)
+        w[33, k] = c * (-pf * dz + mb * (-36.0 * dz + 3.0 * (az + bz)) * (1.0 / 30.0))
+        w[34, k] = c * mb * (-3.0 * dz + 4.0 * az - bz) * (1.0 / 30.0)
+        w[35, k] = c * mb * (-3.0 * dz - az + 4.0 * bz) * (1.0 / 30.0)
+    return rate
+
+
+@njit(cache=True, **_FAST, error_model="numpy")
+def _damping_mobility(w, P, I, lens):
+    """gᵀ M⁻¹ g (lumped M) of the line's damping, g = ∂S/∂q the gradient of the taut
+    elements' total length (from w[30:36], _stretch_rate): the line's dashpot c/L acts at
+    the rate (c/L) gᵀM⁻¹g.  Along a straight or smoothly curved taut line g telescopes to the
+    payload's row (a rate 2ζω₁); where taut and slack elements alternate it does not, and
+    the dashpot becomes one of each taut element's light nodes (_element_forces limits it)."""
+    na = I[I_NA]
+    ne = na + I[I_NB]
+    out = 0.0
+    for i in range(1, ne + 1):                  # the top node is prescribed
+        gx = gz = hx = hz = 0.0
+        m = 0.0
+        ms = 0.0
+        for k in (i - 1, i):                    # the elements either side
+            if k < 0 or k >= ne:
+                continue
+            l = lens[0] if k < na else lens[1]
+            me = (P[P_RHOA] if k < na else P[P_RHOA_B]) * l
+            if k == i:                          # node i is the element's first
+                gx += -w[30, k]
+                gz += -w[33, k]
+                hx += l * w[31, k]
+                hz += l * w[34, k]
+            else:                               # its second: row 2 = −row 0, row 3
+                gx += w[30, k]
+                gz += w[33, k]
+                hx += l * w[32, k]
+                hz += l * w[35, k]
+            m += me * (156.0 / 420.0)
+            ms += me * l * l * (4.0 / 420.0)
+        if i == ne and I[I_BOTTOM] == BOTTOM_PAYLOAD:
+            m += P[P_MP]
+        out += (gx * gx + gz * gz) / m + (hx * hx + hz * hz) / ms
+    return out
 
 
 @njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
@@ -534,10 +652,13 @@ def _dshape4(x):
 
 
 @njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
-def _drag_segment(q, v, k, l, ld, xa, xb, rho, diameter, cdn, cdt, f):
+def _drag_segment(q, v, k, l, ld, joff, xa, xb, rho, diameter, cdn, cdt, f):
     """Morison drag per unit length, −½ρD C_dn |v_n| v_n − ½ρπD C_dt |v_t| v_t, on the part
     ξ ∈ [xa, xb] of element k against still fluid, by 3-point Gauss quadrature; v is the
-    velocity of the point at fixed ξ (ė = Ṫ q + T q̇), t the unit tangent r_ξ/|r_ξ| there."""
+    material's velocity S ė − c(ξ) S_ξ e (ė = Ṫ q + T q̇; c = (l̇/l)(j + ξ), j = k + joff the
+    element's index from its body's fixed end, as in _ale_rows): the nodes of a body whose
+    length changes slide along the material, and a drag on the mesh point's velocity would
+    pull on a line at rest (0.08 N, 2.5 % of a hovering pull, under 0.5 m waves)."""
     cn = 0.5 * rho * diameter * cdn
     ct = 0.5 * rho * np.pi * diameter * cdt
     i0 = 2 * k
@@ -558,6 +679,9 @@ def _drag_segment(q, v, k, l, ld, xa, xb, rho, diameter, cdn, cdt, f):
             tz += d[a] * qz[a]
             ux += s[a] * vx[a]
             uz += s[a] * vz[a]
+        cm = (ld / l) * (k + joff + x)
+        ux -= cm * tx
+        uz -= cm * tz
         tn = np.sqrt(tx * tx + tz * tz)
         tx /= tn
         tz /= tn
@@ -575,10 +699,10 @@ def _drag_segment(q, v, k, l, ld, xa, xb, rho, diameter, cdn, cdt, f):
 
 
 @njit(cache=True, **_FAST, error_model="numpy")
-def _drag(q, v, k0, k1, l, ld, rho, diameter, cdn, cdt, f):
+def _drag(q, v, k0, k1, l, ld, joff, rho, diameter, cdn, cdt, f):
     """Drag on the whole of the elements [k0, k1) (see _drag_segment)."""
     for k in range(k0, k1):
-        _drag_segment(q, v, k, l, ld, 0.0, 1.0, rho, diameter, cdn, cdt, f)
+        _drag_segment(q, v, k, l, ld, joff, 0.0, 1.0, rho, diameter, cdn, cdt, f)
 
 
 @njit(cache=True, **_FAST, error_model="numpy")
@@ -607,6 +731,104 @@ def _submerged_interval(q, k, l, level):
     return (0.0, xc) if wet_lo else (xc, 1.0)
 
 
+@njit(cache=True, **_FAST, error_model="numpy")
+def _crossing_xi(q, k, l, level):
+    """(wet from, wet to) ⊂ [0, 1] of element k as _submerged_interval, by Newton on the cubic
+    z(ξ) − level from the chord's root (4 iterations, kept in [0, 1]): a handful of
+    operations where the bisection takes 52 steps, for the elements at the junction, which
+    _medium_by_position looks at on every right-hand side."""
+    i0 = 2 * k
+    e0 = q[i0, 1] - level
+    e1 = l * q[i0 + 1, 1]
+    e2 = q[i0 + 2, 1] - level
+    e3 = l * q[i0 + 3, 1]
+    if e0 < 0.0 and e2 < 0.0:
+        return 0.0, 1.0
+    if e0 >= 0.0 and e2 >= 0.0:
+        return 0.0, 0.0
+    x = e0 / (e0 - e2)
+    for _ in range(4):
+        s = _shape4(x)
+        d = _dshape4(x)
+        z = s[0] * e0 + s[1] * e1 + s[2] * e2 + s[3] * e3
+        dz = d[0] * e0 + d[1] * e1 + d[2] * e2 + d[3] * e3
+        if dz != 0.0:
+            x = min(max(x - z / dz, 0.0), 1.0)
+    return (0.0, x) if e0 < 0.0 else (x, 1.0)
+
+
+@njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
+def _buoyancy_segment(q, k, l, xa, xb, c, f):
+    """c ∫_xa^xb S dξ on the z rows of element k (c: the upward force over the whole element;
+    4-point Gauss, exact for the cubic shape functions)."""
+    i0 = 2 * k
+    span = xb - xa
+    if span <= 0.0:
+        return
+    for gp in range(4):
+        s = _shape4(xa + span * _G4X[gp])
+        w = c * span * _G4W[gp]
+        f[i0, 1] += w * s[0]
+        f[i0 + 1, 1] += w * l * s[1]
+        f[i0 + 2, 1] += w * s[2]
+        f[i0 + 3, 1] += w * l * s[3]
+
+
+@njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
+def _split_element_loads(q, v, P, k, l, ld, joff, a, b, f):
+    """The loads of element k split at the water line (DESIGN §2.5): buoyancy and water drag
+    on its wet part [a, b], air drag on the rest."""
+    if b > a:
+        _buoyancy_segment(q, k, l, a, b, P[P_RHOW] * np.pi * P[P_DIAM] ** 2 / 4.0 * P[P_G] * l,
+                          f)
+        _drag_segment(q, v, k, l, ld, joff, a, b, P[P_RHOW], P[P_DIAM], P[P_WCDN], P[P_WCDT],
+                      f)
+    if P[P_AIR_RHO] > 0.0:
+        if a > 0.0:
+            _drag_segment(q, v, k, l, ld, joff, 0.0, a, P[P_AIR_RHO], P[P_DIAM], P[P_ACDN],
+                          P[P_ACDT], f)
+        if b < 1.0:
+            _drag_segment(q, v, k, l, ld, joff, max(a, b), 1.0, P[P_AIR_RHO], P[P_DIAM],
+                          P[P_ACDN], P[P_ACDT], f)
+
+
+@njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
+def _medium_by_position(q, v, P, I, lens, f):
+    """VB-VFE with body B in water (WATER_BODY_B): the bodies are a mesh device, the media
+    follow the water line.  Where the junction is not on it (a crossing faster than the
+    tracker, waves), an element of body B above the water, or of body A below it, gets the
+    loads of the conventional split at the crossing (_split_element_loads) in place of its
+    body's (taken off again by the same quadrature, so the two agree to round-off).  Walks
+    from the junction outwards and stops at the first element wholly in its body's own
+    medium, so on the line it looks at one element a body.  The added mass stays with body
+    B (its mass matrix is constant: that is the method)."""
+    na = I[I_NA]
+    ne = na + I[I_NB]
+    h = P[P_HW]
+    rair = P[P_AIR_RHO]
+    for k in range(na, ne):                     # body B, down from the junction
+        l = lens[1]
+        a, b = _crossing_xi(q, k, l, h)
+        if a == 0.0 and b == 1.0:
+            break
+        # off: the buoyancy folded into its weight and the water drag of _drag
+        _buoyancy_segment(q, k, l, 0.0, 1.0, -P[P_RHOW] * np.pi * P[P_DIAM] ** 2 / 4.0
+                          * P[P_G] * l, f)
+        _drag_segment(q, v, k, l, lens[3], -ne, 0.0, 1.0, -P[P_RHOW], P[P_DIAM], P[P_WCDN],
+                      P[P_WCDT], f)
+        _split_element_loads(q, v, P, k, l, lens[3], -ne, a, b, f)
+    for kk in range(na):                        # body A, up from the junction
+        k = na - 1 - kk
+        l = lens[0]
+        a, b = _crossing_xi(q, k, l, h)
+        if b <= a:
+            break
+        if rair > 0.0:                          # off: the air drag of _drag
+            _drag_segment(q, v, k, l, lens[2], 0, 0.0, 1.0, -rair, P[P_DIAM], P[P_ACDN],
+                          P[P_ACDT], f)
+        _split_element_loads(q, v, P, k, l, lens[2], 0, a, b, f)
+
+
 @njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
 def _split_loads(q, v, P, I, lens, f, w):
     """Conventional reference (one body, fixed mesh; DESIGN §2.5): buoyancy and water drag on
@@ -615,30 +837,11 @@ def _split_loads(q, v, P, I, lens, f, w):
     ne = I[I_NA]
     l = lens[0]
     h = P[P_HW]
-    buoy = P[P_RHOW] * np.pi * P[P_DIAM] ** 2 / 4.0 * P[P_G] * l
     for k in range(ne):
         a, b = _submerged_interval(q, k, l, h)
         w[20, k] = a
         w[21, k] = b
-        i0 = 2 * k
-        if b > a:
-            # ρ_w A g l ∫_a^b S dξ upward (4-point Gauss: exact for the cubic shape functions)
-            span = b - a
-            for gp in range(4):
-                s = _shape4(a + span * _G4X[gp])
-                c = buoy * span * _G4W[gp]
-                f[i0, 1] += c * s[0]
-                f[i0 + 1, 1] += c * l * s[1]
-                f[i0 + 2, 1] += c * s[2]
-                f[i0 + 3, 1] += c * l * s[3]
-            _drag_segment(q, v, k, l, 0.0, a, b, P[P_RHOW], P[P_DIAM], P[P_WCDN], P[P_WCDT], f)
-        if P[P_AIR_RHO] > 0.0:
-            if a > 0.0:
-                _drag_segment(q, v, k, l, 0.0, 0.0, a, P[P_AIR_RHO], P[P_DIAM], P[P_ACDN],
-                              P[P_ACDT], f)
-            if b < 1.0:
-                _drag_segment(q, v, k, l, 0.0, max(a, b), 1.0, P[P_AIR_RHO], P[P_DIAM],
-                              P[P_ACDN], P[P_ACDT], f)
+        _split_element_loads(q, v, P, k, l, 0.0, 0, a, b, f)
 
 
 @njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
@@ -753,18 +956,40 @@ def _element_forces(q, v, P, I, lens, f, tension, w, ale):
     ea = P[P_EA]
     ei = P[P_EI]
     paper = I[I_AXIAL] == AXIAL_PAPER
+    slack = 1.0 if I[I_SLACK] else 0.0
+    damp = P[P_DAMP]
     _node_arrays(q, w, 0, ne + 1)
-    if ale:                                      # v's node arrays: the ALE terms only
+    if ale or damp > 0.0:                        # v's node arrays: ALE terms and damping
         _node_arrays(v, w, 16, ne + 1)
     water = I[I_WATER] == WATER_BODY_B
     la = lens[0]
-    _axial_rows(w, 0, na, la, ea, ei, rhoa * la * g, paper, tension)
+    nv = 0.0
+    if damp > 0.0:
+        # Kelvin–Voigt on the mean strain rate of the line, ε̄̇ = Σ ṡ / L over its taut
+        # elements (DESIGN §2.6): the slow axial modes (a payload bouncing on the line) are
+        # damped as a material would damp them, the element-scale waves are not (they would
+        # set the explicit step).  Over L, not over the taut length: one element taut in a
+        # slack line is then damped by c/L, not as a dashpot c/l of its own (that is a
+        # 4c/(ρA l²) rate, 20× above RK4's step on the snap)
+        rate = _stretch_rate(w, 0, na, la, lens[2], paper, slack)
+        if ne > na:
+            rate += _stretch_rate(w, na, ne, lens[1], lens[3], paper, slack)
+        # an explicit step h is stable for the dashpot while h (c/L) gᵀM⁻¹g stays below
+        # ~2.8 (RK4) or 2 (Verlet): c is held to DAMP_CFL of that (only where the taut
+        # elements alternate with slack ones; a taut line is damped as set)
+        h = lens[W_STEP]
+        if h > 0.0:
+            mob = _damping_mobility(w, P, I, lens)
+            if h * damp * mob > DAMP_CFL * P[P_L]:
+                damp = DAMP_CFL * P[P_L] / (h * mob)
+        nv = damp * rate / P[P_L]
+    _axial_rows(w, 0, na, la, ea, ei, rhoa * la * g, paper, tension, nv, slack)
     if ne > na:
         lb = lens[1]
         # body B in water: buoyancy ρ_w A g folded into its weight
         area = np.pi * P[P_DIAM] ** 2 / 4.0
         mgb = lb * g * (rhoa - (P[P_RHOW] * area if water else 0.0))
-        _axial_rows(w, na, ne, lb, ea, ei, mgb, paper, tension)
+        _axial_rows(w, na, ne, lb, ea, ei, mgb, paper, tension, nv, slack)
     if ale:
         # a body at rest (l̇ = 0) gives r = 0: zero rows
         ma = rhoa * la
@@ -780,13 +1005,15 @@ def _element_forces(q, v, P, I, lens, f, tension, w, ale):
     if I[I_WATER] == WATER_SPLIT:
         _split_loads(q, v, P, I, lens, f, w)
     elif P[P_AIR_RHO] > 0.0:
-        _drag(q, v, 0, na, la, lens[2], P[P_AIR_RHO], P[P_DIAM], P[P_ACDN], P[P_ACDT], f)
+        _drag(q, v, 0, na, la, lens[2], 0, P[P_AIR_RHO], P[P_DIAM], P[P_ACDN], P[P_ACDT], f)
     if ne > na:
         lb = lens[1]
         if water:
-            _drag(q, v, na, ne, lb, lens[3], P[P_RHOW], P[P_DIAM], P[P_WCDN], P[P_WCDT], f)
+            _drag(q, v, na, ne, lb, lens[3], -ne, P[P_RHOW], P[P_DIAM], P[P_WCDN], P[P_WCDT], f)
+            _medium_by_position(q, v, P, I, lens, f)
         elif P[P_AIR_RHO] > 0.0:
-            _drag(q, v, na, ne, lb, lens[3], P[P_AIR_RHO], P[P_DIAM], P[P_ACDN], P[P_ACDT], f)
+            _drag(q, v, na, ne, lb, lens[3], -ne, P[P_AIR_RHO], P[P_DIAM], P[P_ACDN], P[P_ACDT],
+                  f)
     if I[I_BOTTOM] == BOTTOM_PAYLOAD:
         f[2 * ne, 1] -= P[P_MP] * g
         _payload_forces(q, v, P, I, f)
@@ -1064,6 +1291,55 @@ def _diverged(q, limit):
 
 
 @njit(cache=True, **_FAST, error_model="numpy")
+def _unphysical(q, v, P, I, W, tension, limit):
+    """The physics guard: GUARD_NONE, or the first check the state fails, with the element
+    or node and the value in W[W_GUARD:W_GUARD+3]: a coordinate not finite or beyond limit
+    (GUARD_FINITE), an element strain (its tension / EA, of the last right-hand side) above
+    P_STRAIN_MAX (GUARD_STRAIN), the material at a node faster than P_SPEED_MAX
+    (GUARD_SPEED)."""
+    if _diverged(q, limit) or _diverged(v, limit * 1e3):
+        W[W_GUARD] = GUARD_FINITE
+        W[W_GUARD + 1] = -1.0
+        W[W_GUARD + 2] = np.nan
+        return GUARD_FINITE
+    ne = I[I_NA] + I[I_NB]
+    ea = P[P_EA]
+    worst = 0.0
+    at = 0
+    for k in range(ne):
+        e = tension[k] / ea
+        if not (e <= worst):
+            worst = e
+            at = k
+    if not (worst <= P[P_STRAIN_MAX]):
+        W[W_GUARD] = GUARD_STRAIN
+        W[W_GUARD + 1] = at
+        W[W_GUARD + 2] = worst
+        return GUARD_STRAIN
+    nd = q.shape[1]
+    na = I[I_NA]
+    worst = 0.0
+    for k in range(ne + 1):
+        # the material's speed: a VFE node slides along it at ṡ = l̇ j (j from the body's
+        # fixed end; W[2], W[3] the bodies' l̇ of the last right-hand side)
+        slide = W[2] * k if k <= na else W[3] * (k - ne)
+        sp = 0.0
+        for c in range(nd):
+            u = v[2 * k, c] - slide * q[2 * k + 1, c]
+            sp += u * u
+        if sp > worst:
+            worst = sp
+            at = k
+    worst = np.sqrt(worst)
+    if not (worst <= P[P_SPEED_MAX]):
+        W[W_GUARD] = GUARD_SPEED
+        W[W_GUARD + 1] = at
+        W[W_GUARD + 2] = worst
+        return GUARD_SPEED
+    return GUARD_NONE
+
+
+@njit(cache=True, **_FAST, error_model="numpy")
 def _level_at(t, lv_t, lv_z):
     """The water level at t from a table (piecewise linear, held beyond its ends)."""
     m = lv_t.shape[0]
@@ -1094,6 +1370,8 @@ def _advance(t, q, v, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work,
     nd = q.shape[1]
     limit = 1.0e6 * (P[P_L] + 1.0)
     nsteps = 0
+    budget = I[I_MAX_STEPS]
+    check = 64
     h = 0.0
     verlet = I[I_INTEGRATOR] == VERLET
     galpha = I[I_INTEGRATOR] == GALPHA
@@ -1110,6 +1388,15 @@ def _advance(t, q, v, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work,
             _body_lengths(t, P, I, sch_t, sch_la, sch_alpha, W)
             if W[4] <= 0.0 or (I[I_NB] > 0 and W[5] <= 0.0):
                 return STATUS_BODY_VANISHED, t, s, nsteps
+            # every 64 steps and at every sample (below): a blow-up grows by orders of
+            # magnitude in far fewer steps than it takes to overflow, and a check every step
+            # was 8 % of a Verlet step at N = 40
+            if nsteps >= check:
+                check = nsteps + 64
+                if _unphysical(q, v, P, I, W, tension, limit) != GUARD_NONE:
+                    return STATUS_UNPHYSICAL, t, s, nsteps
+                if budget > 0 and nsteps >= budget:
+                    return STATUS_YIELD, t, s, nsteps      # the caller calls again
             if table:
                 P[P_HW] = _level_at(t, lv_t, lv_z)
             hn = _nominal_dt(t, P, I, W)
@@ -1120,6 +1407,7 @@ def _advance(t, q, v, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work,
                 h = rem
             else:
                 h = rem / np.ceil(rem / hn - 1e-9)
+            W[W_STEP] = 0.0 if galpha else h
             if galpha:
                 ok, k, its, done = _ga_interval(t, h, q, v, P, I, sch_t, sch_la, sch_alpha,
                                                 tr_t, tr_c, W, mass, work, tension, react, ga,
@@ -1138,17 +1426,12 @@ def _advance(t, q, v, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work,
                           work, tension, react, wq, wv, ka, sq, sa)
             t = ts if h == rem else t + h
             nsteps += 1
-            # every 64 steps and at every sample (below): a blow-up grows by orders of
-            # magnitude in far fewer steps than it takes to overflow, and a check every step
-            # was 8 % of a Verlet step at N = 40
-            if (nsteps & 63) == 0 and _diverged(q, limit):
-                return STATUS_DIVERGED, t, s, nsteps
-        if _diverged(q, limit):
-            return STATUS_DIVERGED, t, s, nsteps
         if table:
             P[P_HW] = _level_at(t, lv_t, lv_z)
         _accel(t, q, v, ka, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work,
                tension, react)
+        if _unphysical(q, v, P, I, W, tension, limit) != GUARD_NONE:
+            return STATUS_UNPHYSICAL, t, s, nsteps
         for k in range(ne + 1):
             for c in range(nd):
                 out_pos[s, k, c] = q[2 * k, c]
@@ -1203,7 +1486,9 @@ def _energy(t, q, v, P, I, sch_t, sch_la, sch_alpha, W, out):
             ub += 0.5 * ei / (l * l * l) * kt
             if c == nd - 1:
                 ug += mw * g * (0.5 * e[0] + e[1] / 12.0 + 0.5 * e[2] - e[3] / 12.0)
-        ua += 0.5 * ea / l * (np.sqrt(s2) - l) ** 2
+        stretch = np.sqrt(s2) - l
+        if stretch > 0.0 or I[I_SLACK] == 0:             # a slack line stores nothing shortened
+            ua += 0.5 * ea / l * stretch ** 2
     if I[I_BOTTOM] == BOTTOM_PAYLOAD:
         ib = 2 * ne
         for c in range(nd):
@@ -1310,6 +1595,8 @@ def _ga_matrix(q, v, P, I, W, work, mass, bp, gp, band):
         s = np.sqrt(s2)
         geo = max(ea / l - ea / s, 0.0)            # compressive geometric stiffness left out
         rank = ea / (s * s * s)                    # (EA/l)(l/s³)
+        if I[I_SLACK] and s <= l:
+            rank = 0.0                             # a slack element has no axial stiffness
         cb = ei / (l * l * l)
         # lumped drag damping: ρ C_dn D l |v| shared by the two nodes' positions
         wet = 1.0 if (water and k >= na) else 0.0
@@ -1506,8 +1793,8 @@ def _ga_start(t, q, v, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work
 def _ga_step(t, h, q, v, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work, tension,
              react, ga, band, fac):
     """One generalized-α step of (q, v, q̈, a) from t to t + h (see above).  Returns the
-    Newton iterations taken, or −1 if Newton did not converge (the state is then as on
-    entry).  Converged when the last correction moves no point of the line by more than
+    Newton iterations taken, −1 if Newton did not converge, −2 if the step's local error is
+    above P[P_GA_ERR] (the state is then as on entry).  Converged when the last correction moves no point of the line by more than
     P[P_GA_TOL] × L (a position by that, a gradient by that / l)."""
     n = q.shape[0]
     am, af, gam, bet = ga_coefficients(P[P_RHOINF])
@@ -1600,12 +1887,22 @@ def _ga_step(t, h, q, v, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, wo
         if err > GA_CONTRACTION * last:   # converging too slowly: a new matrix
             have = False
         last = err
+    if iters >= 0 and P[P_GA_ERR] > 0.0:
+        # the local error of the step, |β − 1/6| h² |q̈_n+1 − q̈_n| on the positions (the
+        # Newmark family's leading term): a step that does not resolve what happens (a line
+        # snapping taut) is rolled back and halved like one whose Newton fails
+        est = 0.0
+        for i in range(0, n, 2):
+            for c in range(2):
+                est = max(est, abs(x[i, c] - qdd[i, c]))
+        if not (abs(bet - 1.0 / 6.0) * h * h * est <= P[P_GA_ERR]):
+            iters = -2
     if iters < 0:
         for i in range(n):
             for c in range(2):
                 q[i, c] = ga[GA_Q, i, c]
                 v[i, c] = ga[GA_V, i, c]
-        return -1
+        return iters
     for i in range(n):
         for c in range(2):
             q[i, c] = bq[i, c] + bp * x[i, c]
@@ -1627,9 +1924,9 @@ def _ga_step(t, h, q, v, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, wo
 @njit(cache=True, **_FAST, error_model="numpy")
 def _ga_interval(t, h, q, v, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work,
                  tension, react, ga, band, fac):
-    """Cover [t, t + h] with generalized-α steps: h, or on a Newton failure halves of the
-    failed step (the state rolled back), at most GA_MAX_HALVINGS deep; after a success the
-    step grows back by doubling.  Returns (ok, steps, Newton iterations, time covered)."""
+    """Cover [t, t + h] with generalized-α steps: h, or on a Newton failure or a local error
+    above the tolerance halves of the failed step (the state rolled back), at most
+    GA_MAX_HALVINGS deep; after a success the step grows back by doubling.  Returns (ok, steps, Newton iterations, time covered)."""
     done = 0.0
     hs = h
     steps = 0

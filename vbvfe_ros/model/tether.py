@@ -9,6 +9,7 @@ import math
 
 import numpy as np
 import scipy.linalg
+import scipy.optimize
 from scipy.interpolate import CubicSpline
 
 from . import _kernels as K
@@ -26,7 +27,23 @@ VFE_FORMS = {"paper": K.VFE_PAPER, "ale": K.VFE_ALE}
 #: Verlet: 2); generalized-α is unconditionally stable
 STABILITY = {"rk4": 2.0 * math.sqrt(2.0), "verlet": 2.0}
 STATUS = {K.STATUS_OK: "ok", K.STATUS_DIVERGED: "diverged",
-          K.STATUS_BODY_VANISHED: "body vanished", K.STATUS_NEWTON: "newton failed"}
+          K.STATUS_BODY_VANISHED: "body vanished", K.STATUS_NEWTON: "newton failed",
+          K.STATUS_UNPHYSICAL: "diverged"}
+#: what the physics guard found (K._unphysical), as the status names it
+GUARDS = {K.GUARD_FINITE: "a coordinate not finite or beyond 1e6 L",
+          K.GUARD_STRAIN: "strain", K.GUARD_SPEED: "speed"}
+#: the physics guard's defaults: the largest element strain (no tether material survives
+#: 100 %; the paper's model 0 reaches 35 %) and the fastest node, as a multiple of the axial
+#: wave speed √(E/ρ) (nothing on a line moves as fast as the wave that loads it)
+MAX_STRAIN = 1.0
+MAX_SPEED_WAVES = 1.0
+#: an _advance call takes at most this many element steps (steps × elements) before it hands
+#: control back (a signal is seen, a slow model still answers): 2e5 is about 10–30 ms at
+#: N = 40 and a few ms of Python around the calls over a whole run
+STEP_BUDGET = 200_000
+#: an explicit integrator checks its step against the stability limit of the state it steps
+#: (power iteration, about 60 right-hand sides) every this many simulated seconds
+STEP_CHECK = 1.0
 
 
 @dataclass(frozen=True)
@@ -75,6 +92,21 @@ class TetherParams:
     payload_volume: float = 0.0
     payload_drag_area: float = 0.0
     payload_drag_coefficient: float = 1.0
+    # False: a line, no axial force while an element is shorter than its rest length;
+    # True: the paper's elastic beam (its models 0–II), which pushes when compressed
+    compression: bool = False
+    # axial damping c (N s) on the mean strain rate of the line: N_v = c ε̄̇ (see
+    # axial_damping for c from a damping ratio)
+    damping: float = 0.0
+    max_strain: float = MAX_STRAIN    # the physics guard (Tether.failure)
+    max_speed: float | None = None    # m/s; None: the axial wave speed
+    # explicit integrators: dt is `auto_step` × the stability limit (method.dt: auto) and
+    # follows the state (a step the limit falls below shrinks); None: dt as given, and a run
+    # whose state's limit falls below it stops
+    auto_step: float | None = None
+    # generalized-α: the local position error a step may leave, × the shortest element
+    # (_ga_step); 0: no error control (only Newton's convergence)
+    ga_error: float = 1e-3
 
     @property
     def area(self):
@@ -95,6 +127,32 @@ class TetherParams:
     @property
     def wave_speed(self):
         return math.sqrt(self.youngs_modulus / self.density)
+
+
+def first_axial_frequency(axial_stiffness, length, mass_per_length, payload_mass=0.0,
+                          bottom="payload"):
+    """ω₁ (rad/s) of the first axial mode of a line held at the top: with a payload
+    β tan β = ρAL/m (a rod with a tip mass), free β = π/2, pinned β = π; ω₁ = β c/L."""
+    c = math.sqrt(axial_stiffness / mass_per_length)
+    if bottom == "pinned":
+        beta = math.pi
+    elif bottom == "payload" and payload_mass > 0.0:
+        ratio = mass_per_length * length / payload_mass
+        beta = scipy.optimize.brentq(lambda b: b * math.tan(b) - ratio, 1e-12, math.pi / 2 - 1e-12)
+    else:
+        beta = math.pi / 2
+    return beta * c / length
+
+
+def axial_damping(ratio, axial_stiffness, length, mass_per_length, payload_mass=0.0,
+                  bottom="payload"):
+    """The damping coefficient c (N s) of TetherParams.damping that gives the line's first
+    axial mode the damping ratio `ratio`: Kelvin–Voigt N = EA ε + c ε̇ on a uniform strain
+    gives ζ = c ω₁ / (2 EA)."""
+    if ratio == 0.0:
+        return 0.0
+    omega = first_axial_frequency(axial_stiffness, length, mass_per_length, payload_mass, bottom)
+    return 2.0 * ratio * axial_stiffness / omega
 
 
 def _alpha_schedule(p, la0):
@@ -161,6 +219,13 @@ class Tether:
         P[K.P_DT0] = p.dt
         P[K.P_LA0] = la0
         P[K.P_DIAM] = p.diameter
+        I[K.I_SLACK] = 0 if p.compression else 1
+        if not p.damping >= 0.0:
+            raise ValueError(f"damping must be >= 0, got {p.damping}")
+        P[K.P_DAMP] = p.damping
+        P[K.P_STRAIN_MAX] = p.max_strain
+        P[K.P_SPEED_MAX] = MAX_SPEED_WAVES * p.wave_speed if p.max_speed is None else p.max_speed
+        I[K.I_MAX_STEPS] = max(64, STEP_BUDGET // (na + nb))
         water = p.water_level is not None
         I[K.I_WATER] = (K.WATER_SPLIT if nb == 0 else K.WATER_BODY_B) if water else K.WATER_NONE
         P[K.P_RHOA_B] = p.mass_per_length + (p.added_mass * p.water_density * p.area if water else 0.0)
@@ -183,6 +248,8 @@ class Tether:
             raise ValueError(f"newton_tol must be > 0, got {p.newton_tol}")
         P[K.P_RHOINF] = p.rho_inf
         P[K.P_GA_TOL] = p.newton_tol
+        if not p.ga_error >= 0.0:
+            raise ValueError(f"ga_error must be >= 0, got {p.ga_error}")
         I[K.I_VFE] = VFE_FORMS[p.vfe]
         self.sch_t, self.sch_la, self.sch_alpha = _alpha_schedule(p, la0)
         if nb > 0:
@@ -193,13 +260,14 @@ class Tether:
             P[K.P_ALS0] = als0 * P[K.P_TRF]
             P[K.P_DTSTAR] = p.dt / P[K.P_TR0]   # Δt* from the initial dimensional step
         P[K.P_LC] = min(la0 / na, (p.length - la0) / nb) if nb else p.length / na
+        P[K.P_GA_ERR] = p.ga_error * P[K.P_LC]
         self.set_top(p.top)
 
         self.t = 0.0
         self.q = np.zeros((n, ND))
         self.v = np.zeros((n, ND))
         self.W = np.zeros(64)
-        self.work = np.zeros((30, n))     # scratch of the force kernel
+        self.work = np.zeros((36, n))     # scratch of the force kernel
         self.mass = _mass_structures(self)
         self.tension = np.zeros(self.n_elements)
         self.react = np.zeros(ND)
@@ -216,10 +284,12 @@ class Tether:
         self._ga_v = np.zeros_like(self.v)
         self._node_index = np.arange(max(na, nb) + 1, dtype=float)
         self.status = "ok"
+        self.failure = ""                 # what went wrong, where and when (_failure)
         self.steps_taken = 0
         # the first step and shortest element: remesh.remeshed keeps their ratio
         self.courant_dt = p.dt
         self.courant_length = P[K.P_LC]
+        self._next_check = 0.0            # when the explicit step is next checked (_check_step)
 
     # --- inputs -------------------------------------------------------------------------
     def set_top(self, top):
@@ -274,11 +344,11 @@ class Tether:
         self.sch_la = np.array([la])
         self.sch_alpha = np.array([float(alpha)])
         if keep_material and length_a is None and float(alpha) != alpha_now:
-            current = self._ga_current()
-            # node k slides by Δṡ_k: the same material velocities (K._slide)
+            # node k slides by Δṡ_k: the same material velocities (K._slide).  Generalized-α
+            # starts afresh from the slid state: its accelerations belong to the old node
+            # velocities (carried on, they rang the hover pull under 0.5 m waves by 0.84 %;
+            # moved with the slide, 0.61 %; restarted, 0.44 %; RK4 0.05 %)
             K._slide(self.q, self.v, self.I, la_now, lb_now, float(alpha) - alpha_now)
-            if current:                  # the same material state: generalized-α goes on
-                self._mark_ga_state()
 
     def _node_speeds(self, alpha):
         """ṡ of every node for the boundary speed α (0 at the top and the bottom)."""
@@ -361,20 +431,82 @@ class Tether:
 
     def _step(self, ts, out):
         """K._advance through ts into out's arrays; returns the samples written."""
+        if self.status != "ok":
+            return 0                      # a run that went wrong stays stopped where it was
         implicit = self.implicit
         if implicit and not self._ga_current():
             self.I[K.I_GA_VALID] = 0
-        status, t, done, nsteps = K._advance(
-            self.t, self.q, self.v, self.P, self.I, self.sch_t, self.sch_la, self.sch_alpha,
-            self.tr_t, self.tr_c, self.W, self.mass, self.work, self.tension, self.react,
-            *self._scratch, ts, out.positions, out.gradients, out.tension, out.top_force,
-            out.boundary, self.lv_t, self.lv_z, self._ga, self._band, self._fac)
-        self.t = t
+        elif not implicit and self.t >= self._next_check and not self._check_step():
+            return 0
+        done = 0
+        status = K.STATUS_YIELD
+        while status == K.STATUS_YIELD:     # the kernel hands control back every so often
+            status, t, k, nsteps = K._advance(
+                self.t, self.q, self.v, self.P, self.I, self.sch_t, self.sch_la,
+                self.sch_alpha, self.tr_t, self.tr_c, self.W, self.mass, self.work,
+                self.tension, self.react, *self._scratch, ts[done:], out.positions[done:],
+                out.gradients[done:], out.tension[done:], out.top_force[done:],
+                out.boundary[done:], self.lv_t, self.lv_z, self._ga, self._band, self._fac)
+            self.t = t
+            done += k
+            self.steps_taken += nsteps
         if implicit:
             self._mark_ga_state()
-        self.steps_taken += nsteps
         self.status = STATUS[status]
+        self.failure = self._failure(status)
         return done
+
+    def _check_step(self):
+        """The explicit step against the stability limit of the state now: with auto_step a
+        step above auto_step × the limit shrinks to it (it never grows back: a slack line's
+        limit is its bending one, and the next snap brings the axial waves back); a given
+        step above the limit itself stops the run.  False when the run stops."""
+        self._next_check = self.t + STEP_CHECK
+        step = self.nominal_step()
+        la, lb, _ = self.body_lengths()
+        if not step > 0.0 or la <= 0.0 or (self.n_b and lb <= 0.0):
+            return True                   # a vanished body: the kernel reports it
+        omega = self.highest_frequency()
+        if not omega > 0.0:
+            return True                   # nothing to check against (the guard watches)
+        limit = STABILITY[self.params.integrator] / omega
+        safety = self.params.auto_step
+        if safety is None:
+            if step <= limit:
+                return True
+            self.status = "diverged"
+            self.failure = (f"the step {step:.4g} s is above the stability limit {limit:.4g} s"
+                            f" of the state at t = {self.t:.6g} s (method.dt)")
+            return False
+        if step > safety * limit:
+            self.scale_step(safety * limit / step)
+        return True
+
+    def scale_step(self, factor):
+        """Every step rule's step (fixed, dimensionless, Courant) times factor from now on."""
+        self.P[K.P_DT0] *= factor
+        self.P[K.P_DTSTAR] *= factor
+        self.courant_dt *= factor
+
+    def _failure(self, status):
+        """What went wrong, where and when, for a status other than ok ('' for ok)."""
+        if status == K.STATUS_OK:
+            return ""
+        where = f"at t = {self.t:.6g} s"
+        if status == K.STATUS_UNPHYSICAL:
+            kind = int(self.W[K.W_GUARD])
+            at, value = int(self.W[K.W_GUARD + 1]), self.W[K.W_GUARD + 2]
+            if kind == K.GUARD_STRAIN:
+                return (f"strain {value:.3g} in element {at} (limit {self.P[K.P_STRAIN_MAX]:.3g},"
+                        f" tension {value * self.P[K.P_EA]:.4g} N) {where}")
+            if kind == K.GUARD_SPEED:
+                return (f"node {at} moves at {value:.4g} m/s (limit "
+                        f"{self.P[K.P_SPEED_MAX]:.4g} m/s) {where}")
+            return f"{GUARDS[kind]} {where}"
+        if status == K.STATUS_BODY_VANISHED:
+            la, lb, alpha = self.body_lengths()
+            return f"a body vanished (L_A = {la:.6g} m, L_B = {lb:.6g} m) {where}"
+        return f"{STATUS[status]} {where}"
 
     def _ga_current(self):
         """Whether the generalized-α state belongs to the state now (nothing outside the
@@ -415,7 +547,19 @@ class Tether:
 
     def highest_frequency(self, iterations=60):
         """ω_max (rad/s) of the current state: power iteration on −∂q̈/∂q, by differences of
-        the right-hand side (the prescribed rows drop out: the kernel resets them)."""
+        the right-hand side (the prescribed rows drop out: the kernel resets them).  A slack
+        line is taken taut: an element at or below its rest length has no axial stiffness
+        now, and will have it again the moment it is pulled (an unstretched straight line
+        would give the bending limit, 30 × too long a step)."""
+        slack = self.I[K.I_SLACK]
+        self.I[K.I_SLACK] = 0
+        try:
+            return self._power_iteration(iterations)
+        finally:
+            self.I[K.I_SLACK] = slack
+            self.accel()
+
+    def _power_iteration(self, iterations):
         a0 = self.accel()
         q0 = self.q.copy()
         rng = np.random.default_rng(0)
@@ -429,7 +573,6 @@ class Tether:
             self.q[:] = q0
             lam = float(np.dot(x.ravel(), y.ravel()))
             x = y
-        self.accel()
         return math.sqrt(max(lam, 0.0))
 
     def stable_step(self, safety=0.8):

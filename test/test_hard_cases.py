@@ -1,0 +1,316 @@
+"""Hard flights (DESIGN §5): a line that goes slack and snaps, a 5 m/s water exit, waves, a
+payload ringing on its line, and runs that go wrong.  Each asserts a physical fact against a
+closed form, a conventional reference or a fine-step run of the same model, over the whole
+run; the scenes are what a user writes (fluorocarbon line 10 m, 1 mm, payload 0.5 kg)."""
+import math
+
+import numpy as np
+import pytest
+
+from vbvfe_ros.model import Tether, TetherParams, initial
+from vbvfe_ros.model import _kernels as K
+from vbvfe_ros.scenario import parse_scenario
+from vbvfe_ros.simulation import Simulation
+
+G = 9.81
+LINE = {"length": 10.0, "diameter": 0.001, "density": 1780.0, "youngs_modulus": 1.3e9}
+AREA = math.pi * LINE["diameter"] ** 2 / 4
+PAYLOAD = {"type": "payload", "mass": 0.5, "volume": 2.0e-4, "drag_area": 0.005,
+           "drag_coefficient": 1.0}
+RHO_W = 1025.0
+
+
+def _scene(top, duration, integrator="rk4", dt="auto", water=None, rate=1000, ancf=False,
+           tether=None, bottom=None, initial_shape="equilibrium"):
+    """A scenario dict: the line and payload above, hanging at rest from the top's first row;
+    VB-VFE 20+20 tracking the water line (the default method), or the conventional ANCF 40
+    (always without water: the line in air)."""
+    d = {"duration": duration, "gravity": G, "tether": dict(LINE, **(tether or {})),
+         "top": {"trajectory": top}, "bottom": dict(PAYLOAD, **(bottom or {})),
+         "initial": {"shape": initial_shape}, "output": {"rate": rate}}
+    if ancf:
+        d["method"] = {"formulation": "ancf", "elements": [40], "integrator": integrator,
+                       "dt": dt}
+    else:
+        d["method"] = {"formulation": "vb-vfe", "elements": [20, 20], "alpha": "track",
+                       "integrator": integrator, "dt": dt}
+    if water is not None:
+        d["water"] = {"level": water}
+    return d
+
+
+def _run(d):
+    sim = Simulation(parse_scenario(d))
+    rate = d["output"]["rate"]
+    out = sim.advance(np.arange(1, int(round(d["duration"] * rate)) + 1) / rate)
+    return sim, out
+
+
+def _pull(out):
+    return np.linalg.norm(out.top_force, axis=1)
+
+
+def _peak_mean(force, rate, window=0.05):
+    """The largest mean of the force over `window` s (a pull a flight controller feels)."""
+    k = max(1, int(round(window * rate)))
+    return np.convolve(force, np.ones(k) / k, mode="valid").max()
+
+
+# --- slack and snap ------------------------------------------------------------------------
+def _snap_top(drift=0.3, z0=12.0, hold=0.5, fall=1.0, brake=0.3, factor=1.5, end=3.0):
+    """The drone hovers, drops at 1.5 g for a second (the payload falls at g: the line goes
+    slack, the top runs 2.5 m into it), brakes to rest in 0.3 s and holds; the payload falls
+    on and snaps the line taut about 0.4 s later.  Drifting sideways at `drift` m/s."""
+    a = factor * G
+    vf = a * fall
+    rows = []
+    for t in np.arange(0.0, end + 1e-9, 0.02):
+        if t <= hold:
+            z = z0
+        elif t <= hold + fall:
+            z = z0 - 0.5 * a * (t - hold) ** 2
+        elif t <= hold + fall + brake:
+            tau = t - hold - fall
+            z = z0 - 0.5 * a * fall ** 2 - vf * tau + 0.5 * (vf / brake) * tau ** 2
+        else:
+            z = z0 - 0.5 * a * fall ** 2 - 0.5 * vf * brake
+        rows.append([round(t, 6), drift * t, 0.0, z])
+    return rows
+
+
+SNAP = _snap_top()
+
+
+@pytest.fixture(scope="module")
+def snap_reference():
+    """The snap with RK4 at Δt = 1e-5 (1/23 of its automatic step), 1 kHz samples; refined
+    until it stops moving: at 2e-5 the peak pull is within 0.5 % of it."""
+    refs = {}
+    for dt in (1e-5, 2e-5):
+        sim, out = _run(_scene(SNAP, 3.0, dt=dt, ancf=True))
+        assert sim.status == "ok", sim.tether.failure
+        refs[dt] = out
+    peaks = [_peak_mean(_pull(refs[dt]), 1000) for dt in (1e-5, 2e-5)]
+    assert abs(peaks[1] / peaks[0] - 1) < 5e-3, peaks
+    return refs[1e-5]
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("integrator", [
+    "rk4",
+    pytest.param("verlet", marks=pytest.mark.xfail(
+        strict=True, reason="Verlet diverges at the snap at 0.8 and 0.6 x its stability limit "
+        "(it holds at 0.3 x); the guard stops it with the strain or speed it found")),
+    "generalized-alpha"])
+def test_the_snap_peak_pull_is_within_5_percent_of_the_fine_step_run(snap_reference,
+                                                                       integrator):
+    """The peak pull (50 ms mean) after slack and snap, each integrator at dt: auto, against
+    RK4 at Δt = 1e-5; a slack line never pushes (tension ≥ 0 at every sample)."""
+    sim, out = _run(_scene(SNAP, 3.0, integrator=integrator, ancf=True))
+    assert sim.status == "ok", sim.tether.failure
+    ref = _peak_mean(_pull(snap_reference), 1000)
+    peak = _peak_mean(_pull(out), 1000)
+    assert ref > 80.0                       # the snap happened: ~20 × the hanging pull
+    assert abs(peak / ref - 1) < 0.05, (peak, ref)
+    assert out.tension.min() >= 0.0
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("step", [0.025, 0.01, 0.005])
+def test_generalized_alpha_at_any_step_is_within_5_percent_or_stops(snap_reference, step):
+    """Sampled at one step a sample (so the samples do not cut the step), generalized-α's
+    error control halves the steps that do not resolve the snap: the peak pull (50 ms mean,
+    both runs sampled alike) is within 5 % of the fine RK4 run, or the run stops saying
+    why."""
+    rate = 1.0 / step
+    sim, out = _run(_scene(SNAP, 3.0, integrator="generalized-alpha", dt=step, rate=rate,
+                           ancf=True))
+    if sim.status != "ok":
+        assert sim.tether.failure
+        return
+    every = int(round(1000 * step))
+    ref = _peak_mean(_pull(snap_reference)[every - 1::every], rate)
+    peak = _peak_mean(_pull(out), rate)
+    assert abs(peak / ref - 1) < 0.05, (peak, ref)
+
+
+def test_without_error_control_generalized_alpha_misses_the_snap():
+    """The check above can fail: with the error control off (ga_error 0, only Newton's
+    convergence) generalized-α at 25 ms steps is 10 % or more off the same reference."""
+    scenario = parse_scenario(_scene(SNAP, 2.2, integrator="generalized-alpha", dt=0.025,
+                                     rate=40, ancf=True))
+    from vbvfe_ros.scene import build_tether
+    import dataclasses
+    controlled = build_tether(scenario)
+    free = Tether(dataclasses.replace(controlled.params, ga_error=0.0))
+    free.q[:], free.v[:] = controlled.q, controlled.v
+    peaks = []
+    for t in (controlled, free):
+        out = t.advance(np.arange(1, 89) / 40)
+        assert t.status == "ok"
+        peaks.append(_peak_mean(_pull(out), 40))
+    ref_sim, ref = _run(_scene(SNAP, 2.2, dt=2e-5, rate=40, ancf=True))
+    ref_peak = _peak_mean(_pull(ref), 40)
+    assert abs(peaks[0] / ref_peak - 1) < 0.05, (peaks, ref_peak)
+    assert abs(peaks[1] / ref_peak - 1) > 0.10, (peaks, ref_peak)
+
+
+def test_a_slack_line_does_not_push_and_the_paper_beam_does():
+    """Slack phase of the snap (the top falling at 1.5 g into its line), fine step: the line
+    carries no compression and pulls nothing; the paper's beam (compression: true) pushes."""
+    short = [r for r in SNAP if r[0] <= 1.0]
+    sim, out = _run(_scene(short, 1.0, dt=2e-5, ancf=True, rate=200))
+    assert sim.status == "ok", sim.tether.failure
+    slack = out.t > 0.62                     # the payload lags the top by then
+    assert out.tension.min() >= 0.0
+    assert np.abs(out.top_force[slack]).max() < 0.05
+    sim, out = _run(_scene(short, 1.0, dt=2e-5, ancf=True, rate=200,
+                           tether={"compression": True}))
+    assert out.tension.min() < -1.0, out.tension.min()
+
+
+# --- water crossings and waves ---------------------------------------------------------------
+def _climb(z0=4.0, z1=14.0, speed=5.0, start=0.5, ramp=0.1, end=3.0):
+    """The drone climbs from z0 to z1 at `speed` (reached in `ramp` s), pulling its payload
+    out of the water."""
+    rows = []
+    for t in np.arange(0.0, end + 1e-9, 0.01):
+        tau = max(t - start, 0.0)
+        z = z0 + (speed * (tau - ramp / 2) if tau > ramp else speed * tau ** 2 / (2 * ramp))
+        rows.append([round(t, 6), 0.0, 0.0, min(z, z1)])
+    return rows
+
+
+@pytest.mark.slow
+def test_a_5_m_s_water_exit_follows_the_conventional_reference():
+    """The payload pulled out of the water at 5 m/s (its drag pulls 67 N), then the drone
+    stops and the line goes slack: VB-VFE with the tracker (default method) against the
+    conventional ANCF, which splits every element at the water line, over the whole run: the
+    top force within 2 % of the peak, the junction tracking the water line."""
+    runs = {}
+    for ancf in (False, True):
+        d = _scene(_climb(), 3.0, water=0.0, rate=200)
+        if ancf:
+            d["method"] = {"formulation": "ancf", "elements": [40], "dt": "auto"}
+        sim, out = _run(d)
+        assert sim.status == "ok", sim.tether.failure
+        assert out.tension.min() >= 0.0
+        runs[ancf] = out
+    vb, ref = runs[False], runs[True]
+    force, ref_force = _pull(vb), _pull(ref)
+    assert ref_force.max() > 60.0
+    assert np.abs(force - ref_force).max() < 0.02 * ref_force.max()
+    two = (vb.bodies[:, 0] > 0) & (vb.bodies[:, 1] > 0)
+    junction = vb.positions[two, vb.bodies[two, 0], 1]
+    assert two.sum() > 100 and np.abs(junction).max() < 0.15      # m from the water line
+
+
+def test_the_loads_follow_the_water_line_not_the_bodies():
+    """A VB-VFE line whose junction is off the water line (body B reaching 0.6 m above it, or
+    body A 0.6 m below it) gets the loads of the conventional ANCF, whose elements are split
+    at the crossing: buoyancy and drag on what is under water, air drag on the rest, on
+    every row (the added mass stays with body B)."""
+    water = dict(water_level=0.0, water_density=RHO_W, water_drag_normal=1.2,
+                 water_drag_tangential=0.008, air_density=1.2, air_drag_normal=1.0,
+                 air_drag_tangential=0.01)
+    common = dict(length=10.0, diameter=1e-3, density=1780.0, youngs_modulus=1.3e9, dt=1e-5,
+                  top=(0.0, 4.0), **water)
+    rng = np.random.default_rng(7)
+    for offset in (0.6, -0.6):
+        ancf = Tether(TetherParams(elements=(40,), **common))
+        vb = Tether(TetherParams(elements=(16, 24), length_a=4.0, **common))
+        for t in (ancf, vb):
+            initial.straight(t, 25.0)
+            t.q[0::2, 1] += offset * math.cos(math.radians(25.0))   # move it up or down
+        v = 0.3 * rng.standard_normal(ancf.v.shape)
+        forces = []
+        for t in (ancf, vb):
+            t.v[:] = v
+            lens = np.zeros(64)
+            K._body_lengths(0.0, t.P, t.I, t.sch_t, t.sch_la, t.sch_alpha, lens)
+            f = np.zeros_like(t.q)
+            K._element_forces(t.q, t.v, t.P, t.I, lens, f, t.tension, t.work, False)
+            forces.append(f)
+        np.testing.assert_allclose(forces[1], forces[0], rtol=0,
+                                   atol=1e-9 * np.abs(forces[0]).max())
+
+
+@pytest.mark.parametrize("integrator", ["rk4", "generalized-alpha"])
+def test_under_waves_the_hover_pull_holds_the_quasi_static_closed_form(integrator):
+    """Waves 0.5 m high at 0.5 Hz over a hovering drone, the payload 6 m under: the pull
+    follows weight − buoyancy of the payload and of the wet line, m_p g − ρ_w V g + ρA g L −
+    ρ_w A g L_wet(t), within 0.5 % over the whole run (the wet length changes it by
+    0.13 %); the junction stays on the water line."""
+    times = np.arange(0.0, 10.0 + 1e-9, 0.02)
+    heights = 0.5 * np.sin(2 * np.pi * 0.5 * times)
+    level = np.c_[times, heights].tolist()
+    sim, out = _run(_scene([[0.0, 0.0, 0.0, 4.0], [1.0, 0.0, 0.0, 4.0]], 10.0, integrator,
+                           water=level, rate=100))
+    assert sim.status == "ok", sim.tether.failure
+    h = np.interp(out.t, times, heights)
+    wet = h - out.positions[:, -1, 1]
+    closed = (PAYLOAD["mass"] * G - RHO_W * PAYLOAD["volume"] * G
+              + LINE["density"] * AREA * G * LINE["length"] - RHO_W * AREA * G * wet)
+    pull = -out.top_force[:, 1]
+    assert np.abs(pull / closed - 1).max() < 5e-3, np.abs(pull / closed - 1).max()
+    junction = out.positions[np.arange(len(out.t)), out.bodies[:, 0], 1]
+    assert np.abs(junction - h).max() < 0.01
+
+
+# --- damping ---------------------------------------------------------------------------------
+def _ringing(ratio):
+    """The payload (no drag of its own) lowered at 0.5 m/s into the water, the drone stopping
+    within 50 ms at t = 2 s with the payload 2 m under: the line rings axially.  Returns the
+    pull after the stop, the times, and the first axial mode's ω₁."""
+    rows = [[0.0, 0.0, 0.0, 9.0]]
+    for t in np.arange(0.5, 2.0 + 1e-9, 0.05):
+        rows.append([round(t, 6), 0.0, 0.0, 9.0 - 0.5 * (t - 0.25)])
+    rows.append([2.05, 0.0, 0.0, rows[-1][3] - 0.0125])
+    rows.append([6.0, 0.0, 0.0, rows[-1][3]])
+    sim, out = _run(_scene(rows, 6.0, water=0.0, rate=500, bottom={"drag_area": 0.0},
+                           tether={"damping_ratio": ratio}))
+    assert sim.status == "ok", sim.tether.failure
+    from vbvfe_ros.model import first_axial_frequency
+    omega = first_axial_frequency(LINE["youngs_modulus"] * AREA, LINE["length"],
+                                  LINE["density"] * AREA, PAYLOAD["mass"])
+    after = out.t > 2.2
+    return out.t[after], _pull(out)[after], omega
+
+
+def _fitted_ratio(t, force, omega):
+    """ζ from the decay of the peaks of the ringing about its mean: ln(peak) falls at ζ ω."""
+    x = force - force[-200:].mean()
+    peaks = [k for k in range(1, len(x) - 1) if x[k] > x[k - 1] and x[k] >= x[k + 1]
+             and x[k] > 0]
+    slope = np.polyfit(t[peaks], np.log(x[peaks]), 1)[0]
+    return -slope / omega, len(peaks)
+
+
+@pytest.mark.slow
+def test_the_ringing_after_the_payload_enters_the_water_decays_at_the_set_ratio():
+    """tether.damping_ratio is the first axial mode's damping ratio: fitted from the decay of
+    the ringing after the stop, within 15 % (the line's own drag and its mass along the mode
+    add the rest); without damping it rings on (fitted ratio below 0.005)."""
+    t, force, omega = _ringing(0.05)
+    fitted, peaks = _fitted_ratio(t, force, omega)
+    assert peaks >= 5
+    assert abs(fitted / 0.05 - 1) < 0.15, fitted
+    t, force, omega = _ringing(0.0)
+    fitted, _ = _fitted_ratio(t, force, omega)
+    assert fitted < 0.005, fitted
+
+
+# --- runs that go wrong ----------------------------------------------------------------------
+def test_a_run_past_the_strain_a_line_survives_stops_saying_what_where_and_when():
+    """A 50 kg payload dropped on a line soft enough to stretch past 100 %: the run stops at
+    its last good sample, the status says diverged and the failure names the strain, the
+    element and the time; nothing after it is returned."""
+    d = _scene([[0.0, 0.0, 0.0, 12.0], [1.0, 0.0, 0.0, 12.0]], 2.0, rate=100,
+               tether={"youngs_modulus": 5e8}, bottom={"mass": 50.0},
+               initial_shape="straight", ancf=True)
+    sim, out = _run(d)
+    assert sim.status == "diverged"
+    failure = sim.tether.failure
+    assert "strain" in failure and "element" in failure and "t = " in failure, failure
+    assert len(out.t) < 200 and np.isfinite(out.positions).all()
+    assert (out.tension / (5e8 * AREA)).max() <= 1.0
