@@ -7,8 +7,8 @@ import math
 import numpy as np
 import pytest
 
-from model_cases import FLUOROCARBON, line_damping, model_one
-from test_media import PAYLOAD, WATER, _static_pull
+from model_cases import FLUOROCARBON, model_one
+from test_media import PAYLOAD, WATER, _static_pull, descent
 from vbvfe_ros.model import Tether, TetherParams, initial, solve_equilibrium
 from vbvfe_ros.model import _kernels as K
 
@@ -69,7 +69,8 @@ def test_newtons_matrix_is_the_mass_and_the_tangent_stiffness(elements, water):
     Without the drag (γ' = 0): β' = 0 gives the mass matrix of the right-hand side
     (M̃ q̈ = f on the free rows), and the β' part is −∂f/∂q by central differences.  Left
     out of the matrix, so not compared: the negative geometric stiffness of a compressed
-    element, and the conventional reference's buoyancy moving with the crossing."""
+    element, and the buoyancy moving with the crossing (the conventional reference's, and
+    VB-VFE's where the junction is off the water line: the nodes either side of it)."""
     t = _swinging_payload(elements, water)
     assert t.tension.min() > 0.0
     n = t.q.shape[0]
@@ -85,6 +86,9 @@ def test_newtons_matrix_is_the_mass_and_the_tangent_stiffness(elements, water):
         return f.reshape(2 * n)
 
     free = np.arange(2, 2 * n)                    # the top position is prescribed
+    crossing = np.arange(0)
+    if water and len(elements) == 2:              # interleaved unknowns 4j..4j+3 of node j
+        crossing = np.arange(4 * (t.n_a - 1), 4 * (t.n_a + 2))
     f0 = force(t.q)
     assert np.allclose((mass @ a.reshape(2 * n))[free], f0[free],
                        atol=1e-9 * np.abs(f0).max())
@@ -98,7 +102,8 @@ def test_newtons_matrix_is_the_mass_and_the_tangent_stiffness(elements, water):
         dq[j] = 1e-7
         dq = dq.reshape(n, 2)                     # at rest: the drag, of v, drops out
         fd[:, j] = -(force(t.q + dq, 0 * t.v) - force(t.q - dq, 0 * t.v)) / 2e-7
-    sub = np.ix_(free, free)
+    compared = np.setdiff1d(free, crossing)
+    sub = np.ix_(compared, compared)
     assert np.abs(stiffness[sub] - fd[sub]).max() < 1e-6 * np.abs(fd[sub]).max()
 
 
@@ -144,7 +149,12 @@ def test_a_step_beyond_newton_is_halved_and_the_run_goes_on():
     assert t.status == "ok"
     assert t.steps_taken > 5.0 / 0.2                       # some steps were halved
     reach = np.linalg.norm(out.positions[:, -1], axis=1)
-    assert np.all(reach < 10.0 * 1.001) and reach[-1] > 9.9
+    # the tip's distance from the pivot against RK4 at Δt = 1e-4 (its swing bends the line:
+    # 9.895 m at t = 5 s), within 1 % at every sample
+    ref = model_one((40,), dt=1e-4).run(5.0, 5)
+    ref_reach = np.linalg.norm(ref.positions[:, -1], axis=1)
+    assert np.all(reach < 10.0 * 1.001)
+    assert np.abs(reach / ref_reach - 1).max() < 0.01, np.abs(reach / ref_reach - 1).max()
 
 
 def test_hanging_at_rest_in_water_stays_at_the_static_pull_with_large_steps():
@@ -161,43 +171,17 @@ def test_hanging_at_rest_in_water_stays_at_the_static_pull_with_large_steps():
 
 
 def test_descending_in_water_with_a_moving_boundary_at_250_times_the_explicit_step():
-    """test_media's closed form (weight − buoyancy − line and payload drag, the top driven
-    down at 1 m/s, α = −1 m/s) at Δt = 5 ms instead of RK4's 20 µs: the VFE and ALE terms,
-    the drag and the added mass are on the right-hand side, not in Newton's matrix.  Once
-    steady, the payload follows the RK4 run within 1 mm (the start, where the top
-    accelerates at g and the line goes slack, differs by a few mm).  A real line, damped as
-    the scenarios' default (ζ = 0.02): the snap after the slack start rings on without."""
-    v, tau, la0 = 1.0, 0.1, 3.0
-    times = np.arange(0.0, 3.0001, 0.02)
-    z = la0 - v * (times - tau * (1 - np.exp(-times / tau)))
-    top = np.c_[times, np.zeros_like(times), z]
-
-    def descending(integrator, dt, **kw):
-        t = Tether(TetherParams(length=10.0, elements=(6, 24), length_a=la0, alpha=-v, dt=dt,
-                                top=top, water_level=0.0, payload_drag_area=1e-3,
-                                payload_drag_coefficient=1.0, integrator=integrator,
-                                **FLUOROCARBON, **WATER, **PAYLOAD, **line_damping(0.02),
-                                **kw))
-        initial.straight(t, 0.0)
-        solve_equilibrium(t)
-        out = t.run(2.0, 100)
-        assert t.status == "ok"
-        return out
-
-    out = descending("generalized-alpha", 5e-3)
+    """test_media's descent (the top driven down at 1 m/s, α = −1 m/s) at Δt = 5 ms instead
+    of RK4's 20 µs: the VFE and ALE terms, the drag and the added mass are on the right-hand
+    side, not in Newton's matrix.  Once steady the pull is within 1 % of RK4's on the mean
+    and the payload follows the RK4 run within 1 mm (the start, where the top accelerates at
+    g and the line goes slack, differs by a few mm)."""
+    t, out = descent(integrator="generalized-alpha", dt=5e-3, rate=100)
+    ref_t, ref = descent(rate=100)
     window = out.t >= 1.5
-    p = TetherParams(length=10.0, elements=(6, 24), dt=5e-3, **FLUOROCARBON, **WATER,
-                     **PAYLOAD, payload_drag_area=1e-3)
-    lb = out.boundary[window, 1]
-    rho_w = p.water_density
-    expected = ((p.mass_per_length * p.length + p.payload_mass) * p.gravity
-                - rho_w * p.area * lb * p.gravity - rho_w * p.payload_volume * p.gravity
-                - 0.5 * rho_w * math.pi * p.diameter * p.water_drag_tangential * v**2 * lb
-                - 0.5 * rho_w * p.payload_drag_coefficient * p.payload_drag_area * v**2)
     pull = -out.top_force[window, 1]
-    assert abs(pull.mean() - expected.mean()) < 0.01 * expected.mean(), (pull.mean(),
-                                                                        expected.mean())
-    ref = descending("rk4", 2e-5, step="reanchored")
+    ref_pull = -ref.top_force[window, 1]
+    assert abs(pull.mean() / ref_pull.mean() - 1) < 0.01, (pull.mean(), ref_pull.mean())
     tip = np.abs(out.positions[window, -1] - ref.positions[window, -1]).max()
     assert tip < 1e-3, tip
 

@@ -112,11 +112,10 @@ def test_tracking_scenario_puts_the_junction_on_the_water_line(tmp_path):
     n_a = scenario.method.elements[0]
     t = np.asarray(arr["t"])
     junction_z = arr["nodes"][:, n_a, 2]
-    alpha = arr["boundary"][:, 2]
-    assert junction_z[0] > 1.0                               # starts 1.5 m above the water
-    assert np.abs(alpha).max() == pytest.approx(scenario.method.alpha_max)
-    late = t >= 5.0
-    assert np.abs(junction_z[late] - scenario.water.level).max() < 1e-3
+    assert len(t) > 100
+    # the junction starts on the water line of the initial (stretched) state, not on the
+    # straight guess 1.5 m above it, and stays there
+    assert np.abs(junction_z - scenario.water.level).max() < 1e-3
 
 
 @pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM])

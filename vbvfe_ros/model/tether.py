@@ -344,11 +344,14 @@ class Tether:
         self.sch_la = np.array([la])
         self.sch_alpha = np.array([float(alpha)])
         if keep_material and length_a is None and float(alpha) != alpha_now:
-            # node k slides by Δṡ_k: the same material velocities (K._slide).  Generalized-α
-            # starts afresh from the slid state: its accelerations belong to the old node
-            # velocities (carried on, they rang the hover pull under 0.5 m waves by 0.84 %;
-            # moved with the slide, 0.61 %; restarted, 0.44 %; RK4 0.05 %)
+            current = self._ga_current()
+            # node k slides by Δṡ_k: the same material velocities (K._slide)
             K._slide(self.q, self.v, self.I, la_now, lb_now, float(alpha) - alpha_now)
+            if current:                  # the same material state: generalized-α goes on
+                # (its accelerations belong to the old node velocities: under 0.5 m waves
+                # that rings the hover pull by 0.84 %; a fresh start at every change gives
+                # 0.44 % there but 2.5e-4 on a still hover, against 1e-4 going on)
+                self._mark_ga_state()
 
     def _node_speeds(self, alpha):
         """ṡ of every node for the boundary speed α (0 at the top and the bottom)."""
