@@ -14,6 +14,8 @@ from vbvfe_ros import runner
 from vbvfe_ros.io import read_metadata, tether_arrays
 from vbvfe_ros.scenario import load_scenario
 
+MODEL1 = "config/scenarios/model1_vbvfe_alpha0.1.yaml"
+
 TOPICS = {"/tether/nodes": "geometry_msgs/msg/PoseArray",
           "/tether/tension": "std_msgs/msg/Float64MultiArray",
           "/tether/top_force": "geometry_msgs/msg/WrenchStamped",
@@ -117,6 +119,41 @@ def test_tracking_scenario_puts_the_junction_on_the_water_line(tmp_path):
     assert np.abs(alpha).max() == pytest.approx(scenario.method.alpha_max)
     late = t >= 5.0
     assert np.abs(junction_z[late] - scenario.water.level).max() < 1e-3
+
+
+def _scenario_file(tmp_path, name="scenario.yaml", **changes):
+    """model I (VB-VFE, α = 0.1) with top-level or 'section.key' changes, as a file."""
+    d = load_scenario(MODEL1).to_dict()
+    for dotted, value in changes.items():
+        *section, key = dotted.split("__")
+        (d[section[0]] if section else d)[key] = value
+    path = tmp_path / name
+    path.write_text(yaml.safe_dump(d))
+    return path
+
+
+def _cli(*args, timeout=120):
+    return subprocess.run([sys.executable, "-m", "vbvfe_ros.runner", *map(str, args)],
+                          capture_output=True, text=True, timeout=timeout)
+
+
+@pytest.mark.parametrize("changes, key, fragment", [
+    ({"tether__youngs_modulus": 1e20}, "tether.youngs_modulus", "[1e5, 1e12] Pa"),
+    ({"method__elements": [100000, 100000]}, "method.elements", "at most 2000 elements"),
+    ({"tether__diameter": 1e-12}, "tether.diameter", "[1e-5, 1] m"),
+], ids=["E-1e20", "200000-elements", "D-1e-12"])
+def test_absurd_input_stops_the_cli_with_one_line_naming_the_key(tmp_path, changes, key,
+                                                                 fragment):
+    src = _scenario_file(tmp_path, **changes)
+    out = tmp_path / "x.mcap"
+    proc = _cli("run", src, "--out", out)
+    assert proc.returncode == 2, proc.stderr
+    assert proc.stdout == ""
+    lines = proc.stderr.splitlines()
+    assert len(lines) == 1, proc.stderr
+    assert lines[0].startswith(f"vbvfe-sim: {src}: {key}: ")
+    assert fragment in lines[0]
+    assert not out.exists()
 
 
 @pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM])

@@ -546,6 +546,77 @@ def test_empty_file_is_an_error(tmp_path):
         load_scenario(path)
 
 
+# --------------------------------------------------------------------------- physical limits
+
+PAYLOAD_50KG = {"type": "payload", "mass": 50.0}
+STEEL = {"length": 30.0, "diameter": 2e-3, "density": 7850.0, "youngs_modulus": 200e9}
+DYNEEMA = {"length": 100.0, "diameter": 2e-3, "density": 975.0, "youngs_modulus": 110e9}
+
+OUT_OF_RANGE = {
+    "E far too stiff": (scenario_dict(tether__youngs_modulus=1e20), "tether.youngs_modulus",
+                        "must be in [1e5, 1e12] Pa"),
+    "E too soft": (scenario_dict(tether__youngs_modulus=5e4), "tether.youngs_modulus",
+                   "must be in [1e5, 1e12] Pa"),
+    "diameter of 1e-12 m": (scenario_dict(tether__diameter=1e-12), "tether.diameter",
+                            "must be in [1e-5, 1] m"),
+    "diameter of 2 m": (scenario_dict(tether__diameter=2.0), "tether.diameter",
+                        "must be in [1e-5, 1] m"),
+    "diameter a fifth of the length": (scenario_dict(tether__diameter=0.5, tether__length=2.5,
+                                                     method__initial_length_a=1.0),
+                                       "tether.diameter", "at most tether.length / 10 = 0.25 m"),
+    "density of a gas": (scenario_dict(tether__density=1.2), "tether.density",
+                         "must be in [100, 2.5e4] kg/m^3"),
+    "density beyond osmium": (scenario_dict(tether__density=1e5), "tether.density",
+                              "must be in [100, 2.5e4] kg/m^3"),
+    "length of 1 cm": (scenario_dict(tether__length=0.01, method__initial_length_a=0.005,
+                                     method__alpha=0.0), "tether.length",
+                       "must be in [0.1, 1e5] m"),
+    "length of 1000 km": (scenario_dict(tether__length=1e6), "tether.length",
+                          "must be in [0.1, 1e5] m"),
+    "line sagging under its own weight": (scenario_dict(tether__youngs_modulus=1e5),
+                                          "tether.youngs_modulus", "own weight would stretch"),
+    "200 000 elements": (scenario_dict(method__elements=[100000, 100000]), "method.elements",
+                         "at most 2000 elements in all (got 200000)"),
+    "2001 ancf elements": (scenario_dict(method={"formulation": "ancf", "elements": [2001],
+                                                 "dt": 1e-5}),
+                           "method.elements", "at most 2000 elements in all (got 2001)"),
+    "payload that stretches the line twofold": (
+        scenario_dict(bottom={"type": "payload", "mass": 150.0}), "bottom.mass",
+        "its weight would stretch the tether by 144 %"),
+    "payload of 1000 t": (scenario_dict(tether=STEEL, bottom={"type": "payload", "mass": 1e6}),
+                          "bottom.mass", "must be <= 1e5 kg"),
+    "gravity of 100 g": (scenario_dict(gravity=981.0), "gravity", "must be <= 100 m/s^2"),
+}
+
+
+@pytest.mark.parametrize("case", sorted(OUT_OF_RANGE))
+def test_a_value_no_tether_has_is_refused_in_one_line_naming_the_key(case):
+    mapping, key, fragment = OUT_OF_RANGE[case]
+    err = error_of(mapping)
+    assert err.key == key
+    assert str(err).startswith(f"{key}: ")
+    assert fragment in err.message
+    assert "\n" not in str(err)
+
+
+@pytest.mark.parametrize("changes", [
+    dict(tether=STEEL, bottom=PAYLOAD_50KG),                  # a steel wire, 200 GPa
+    dict(tether=DYNEEMA, bottom=PAYLOAD_50KG, method__initial_length_a=50.0),   # 100 m
+    dict(bottom=PAYLOAD_50KG),                 # 50 kg on the 1 mm fluorocarbon line: 48 %
+    dict(tether__length=0.5, method__initial_length_a=0.25, method__alpha=0.01),
+    dict(tether__youngs_modulus=1e5, tether__length=1.2, tether__diameter=0.05,
+         tether__density=5540.0, method__initial_length_a=0.6),           # softer than model 0
+    dict(tether__youngs_modulus=1e12, tether__diameter=1e-5),             # the ends of the ranges
+    dict(tether__length=0.1, tether__diameter=0.01, method__initial_length_a=0.05,
+         method__alpha=0.0),                                              # L / D = 10
+    dict(tether__density=100.0), dict(tether__density=25000.0),
+    dict(method__elements=[1000, 1000]), dict(gravity=100.0),
+], ids=["steel-50kg", "dyneema-100m", "fluorocarbon-50kg", "half-metre", "soft", "stiff-thin",
+        "slenderness-10", "light", "dense", "2000-elements", "10g"])
+def test_the_limits_admit_real_tethers(changes):
+    parse_scenario(scenario_dict(**changes))
+
+
 def test_scenario_error_survives_pickling():
     err = error_of(scenario_dict(tether__length=-1.0))
     again = pickle.loads(pickle.dumps(err))

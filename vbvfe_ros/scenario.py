@@ -644,6 +644,70 @@ def _parse_air(root: Mapping) -> Optional[AirSpec]:
     )
 
 
+# --------------------------------------------------------------------------- physical limits
+
+# Bounds that every real tether lies well inside and beyond which the model cannot run (a step
+# too small to finish, arrays too large to hold) or means nothing; docs/scenario.md, "Limits",
+# says why each is where it is.  (key: low, high, unit, what the range spans)
+RANGES = {
+    "gravity": (0.0, 100.0, "m/s^2", "up to 10 g"),
+    "tether.length": (0.1, 1.0e5, "m", "from a 10 cm test line to a 100 km umbilical"),
+    "tether.diameter": (1.0e-5, 1.0, "m", "from a single 10 µm fibre to a 1 m cable"),
+    "tether.density": (100.0, 25000.0, "kg/m^3",
+                       "from foamed polymers to the densest metals"),
+    "tether.youngs_modulus": (1.0e5, 1.0e12, "Pa",
+                              "from soft rubber to beyond steel and the stiffest carbon fibres"),
+    "bottom.mass": (0.0, 1.0e5, "kg", "up to 100 t"),
+}
+MAX_ELEMENTS = 2000         # N_A + N_B (or N): the mass matrix setup and the step's cost
+MIN_SLENDERNESS = 10.0      # L / D: a beam model of a line needs it long against its thickness
+MAX_WEIGHT_STRAIN = 1.0     # a static weight must not stretch the line to more than twice its length
+
+
+def _short(x: float) -> str:
+    """A bound for a message: 1e5, 2.5e4, 0.1."""
+    return re.sub(r"e\+?(-?)0*(\d)", r"e\1\2", f"{x:.3g}")
+
+
+def _check_range(key: str, x: float) -> None:
+    low, high, unit, span = RANGES[key]
+    if not low <= x <= high:
+        bounds = f"in [{_short(low)}, {_short(high)}]" if low > 0.0 else f"<= {_short(high)}"
+        raise ScenarioError(key, f"must be {bounds} {unit}, {span} (got {x!r})")
+
+
+def _check_limits(duration: float, gravity: float, tether: TetherSpec, bottom: BottomSpec,
+                  method: MethodSpec) -> None:
+    """Refuse values that parse but no tether has, or that cannot run (docs/scenario.md,
+    "Limits").  Runs after every section has parsed, so each key is known to be well formed."""
+    _check_range("gravity", gravity)
+    for key in ("length", "diameter", "density", "youngs_modulus"):
+        _check_range(f"tether.{key}", getattr(tether, key))
+    length, diameter = tether.length, tether.diameter
+    if length / diameter < MIN_SLENDERNESS:
+        raise ScenarioError("tether.diameter", f"must be at most tether.length / "
+                            f"{MIN_SLENDERNESS:g} = {length / MIN_SLENDERNESS:g} m: a line is "
+                            f"long against its thickness (got {diameter!r})")
+    own = tether.density * gravity * length / tether.youngs_modulus
+    if own > MAX_WEIGHT_STRAIN:
+        raise ScenarioError("tether.youngs_modulus", f"too soft for a line this long: its own "
+                            f"weight would stretch its top by {100 * own:.3g} % "
+                            f"(density g length / E); at most {100 * MAX_WEIGHT_STRAIN:g} % "
+                            f"(got {tether.youngs_modulus!r})")
+    total = sum(method.elements)
+    if total > MAX_ELEMENTS:
+        raise ScenarioError("method.elements", f"at most {MAX_ELEMENTS} elements in all "
+                            f"(got {total}): more cannot be set up and stepped in useful time")
+    if bottom.type == "payload":
+        _check_range("bottom.mass", bottom.mass)
+        pull = tether.youngs_modulus * math.pi * diameter ** 2 / 4.0
+        strain = bottom.mass * gravity / pull
+        if strain > MAX_WEIGHT_STRAIN:
+            raise ScenarioError("bottom.mass", f"its weight would stretch the tether by "
+                                f"{100 * strain:.3g} % (mass g / (E A), E A = {pull:.3g} N); at "
+                                f"most {100 * MAX_WEIGHT_STRAIN:g} % (got {bottom.mass!r})")
+
+
 # --------------------------------------------------------------------------- entry points
 
 def parse_scenario(mapping: Mapping, source: str = "<string>") -> Scenario:
@@ -672,6 +736,7 @@ def _parse(root: Mapping, source: str) -> Scenario:
         raise ScenarioError("method.alpha", "track follows the water line: it needs a water "
                                             "section")
     air = _parse_air(root)
+    _check_limits(duration, gravity, tether, bottom, method)
     return Scenario(duration=duration, gravity=gravity, tether=tether, top=top, bottom=bottom,
                     initial=initial, method=method, output=output, source=source,
                     water=water, air=air)
