@@ -141,7 +141,10 @@ def _cli(*args, timeout=120):
     ({"tether__youngs_modulus": 1e20}, "tether.youngs_modulus", "[1e5, 1e12] Pa"),
     ({"method__elements": [100000, 100000]}, "method.elements", "at most 2000 elements"),
     ({"tether__diameter": 1e-12}, "tether.diameter", "[1e-5, 1] m"),
-], ids=["E-1e20", "200000-elements", "D-1e-12"])
+    ({"method__alpha": -1.5}, "method.alpha", "below 0 (body A vanishes) at t = 3.33333 s"),
+    ({"method__alpha": [[0, 0.1], [1.0, 3.0]]}, "method.alpha",
+     "above tether.length (body B vanishes) at t = 2.63333 s"),
+], ids=["E-1e20", "200000-elements", "D-1e-12", "alpha-constant", "alpha-table"])
 def test_absurd_input_stops_the_cli_with_one_line_naming_the_key(tmp_path, changes, key,
                                                                  fragment):
     src = _scenario_file(tmp_path, **changes)
@@ -162,6 +165,7 @@ def test_an_interrupted_run_leaves_a_complete_recording(tmp_path, sig):
     scenario["tether"]["youngs_modulus"] = 1.3e9
     scenario["method"]["dt"] = 1e-5
     scenario["duration"] = 60.0                      # far longer than the test waits
+    scenario["method"]["alpha"] = 0.0                # 0.1 would take L_A off the tether at 50 s
     src = tmp_path / "long.yaml"
     src.write_text(yaml.safe_dump(scenario))
     out = tmp_path / "long.mcap"

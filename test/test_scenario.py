@@ -617,6 +617,41 @@ def test_the_limits_admit_real_tethers(changes):
     parse_scenario(scenario_dict(**changes))
 
 
+@pytest.mark.parametrize("alpha, duration, side, t_off", [
+    (-1.0, 5.0, "below 0 (body A vanishes)", 5.0),          # L_A0 5 m: reaches 0 at the end
+    (-2.0, 5.0, "below 0 (body A vanishes)", 2.5),
+    (2.0, 5.0, "above tether.length (body B vanishes)", 2.5),
+    ([[0, 0.1], [2, -3.0]], 5.0, "below 0 (body A vanishes)", 2.0 + 5.2 / 3.0),
+    ([[0, 0.0], [1, 1.0], [6, 0.0]], 6.0, "above tether.length (body B vanishes)", 6.0),
+    ([[0, 0.0], [3, 2.0], [6, -2.0]], 6.0, "above tether.length (body B vanishes)", 5.5),
+], ids=["constant-to-0-at-the-end", "constant-down", "constant-up", "table-down",
+        "table-up-at-the-end", "table-up-before-the-turn"])
+def test_alpha_that_takes_the_boundary_off_the_tether_says_when(alpha, duration, side, t_off):
+    """L_A0 = 5 m on a 10 m tether; the error names method.alpha and the time L_A leaves."""
+    err = error_of(scenario_dict(method__alpha=alpha, duration=duration))
+    assert err.key == "method.alpha"
+    assert str(err).startswith("method.alpha: would take L_A " + side)
+    assert f"at t = {t_off:.6g} s" in err.message
+    assert "\n" not in str(err)
+
+
+@pytest.mark.parametrize("alpha, duration", [
+    (-0.999, 5.0),                              # L_A 0.005 m at the end: a short body, on it
+    (0.999, 5.0),
+    ([[0, 0.1], [4, -3.0]], 5.0),               # 5.4 m at 4 s, 2.4 m at the end
+    ([[0, 0.0], [5.5, -100.0]], 5.0),           # the row that would take it off comes later
+    ([[0, 1.0], [4.9, 0.0]], 5.0),              # 9.9 m from 4.9 s on
+], ids=["down-to-5mm", "up-to-5mm", "table-turns", "row-after-the-end", "table-stops"])
+def test_alpha_that_keeps_the_boundary_on_the_tether_is_accepted(alpha, duration):
+    parse_scenario(scenario_dict(method__alpha=alpha, duration=duration))
+
+
+def test_alpha_track_is_not_checked_against_the_tether():
+    d = _tracking_base()
+    d["duration"] = 1e9                         # as long as the live node runs
+    assert parse_scenario(d).method.alpha == "track"
+
+
 def test_scenario_error_survives_pickling():
     err = error_of(scenario_dict(tether__length=-1.0))
     again = pickle.loads(pickle.dumps(err))

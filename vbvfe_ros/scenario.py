@@ -706,6 +706,31 @@ def _check_limits(duration: float, gravity: float, tether: TetherSpec, bottom: B
             raise ScenarioError("bottom.mass", f"its weight would stretch the tether by "
                                 f"{100 * strain:.3g} % (mass g / (E A), E A = {pull:.3g} N); at "
                                 f"most {100 * MAX_WEIGHT_STRAIN:g} % (got {bottom.mass!r})")
+    if method.formulation == "vb-vfe" and not isinstance(method.alpha, str):
+        _check_alpha_on_tether(method, length, duration)
+
+
+def _check_alpha_on_tether(method: MethodSpec, length: float, duration: float) -> None:
+    """The internal boundary must stay on the tether, 0 < L_A(t) < L, for 0 <= t <= duration:
+    at L_A = 0 or L a body vanishes (only ``track`` can merge and split the bodies)."""
+    t, la, alpha = method.alpha_schedule()
+    for j in range(len(t)):
+        if t[j] > duration:
+            break
+        end = min(t[j + 1], duration) if j + 1 < len(t) else duration
+        la_end = la[j] + alpha[j] * (end - t[j])
+        if 0.0 < la_end < length:
+            continue
+        below = la_end <= 0.0
+        t_off = (t[j] if alpha[j] == 0.0         # off already, by round-off at t[j]
+                 else t[j] + ((0.0 if below else length) - la[j]) / alpha[j])
+        rate = f"alpha {float(alpha[j]):g} m/s"
+        where = (f"row {j}: {rate} from t = {t[j]:g} s, where L_A is {la[j]:.6g} m"
+                 if isinstance(method.alpha, np.ndarray) else f"L_A0 {la[j]:g} m, {rate}")
+        side = "below 0 (body A vanishes)" if below else "above tether.length (body B vanishes)"
+        raise ScenarioError("method.alpha", f"would take L_A {side} at t = {t_off:.6g} s, "
+                            f"within the duration {duration:g} s ({where}); L_A must stay inside "
+                            f"(0, {length:g}) m")
 
 
 # --------------------------------------------------------------------------- entry points
