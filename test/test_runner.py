@@ -1,9 +1,13 @@
 """The headless runner: a scenario file in, an MCAP file that a third-party reader opens out."""
+import dataclasses
 import math
+import os
+import re
 import signal
 import subprocess
 import sys
 import time
+import warnings
 
 import numpy as np
 import pytest
@@ -11,8 +15,9 @@ import yaml
 from rosbags import highlevel, typesys
 
 from vbvfe_ros import runner
-from vbvfe_ros.io import read_metadata, tether_arrays
-from vbvfe_ros.scenario import load_scenario
+from vbvfe_ros.io import TruncatedRecordingWarning, read_messages, read_metadata, tether_arrays
+from vbvfe_ros.scenario import load_scenario, parse_scenario
+from vbvfe_ros.simulation import Simulation
 
 MODEL1 = "config/scenarios/model1_vbvfe_alpha0.1.yaml"
 
@@ -137,6 +142,13 @@ def _cli(*args, timeout=120):
                           capture_output=True, text=True, timeout=timeout)
 
 
+def _read_whole(path):
+    """Every message of a recording, refusing one that is not finished (truncated)."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", TruncatedRecordingWarning)
+        return read_messages(path)
+
+
 @pytest.mark.parametrize("changes, key, fragment", [
     ({"tether__youngs_modulus": 1e20}, "tether.youngs_modulus", "[1e5, 1e12] Pa"),
     ({"method__elements": [100000, 100000]}, "method.elements", "at most 2000 elements"),
@@ -159,28 +171,122 @@ def test_absurd_input_stops_the_cli_with_one_line_naming_the_key(tmp_path, chang
     assert not out.exists()
 
 
-@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM])
+def test_a_vanished_body_is_named_with_its_time(tmp_path, monkeypatch, capsys):
+    """Validation keeps α from taking L_A off the tether; a scenario built past it (as an
+    in-process caller can) shows what the runner says when the model reports a vanished
+    body: body A, 1 element, reaches L_A = 0 at t = 0.0202 s between two samples."""
+    valid = parse_scenario(load_scenario(MODEL1).to_dict() | {
+        "duration": 0.01, "gravity": 0.0, "output": {"rate": 100.0},
+        "method": load_scenario(MODEL1).to_dict()["method"] | {
+            "elements": [1, 20], "initial_length_a": 0.0101, "alpha": -0.5,
+            "dimensionless": False}})
+    scenario = dataclasses.replace(
+        valid, duration=1.0, output=dataclasses.replace(valid.output, rate=1.0),
+        tether=dataclasses.replace(valid.tether, youngs_modulus=1e4))
+    monkeypatch.setattr(runner, "load_scenario", lambda path: scenario)
+    out = tmp_path / "vanish.mcap"
+    assert runner.main(["run", "unused.yaml", "--out", str(out)]) == 3
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1
+    stop = re.search(r"stopped early at t = ([0-9.e+-]+) s: body A \(from the top\) vanished "
+                     r"\(L_A = (\S+) m", err)
+    assert stop, err
+    assert 0.0202 <= float(stop.group(1)) < 0.0203 and float(stop.group(2)) <= 0.0
+    assert "method.alpha" in err
+    assert read_metadata(out)["run"]["status"] == "body vanished"
+
+
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM], ids=["SIGINT", "SIGTERM"])
+def test_a_signal_inside_a_long_stepping_call_stops_the_run_there(tmp_path, monkeypatch,
+                                                                   capsys, sig):
+    """The compiled loop hands control back to Python now and then; a signal seen there ends
+    the run at once (not when the batch is done), after the samples already recorded."""
+    stand_in = {"calls": 0, "signalled": None}
+
+    class SlowSecondBatch(Simulation):
+        def advance(self, sample_times):
+            stand_in["calls"] += 1
+            if stand_in["calls"] == 2:            # a call that would run for ever
+                stand_in["signalled"] = time.monotonic()
+                os.kill(os.getpid(), sig)
+                give_up = time.monotonic() + 30.0
+                while time.monotonic() < give_up:
+                    time.sleep(0.01)              # Python gets control back, as from numba
+            return super().advance(sample_times)
+
+    monkeypatch.setattr(runner, "Simulation", SlowSecondBatch)
+    ignore = lambda signum, frame: None           # noqa: E731
+    before = signal.signal(signal.SIGTERM, ignore)    # were main to install none: no kill
+    try:
+        src = _scenario_file(tmp_path, duration=2.0)
+        out = tmp_path / "stopped.mcap"
+        rc = runner.main(["run", str(src), "--out", str(out)])
+        waited = time.monotonic() - stand_in["signalled"]
+        assert signal.getsignal(signal.SIGTERM) is ignore            # restored by main
+    finally:
+        signal.signal(signal.SIGTERM, before)
+    assert rc == 128 + sig
+    assert waited < 10.0                          # not the 30 s the call would have taken
+    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler   # restored
+    err = capsys.readouterr().err
+    assert f"stopped by {signal.Signals(sig).name} at t = 0.5 s" in err
+    msgs = _read_whole(out)
+    t_ns = [t for t, _ in msgs["/tether/nodes"]]
+    assert t_ns == [round(i * 1e6) for i in range(runner.BATCH + 1)]   # the first batch, whole
+    meta = read_metadata(out)["run"]
+    assert meta["status"] == "interrupted" and meta["signal"] == signal.Signals(sig).name
+
+
+def test_a_run_that_fails_still_finishes_its_file(tmp_path, monkeypatch):
+    """An error out of the model (not a signal) passes through, and the file it leaves is
+    finished, with every sample recorded before it."""
+    class FailingSecondBatch(Simulation):
+        calls = 0
+
+        def advance(self, sample_times):
+            FailingSecondBatch.calls += 1
+            if FailingSecondBatch.calls == 2:
+                raise RuntimeError("the model broke")
+            return super().advance(sample_times)
+
+    monkeypatch.setattr(runner, "Simulation", FailingSecondBatch)
+    out = tmp_path / "failed.mcap"
+    with pytest.raises(RuntimeError, match="the model broke"):
+        runner.run_scenario(load_scenario(_scenario_file(tmp_path, duration=2.0)), out)
+    assert len(_read_whole(out)["/tether/nodes"]) == runner.BATCH + 1
+
+
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM], ids=["SIGINT", "SIGTERM"])
 def test_an_interrupted_run_leaves_a_complete_recording(tmp_path, sig):
-    scenario = yaml.safe_load(open("config/scenarios/model1_vbvfe_alpha0.1.yaml").read())
-    scenario["tether"]["youngs_modulus"] = 1.3e9
-    scenario["method"]["dt"] = 1e-5
-    scenario["duration"] = 60.0                      # far longer than the test waits
-    scenario["method"]["alpha"] = 0.0                # 0.1 would take L_A off the tether at 50 s
-    src = tmp_path / "long.yaml"
-    src.write_text(yaml.safe_dump(scenario))
+    """`vbvfe-sim run` in its own process, stopped by a signal while it runs: exit code
+    128 + the signal's number, one line saying where it stopped, and a finished file that
+    holds every sample up to there."""
+    src = _scenario_file(tmp_path, "long.yaml", duration=600.0,   # far longer than the test
+                         method__alpha=0.0)        # (α = 0.1 would take L_A off at 50 s)
     out = tmp_path / "long.mcap"
     proc = subprocess.Popen([sys.executable, "-m", "vbvfe_ros.runner", "run", str(src),
-                             "--out", str(out)], stderr=subprocess.PIPE, text=True)
-    deadline = time.monotonic() + 60
-    while (not out.exists() or out.stat().st_size < 200_000) and time.monotonic() < deadline:
-        time.sleep(0.2)
-    proc.send_signal(sig)
-    _, err = proc.communicate(timeout=60)
-    assert proc.returncode == 130, err
-    assert "interrupted" in err
+                             "--out", str(out)], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
+    try:
+        deadline = time.monotonic() + 120
+        while ((not out.exists() or out.stat().st_size < 200_000) and proc.poll() is None
+               and time.monotonic() < deadline):
+            time.sleep(0.1)
+        assert proc.poll() is None and out.stat().st_size >= 200_000, "the run never grew"
+        proc.send_signal(sig)
+        stdout, err = proc.communicate(timeout=120)
+    finally:
+        proc.kill()
+    assert proc.returncode == 128 + sig, err
+    stop = re.fullmatch(rf"vbvfe-sim: stopped by {signal.Signals(sig).name} at t = (\S+) s; "
+                        rf"{re.escape(str(out))} is complete up to there\n", err)
+    assert stop, err
+    assert "status interrupted" in stdout
     meta = read_metadata(out)
     assert meta["run"]["status"] == "interrupted"            # the file was finished
-    arr = tether_arrays(out)
-    n = len(arr["t"])
+    msgs = _read_whole(out)
+    n = len(msgs["/tether/nodes"])
     assert n > 10 and int(meta["run"]["samples"]) == n
-    np.testing.assert_allclose(arr["t"], np.arange(n) / 1000.0, atol=1e-9)
+    for topic, messages in msgs.items():                     # every sample whole
+        assert [t for t, _ in messages] == [round(i * 1e6) for i in range(n)], topic
+    assert float(stop.group(1)) == pytest.approx((n - 1) / 1000.0, abs=1e-9)

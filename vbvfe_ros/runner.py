@@ -1,6 +1,7 @@
 """vbvfe-sim: the headless runner.  Reads a scenario file, steps the model and writes the tether
 topics to an MCAP file (ROS 2 profile), the same topics the live node publishes."""
 import argparse
+import contextlib
 import json
 import signal
 import sys
@@ -18,14 +19,59 @@ from .simulation import Simulation
 BATCH = 500
 
 
-def run_scenario(scenario, out, progress=None):
+class Interrupted(KeyboardInterrupt):
+    """SIGINT or SIGTERM arrived while the model was being built or stepped."""
+
+    def __init__(self, signum):
+        super().__init__(signum)
+        self.signum = signum
+
+
+class StopSignals:
+    """The handler of SIGINT and SIGTERM for a run (``signal.signal(sig, stop)``).
+
+    Inside ``interruptible()`` (building the model, stepping it) a signal raises Interrupted as
+    soon as Python runs again: at once in Python code, and when a compiled call hands control
+    back.  Anywhere else (recording a sample, finishing the file) it only sets ``signum``, and
+    the run stops before it steps again: the recording holds whole samples and is finished."""
+
+    def __init__(self):
+        self.signum = None
+        self._armed = False
+
+    def __call__(self, signum, frame):
+        if self.signum is None:
+            self.signum = signum
+        if self._armed:
+            self._armed = False
+            raise Interrupted(signum)
+
+    @contextlib.contextmanager
+    def interruptible(self):
+        if self.signum is not None:           # it came while a sample was being recorded
+            raise Interrupted(self.signum)
+        self._armed = True
+        try:
+            yield
+        finally:
+            self._armed = False
+
+
+def run_scenario(scenario, out, progress=None, stop=None):
     """Simulate `scenario` and record it to `out` (a path or a binary stream).
-    Returns a summary dict (status, samples, steps, wall time, real-time factor)."""
+    Returns a summary dict (status, samples, steps, wall time, real-time factor, and where
+    and why a run that did not finish stopped).  `stop`: the StopSignals installed for
+    SIGINT and SIGTERM, if any; an Interrupted before the first sample propagates (nothing
+    is recorded then), one later ends the run with status "interrupted"."""
+    stop = stop or StopSignals()
     wall0 = time.perf_counter()
-    sim = Simulation(scenario)
+    with stop.interruptible():
+        sim = Simulation(scenario)
+        first = sim.sample_now()
     n = int(round(scenario.duration * scenario.output.rate))
     times = np.arange(n + 1) / scenario.output.rate
-    with McapRecorder(out) as rec:
+    rec = McapRecorder(out)
+    try:
         rec.add_metadata("scenario", {"yaml": json.dumps(scenario.to_dict()),
                                       "source": str(scenario.source)})
 
@@ -37,42 +83,58 @@ def run_scenario(scenario, out, progress=None):
                     rec.write(topic, type_name, data, log_ns)
             return len(samples)
 
-        written = record(sim.sample_now())
+        written = record(first)
+        t_recorded = float(first.t[-1])
         step_wall = 0.0
-        status = None
+        status = signum = None
         try:
             for i in range(1, n + 1, BATCH):
                 w0 = time.perf_counter()
-                samples = sim.advance(times[i:i + BATCH])
+                with stop.interruptible():
+                    samples = sim.advance(times[i:i + BATCH])
                 step_wall += time.perf_counter() - w0
                 written += record(samples)
+                if len(samples):
+                    t_recorded = float(samples.t[-1])
                 if progress:
                     progress(sim.t, scenario.duration)
                 if sim.status != "ok":
                     break
-                if _stop_requested:
-                    status = "interrupted"
-                    break
-        except KeyboardInterrupt:         # Ctrl-C without our handler: keep what was recorded
+        except KeyboardInterrupt as exc:  # Interrupted, or Ctrl-C without a StopSignals
             status = "interrupted"
+            signum = getattr(exc, "signum", signal.SIGINT)
         summary = {
-            "status": status or sim.status, "t_end": sim.t, "samples": written,
+            "status": status or sim.status,
+            "t_end": t_recorded if status else sim.t, "samples": written,
             "steps": sim.steps_taken, "wall_s": time.perf_counter() - wall0,
             "step_wall_s": step_wall,
             "real_time_factor": sim.t / step_wall if step_wall > 0 else float("inf"),
             "version": __version__,
         }
+        if signum is not None:
+            summary["signal"] = signal.Signals(signum).name
+        elif summary["status"] != "ok":
+            summary["stop"] = _why_stopped(sim, summary["status"])
         rec.add_metadata("run", {k: str(v) for k, v in summary.items()})
+    finally:
+        rec.close()                       # the file is finished however the run ended
     return summary
 
 
-_stop_requested = False
-
-
-def _interrupt(signum, frame):
-    """SIGINT/SIGTERM: stop after the batch in hand, so every recorded sample is whole."""
-    global _stop_requested
-    _stop_requested = True
+def _why_stopped(sim, status):
+    """A model that stopped early, in words: with two bodies, their lengths, and for a body
+    vanished, which one."""
+    if sim.scenario.method.formulation != "vb-vfe" or 0 in sim.elements:
+        return status
+    la, lb, _ = sim.body_lengths()
+    lengths = f"L_A = {la:.6g} m, L_B = {lb:.6g} m"
+    if status != "body vanished":
+        return f"{status} ({lengths})"
+    body = "A (from the top)" if la <= lb else "B (to the bottom)"
+    if min(la, lb) > 0.0:                 # the global time map ran out before the body did
+        return f"body vanished: the step of the short body {body} fell to 0 ({lengths})"
+    return (f"body {body} vanished ({lengths}): method.alpha took the internal boundary off "
+            "the tether")
 
 
 def main(argv=None):
@@ -87,20 +149,37 @@ def main(argv=None):
     except (ScenarioError, OSError) as exc:
         print(f"vbvfe-sim: {args.scenario}: {exc}", file=sys.stderr)
         return 2
-    signal.signal(signal.SIGTERM, _interrupt)
-    signal.signal(signal.SIGINT, _interrupt)
-    summary = run_scenario(scenario, args.out)
-    print(f"{args.out}: {summary['samples']} samples to t = {summary['t_end']:.6g} s, "
+    stop = StopSignals()
+    previous = {sig: signal.signal(sig, stop) for sig in (signal.SIGINT, signal.SIGTERM)}
+    try:
+        try:
+            summary = run_scenario(scenario, args.out, stop=stop)
+        except Interrupted as exc:
+            print(f"vbvfe-sim: stopped by {signal.Signals(exc.signum).name} before the first "
+                  "sample; nothing recorded", file=sys.stderr)
+            return 128 + exc.signum
+        return _report(summary, args.out)
+    finally:
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
+
+
+def _report(summary, out):
+    """Print the summary line (and where a run that did not finish stopped); the exit code:
+    0 finished, 3 the model stopped early, 128 + the signal's number when stopped by one
+    (130 SIGINT, 143 SIGTERM)."""
+    print(f"{out}: {summary['samples']} samples to t = {summary['t_end']:.6g} s, "
           f"{summary['steps']} steps, status {summary['status']}, "
           f"real-time factor {summary['real_time_factor']:.3g} (stepping only), "
           f"wall {summary['wall_s']:.3g} s")
     if summary["status"] == "interrupted":
-        print(f"vbvfe-sim: interrupted at t = {summary['t_end']:.6g} s; {args.out} is complete "
-              "up to there", file=sys.stderr)
-        return 130
+        name = summary.get("signal", "SIGINT")
+        print(f"vbvfe-sim: stopped by {name} at t = {summary['t_end']:.6g} s; {out} is "
+              "complete up to there", file=sys.stderr)
+        return 128 + signal.Signals[name]
     if summary["status"] != "ok":
-        print(f"vbvfe-sim: the model stopped early ({summary['status']} at t = "
-              f"{summary['t_end']:.6g} s); the recording holds everything up to there",
+        print(f"vbvfe-sim: the model stopped early at t = {summary['t_end']:.6g} s: "
+              f"{summary['stop']}; the recording holds everything up to there",
               file=sys.stderr)
         return 3
     return 0
