@@ -62,13 +62,15 @@ def _value(v):
     return str(v)
 
 
-def start_node(domain, params=None, params_file=PARAMS_FILE, exe=None, log=None):
-    """sim_node with the shipped parameter file and overrides {name: value}."""
+def start_node(domain, params=None, params_file=PARAMS_FILE, exe=None, log=None, ros_args=()):
+    """sim_node with the shipped parameter file and overrides {name: value}; ros_args: more
+    ROS arguments, e.g. ("-r", "__ns:=/uav1")."""
     cmd = [exe or executable("sim_node"), "--ros-args"]
     if params_file:
         cmd += ["--params-file", params_file]
     for k, v in (params or {}).items():
         cmd += ["-p", f"{k}:={_value(v)}"]
+    cmd += list(ros_args)
     out = open(log, "w") if log else subprocess.DEVNULL
     return subprocess.Popen(cmd, env=node_env(domain), stdout=out, stderr=subprocess.STDOUT)
 
@@ -124,6 +126,21 @@ class Client:
         self.pose_pub = self.node.create_publisher(PoseStamped, "/drone/pose", 100)
         self.water_pub = self.node.create_publisher(Float64, "/water_level", 100)
         self._pose_cls, self._float_cls = PoseStamped, Float64
+
+    def listen(self, namespace, topic):
+        """Subscribe an output (a key of OUTPUTS, its name at the root) of the node in
+        `namespace` ("/uav1"); its messages go to received[namespace + topic]."""
+        import importlib
+        module, name = self.OUTPUTS[topic]
+        full = namespace.rstrip("/") + topic
+        cls = getattr(importlib.import_module(module), name)
+        self.node.create_subscription(cls, full, self._keep(full), 50)
+        return full
+
+    def publisher(self, topic):
+        """A publisher of an input ("/uav1/drone/pose", "/uav1/water_level")."""
+        cls = self._pose_cls if topic.endswith("/drone/pose") else self._float_cls
+        return self.node.create_publisher(cls, topic, 100)
 
     def _keep(self, topic):
         def cb(msg):
@@ -185,24 +202,27 @@ class Client:
         c = self.received["/clock"][0]
         return c.clock.sec + 1e-9 * c.clock.nanosec
 
-    def pose(self, x, z, stamp=None, y=0.0, w=1.0):
+    def pose(self, x, z, stamp=None, y=0.0, w=1.0, frame_id="world", pub=None):
+        """A pose on /drone/pose (or on `pub`, a publisher())."""
         msg = self._pose_cls()
-        msg.header.frame_id = "world"
+        msg.header.frame_id = frame_id
         if stamp is not None:
             sec = int(stamp // 1)
             msg.header.stamp.sec, msg.header.stamp.nanosec = sec, int(round((stamp - sec) * 1e9))
         msg.pose.position.x, msg.pose.position.y, msg.pose.position.z = float(x), float(y), float(z)
         msg.pose.orientation.w = float(w)
-        self.pose_pub.publish(msg)
+        (pub or self.pose_pub).publish(msg)
 
-    def water(self, level):
-        self.water_pub.publish(self._float_cls(data=float(level)))
+    def water(self, level, pub=None):
+        (pub or self.water_pub).publish(self._float_cls(data=float(level)))
 
-    def diagnostics(self):
-        d = self.received["/diagnostics"]
-        if not d:
+    def diagnostics(self, name=None):
+        """The latest /diagnostics status (of the node whose status is `name`, if given) as
+        {key: value}, with _level and _message; None before the first."""
+        status = next((m.status[0] for m in reversed(self.received["/diagnostics"])
+                       if name is None or m.status[0].name == name), None)
+        if status is None:
             return None
-        status = d[-1].status[0]
         out = {kv.key: kv.value for kv in status.values}
         out["_level"] = status.level[0] if isinstance(status.level, bytes) else status.level
         out["_message"] = status.message

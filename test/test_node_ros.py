@@ -407,3 +407,60 @@ def test_lowering_the_drone_into_the_water_makes_body_b_appear(session):
     junction = [m for m in client.received["/tether/markers"][-1].markers if m.id == 2][0]
     assert junction.action == 0 and abs(junction.pose.position.z) < 0.01
     assert np.isfinite(_force_z(client.received["/tether/top_force"])).all()
+
+
+# --- names, namespaces and frames ---------------------------------------------------------
+def test_two_nodes_in_two_namespaces_run_side_by_side_on_one_domain(tmp_path):
+    """The node's topic names are relative: `-r __ns:=/uav1` moves them all but /clock and
+    /diagnostics.  Two nodes (payloads of 0.5 and 1 kg) in /uav1 and /uav2 on one domain: each
+    one's top force arrives on its own name with its own value, nothing on the root names, an
+    input sent to one namespace reaches that node alone, and each node's /diagnostics status
+    names it."""
+    domain = new_domain()
+    client = Client(domain)
+    masses = {"/uav1": 0.5, "/uav2": 1.0}
+    procs = []
+    try:
+        for ns, mass in masses.items():
+            client.listen(ns, "/tether/top_force")
+            client.listen(ns, "/tether/top_pose")
+            procs.append(start_node(domain, {**HOVER, "bottom.mass": mass, "diagnostics_rate": 5.0},
+                                    log=str(tmp_path / f"{ns[1:]}.log"),
+                                    ros_args=("-r", f"__ns:={ns}")))
+        names = {ns: f"{ns[1:]}/sim_node: tether simulation" for ns in masses}
+
+        def running():
+            return (all(len(client.received[f"{ns}/tether/top_force"]) > 20 for ns in masses)
+                    and all(client.diagnostics(n) for n in names.values()))
+        assert client.spin_until(running, 120.0), (
+            {topic: len(msgs) for topic, msgs in client.received.items()},
+            {p.name: p.read_text()[-2000:] for p in tmp_path.glob("*.log")})
+        assert client.received["/clock"]                          # /clock stays absolute
+        for topic in Client.OUTPUTS:                              # the rest moved
+            if topic not in ("/clock", "/diagnostics"):
+                assert not client.received[topic], f"something on {topic} at the root"
+        for ns, mass in masses.items():
+            late = _force_z(client.received[f"{ns}/tether/top_force"][-10:])
+            expected = hover_top_force(configure({**HOVER, "bottom.mass": mass}).values, 4.0)
+            assert abs(late.mean() / expected - 1) < 0.03, (ns, late.mean(), expected)
+        # a pose for /uav1 moves /uav1's top alone, a water level for /uav2 reaches /uav2 alone
+        pose1, water2 = client.publisher("/uav1/drone/pose"), client.publisher("/uav2/water_level")
+
+        def top_x(ns):
+            return client.received[f"{ns}/tether/top_pose"][-1].pose.position.x
+        assert client.deliver(lambda: client.pose(0.05, 4.0, pub=pose1),
+                              lambda: abs(top_x("/uav1") - 0.05) < 1e-3, 60.0)
+        assert client.deliver(lambda: client.water(0.0, pub=water2), lambda: int(
+            client.diagnostics(names["/uav2"])["input.water_level.accepted"]) >= 1, 60.0)
+        seen = len(client.received["/diagnostics"])
+        assert client.spin_until(lambda: any(m.status[0].name == names["/uav1"] for m in
+                                             client.received["/diagnostics"][seen:]), 30.0)
+        d1, d2 = client.diagnostics(names["/uav1"]), client.diagnostics(names["/uav2"])
+        assert int(d1["input.pose.accepted"]) >= 1 and d2["input.pose.accepted"] == "0"
+        assert d1["input.water_level.accepted"] == "0"
+        assert top_x("/uav2") == 0.0
+    finally:
+        for p in procs:
+            stop(p)
+        client.close()
+

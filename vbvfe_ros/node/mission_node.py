@@ -1,8 +1,9 @@
 """mission_node: flies a scenario's top trajectory through the topics a flight stack would use.
 
-On every /clock (the simulator's time t) it publishes /drone/pose for t + `lead`, stamped with
+On every /clock (the simulator's time t) it publishes drone/pose for t + `lead`, stamped with
 that time, and the water level (`water.level` of the scenario, a number or a [[t, z], ...]
-table) on /water_level.  Useful to drive sim_node without a flight stack, and for tests.  It
+table) on water_level.  Both names are relative, like sim_node's: in a namespace (`-r
+__ns:=/uav1`) it flies the sim_node of that namespace.  Useful to drive sim_node without a flight stack, and for tests.  It
 exits `linger` s after the trajectory's end.  With sim_node in lockstep the pair runs as fast as
 the simulation can, deterministically.
 """
@@ -90,8 +91,8 @@ def main(args=None):
         node.destroy_node()
         rclpy.try_shutdown()
         return 2
-    pose_pub = node.create_publisher(PoseStamped, "/drone/pose", 10)
-    water_pub = node.create_publisher(Float64, "/water_level", 10)
+    pose_pub = node.create_publisher(PoseStamped, "drone/pose", 10)
+    water_pub = node.create_publisher(Float64, "water_level", 10)
     state = {"last": -1.0, "done": False, "sent": 0.0}
 
     def on_clock(msg):

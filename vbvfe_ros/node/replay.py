@@ -6,6 +6,10 @@ The bytes go out exactly as they were received, in the order they were received.
 node to have handled it (its /clock at the pose's stamp, or its /diagnostics counting the
 pose), and each water level by a short pause, so the node sees the same inputs in the same order at
 the same simulated times: its outputs repeat the recorded ones bit for bit.
+
+The inputs go out on drone/pose and water_level, relative names like the node's: ROS arguments
+after the others (`vbvfe-replay BAG --lockstep --ros-args -r __ns:=/uav1`) send them to the
+node of a namespace.
 """
 import argparse
 import os
@@ -17,6 +21,15 @@ from .inputs import POSE_REASONS
 from .messages import message_class
 
 INPUTS = {"/drone/pose": "geometry_msgs/msg/PoseStamped", "/water_level": "std_msgs/msg/Float64"}
+
+
+def split_ros_args(argv):
+    """(this program's arguments, the ROS arguments): everything from --ros-args on is rclpy's."""
+    argv = list(sys.argv[1:] if argv is None else argv)
+    if "--ros-args" in argv:
+        i = argv.index("--ros-args")
+        return argv[:i], argv[i:]
+    return argv, []
 
 
 def main(argv=None):
@@ -32,6 +45,7 @@ def main(argv=None):
                         help="--lockstep: go on when a pose has neither moved the node's clock "
                              "nor been counted in its /diagnostics after this long (s): it was "
                              "lost")
+    argv, ros_args = split_ros_args(argv)
     args = parser.parse_args(argv)
     try:
         inputs = raw_messages(args.recording, set(INPUTS))
@@ -47,9 +61,11 @@ def main(argv=None):
     from diagnostic_msgs.msg import DiagnosticArray
     from rosgraph_msgs.msg import Clock
 
-    rclpy.init(args=None)
+    rclpy.init(args=["vbvfe-replay", *ros_args])
     node = rclpy.create_node("vbvfe_replay")
-    pubs = {t: node.create_publisher(message_class(mt), t, 50) for t, mt in INPUTS.items()}
+    # recorded by their root names; sent in the namespace this process runs in
+    pubs = {t: node.create_publisher(message_class(mt), t.lstrip("/"), 50)
+            for t, mt in INPUTS.items()}
     pose_cls = message_class(INPUTS["/drone/pose"])
     clock = {"t": None, "handled": None, "rejected": 0}
 

@@ -1,9 +1,11 @@
 """sim_node: the live ROS 2 node.  `ros2 run vbvfe_ros sim_node --ros-args --params-file F`.
 
-Subscribes /drone/pose (geometry_msgs/PoseStamped) and /water_level (std_msgs/Float64);
-publishes /tether/nodes, /tether/tension, /tether/top_force, /tether/boundary,
-/tether/top_pose, /tether/markers, /clock and /diagnostics; records every stream (the inputs
-as the bytes received) to a rosbag2 directory when `record` is set.  See README.md.
+Subscribes drone/pose (geometry_msgs/PoseStamped) and water_level (std_msgs/Float64);
+publishes tether/nodes, tether/tension, tether/top_force, tether/boundary, tether/bodies,
+tether/top_pose, tether/markers, /clock and /diagnostics.  The names are relative, so that
+`-r __ns:=/uav1` (or a launch file's namespace) moves them; /clock and /diagnostics stay
+absolute, as ROS expects them.  Records every stream (the inputs as the bytes received) to a
+rosbag2 directory when `record` is set.  See docs/node.md.
 """
 import gc
 import json
@@ -29,6 +31,8 @@ METADATA_EVERY = 2.0
 #: on a loaded machine must not drop the poses that wait (2 s of a 50 Hz flight stack)
 INPUT_DEPTH = 100
 
+#: the streams by the names they have at the root namespace (and in a recording, wherever the
+#: node runs); on DDS they are resolved in the node's namespace (ros_name)
 OUTPUT_TYPES = {
     "/tether/nodes": "geometry_msgs/msg/PoseArray",
     "/tether/tension": "std_msgs/msg/Float64MultiArray",
@@ -40,6 +44,18 @@ OUTPUT_TYPES = {
     "/clock": "rosgraph_msgs/msg/Clock",
     "/diagnostics": "diagnostic_msgs/msg/DiagnosticArray",
 }
+INPUT_TYPES = {
+    "/water_level": "std_msgs/msg/Float64",
+    "/drone/pose": "geometry_msgs/msg/PoseStamped",
+}
+#: topics that stay absolute in any namespace: sim time is /clock for every node that uses it,
+#: and diagnostics aggregators listen on /diagnostics
+ABSOLUTE = ("/clock", "/diagnostics")
+
+
+def ros_name(topic):
+    """The name the node gives a stream on DDS: relative to its namespace, except ABSOLUTE."""
+    return topic if topic in ABSOLUTE else topic.lstrip("/")
 
 
 def declare_parameters(node):
@@ -95,6 +111,8 @@ class SimNode:
         self.lockstep = config["lockstep"]
         self.recorder = None
         self.errors = {}                             # unexpected errors in callbacks, by kind
+        # "sim_node" at the root, "uav1/sim_node" in /uav1: two nodes on one /diagnostics
+        self.qualified_name = node.get_fully_qualified_name().lstrip("/")
         if config["record"]:
             from ..io.rosbag2 import Rosbag2Recorder
             self.recorder = Rosbag2Recorder(config["record"])
@@ -102,8 +120,11 @@ class SimNode:
                                                     "source": "sim_node parameters"})
             self.recorder.add_metadata("parameters", {k: json.dumps(v)
                                                       for k, v in config.values.items()})
-            self.recorder.add_metadata("node", {"version": __version__, "name": NAME})
-        self.pubs = {topic: node.create_publisher(message_class(t), topic, 10)
+            # the streams are recorded by their root names (OUTPUT_TYPES); where the node ran:
+            self.recorder.add_metadata("node", {"version": __version__, "name": NAME,
+                                                "fully_qualified_name": self.qualified_name,
+                                                "namespace": node.get_namespace()})
+        self.pubs = {topic: node.create_publisher(message_class(t), ros_name(topic), 10)
                      for topic, t in OUTPUT_TYPES.items()}
         self._markers_every = (0 if config["markers_rate"] <= 0
                                else max(1, round(config["publish_rate"] / config["markers_rate"])))
@@ -115,8 +136,10 @@ class SimNode:
         self._pose_cls, self._float_cls = PoseStamped, Float64
         # the water level first: when both wait, the executor takes them in this order, and a
         # mission (mission_node, vbvfe-replay) sends the level before the pose it goes with
-        node.create_subscription(Float64, "/water_level", self._on_water, INPUT_DEPTH, raw=True)
-        node.create_subscription(PoseStamped, "/drone/pose", self._on_pose, INPUT_DEPTH, raw=True)
+        node.create_subscription(Float64, ros_name("/water_level"), self._on_water, INPUT_DEPTH,
+                                 raw=True)
+        node.create_subscription(PoseStamped, ros_name("/drone/pose"), self._on_pose,
+                                 INPUT_DEPTH, raw=True)
         self.steady = Clock(clock_type=ClockType.STEADY_TIME)
         period = 0.001 if self.rtf == 0 else min(max(self.core.period / self.rtf, 0.001), 0.1)
         if not self.lockstep:
@@ -252,7 +275,8 @@ class SimNode:
             level, notes = 2, [f"model stopped: {core.stopped}"]
         message = "; ".join(notes) or "ok"
         self._publish_serialized("/diagnostics",
-                                 diagnostic_array(core.sim.t, f"{NAME}: tether simulation",
+                                 diagnostic_array(core.sim.t,
+                                                  f"{self.qualified_name}: tether simulation",
                                                   level, message, values), core.sim.t)
         if self.lockstep and wall - self._idle_since > 0.5:
             # heartbeat: who waits for /clock sees it
