@@ -128,6 +128,18 @@ def test_the_pose_gate_rejects_each_kind_of_bad_pose():
     assert g.check(1.1, (0, 0, 4.5), q, now=1.1) is None             # 5 m/s is fine
 
 
+def test_the_pose_gate_takes_its_frame_or_none_and_rejects_any_other():
+    g = PoseGate(max_speed=20.0, max_future=0.5, frame_id="world")
+    q = (0.0, 0.0, 0.0, 1.0)
+    assert g.check(1.0, (0, 0, 4), q, now=1.0, frame_id="world") is None
+    assert g.check(1.1, (0, 0, 4), q, now=1.1, frame_id="") is None       # no frame: ours
+    assert g.check(1.2, (0, 0, 4), q, now=1.2, frame_id="map") == "wrong_frame"
+    assert g.check(1.2, (0, 0, 4), q, now=1.2, frame_id="World") == "wrong_frame"
+    # a rejected pose is not remembered: the next one in the frame is measured from 1.1 s
+    assert g.last_t == 1.1
+    assert PoseGate(20.0, 0.5, frame_id="odom").check(1.0, (0, 0, 4), q, 1.0, "odom") is None
+
+
 def test_the_water_gate_rejects_nan_and_spreads_a_jump():
     g = WaterGate(0.0, max_rate=2.0)
     assert g.check(float("nan"), 0.0) == "non_finite"
@@ -199,6 +211,24 @@ def test_bad_inputs_are_counted_and_the_simulation_goes_on_with_finite_outputs()
     topics = {t for t, _ in out}
     assert {"/tether/nodes", "/tether/tension", "/tether/top_force", "/tether/boundary",
             "/tether/top_pose", "/clock"} <= topics
+
+
+def test_a_pose_in_another_frame_is_counted_logged_once_and_not_flown():
+    config = configure({"top.fixed": [0.0, 0.0, 4.0]})
+    logs = []
+    core = SimCore(config, lambda *a: None, lambda level, text: logs.append((level, text)))
+    q = (0.0, 0.0, 0.0, 1.0)
+    core.run_until(0.1)
+    for k in range(3):
+        assert core.on_pose(None, (0.1, 0.0, 4.0), q, "map") == "wrong_frame"
+    core.run_until(0.5)
+    values = core.status_values()[0]
+    assert values["input.pose.wrong_frame"] == "3" and values["input.pose.accepted"] == "0"
+    frame_logs = [text for _, text in logs if "frame" in text]
+    assert len(frame_logs) == 1 and "'map'" in frame_logs[0] and "'world'" in frame_logs[0]
+    assert abs(core.last.positions[0, 0, 0]) < 1e-9                # the top did not move
+    assert core.on_pose(None, (0.1, 0.0, 4.0), q, "world") is None
+    assert core.on_pose(None, (0.1, 0.0, 4.0), q, "") is None
 
 
 @pytest.mark.parametrize("integrator", ["rk4", "generalized-alpha"])

@@ -464,3 +464,30 @@ def test_two_nodes_in_two_namespaces_run_side_by_side_on_one_domain(tmp_path):
             stop(p)
         client.close()
 
+
+def test_a_pose_in_another_frame_is_rejected_counted_and_logged_once(session, tmp_path):
+    """frame_id odom: poses stamped in `world` are rejected (input.pose.wrong_frame), the
+    first one logged; poses in `odom` or without a frame are flown."""
+    _, client, start = session
+    proc = start({"frame_id": "odom", "diagnostics_rate": 10.0})
+    assert client.spin_until(lambda: client.diagnostics() is not None, 60.0)
+    # the first pose, sent until the node has it: in no frame at all
+    assert client.deliver(lambda: client.pose(0.0, 4.0, frame_id=""),
+                          lambda: _counts(client)["pose.accepted"] >= 1, 60.0)
+    for _ in range(5):
+        client.pose(0.3, 4.0, frame_id="world")
+    assert client.spin_until(lambda: _counts(client)["pose.wrong_frame"] == 5, 60.0), \
+        _counts(client)
+    accepted = _counts(client)["pose.accepted"]
+    assert client.received["/tether/top_pose"][-1].pose.position.x == pytest.approx(0.0, abs=1e-9)
+    client.pose(0.05, 4.0, frame_id="odom")
+    assert client.spin_until(
+        lambda: abs(client.received["/tether/top_pose"][-1].pose.position.x - 0.05) < 1e-3
+        and _counts(client)["pose.accepted"] == accepted + 1, 60.0), _counts(client)
+    assert _counts(client)["pose.wrong_frame"] == 5
+    assert client.received["/tether/nodes"][-1].header.frame_id == "odom"
+    assert client.diagnostics()["internal_errors"] == "0"
+    assert stop(proc) == 0
+    log = (tmp_path / "node.log").read_text()
+    lines = [line for line in log.splitlines() if "wrong frame" in line]
+    assert len(lines) == 1 and "'world'" in lines[0] and "'odom'" in lines[0], log

@@ -28,7 +28,8 @@ class SimCore:
         top = config["top.fixed"]
         self.filter = TopFilter((top[0], top[2]), config["input.smoothing_time"],
                                 config["input.timeout"])
-        self.pose_gate = PoseGate(config["input.max_speed"], config["input.max_future"])
+        self.pose_gate = PoseGate(config["input.max_speed"], config["input.max_future"],
+                                  config["frame_id"])
         # the first pose must not jump away from the configured top faster than max_speed
         self.pose_gate.last_t, self.pose_gate.last_p = 0.0, np.array(top, dtype=float)
         self.water_gate = WaterGate(config["water.level"], config["water.max_rate"])
@@ -44,20 +45,23 @@ class SimCore:
         self._emit_sample(self.sim.sample_now())
 
     # --- inputs -------------------------------------------------------------------------
-    def reject(self, kind, reason):
-        """Count (and the first time log) a rejected input of a kind."""
+    def reject(self, kind, reason, detail=""):
+        """Count (and the first time log, with `detail`) a rejected input of a kind."""
         key = f"{kind}.{reason}"
         self.counts[key] += 1
         if self.counts[key] == 1:           # once per kind; /diagnostics counts the rest
-            self.log("warn", f"{kind}: {reason.replace('_', ' ')} input rejected "
+            self.log("warn", f"{kind}: {reason.replace('_', ' ')} input rejected"
+                             f"{' (' + detail + ')' if detail else ''} "
                              "(further ones are counted in /diagnostics, not logged)")
 
-    def on_pose(self, stamp, position, orientation):
-        """A received pose; stamp in s or None (a zero stamp).  Returns the rejection
-        reason or None."""
-        reason = self.pose_gate.check(stamp, position, orientation, self.sim.t)
+    def on_pose(self, stamp, position, orientation, frame_id=""):
+        """A received pose; stamp in s or None (a zero stamp), frame_id its header's.
+        Returns the rejection reason or None."""
+        reason = self.pose_gate.check(stamp, position, orientation, self.sim.t, frame_id)
         if reason is not None:
-            self.reject("pose", reason)
+            detail = (f"frame '{frame_id}', not frame_id '{self.frame_id}' or empty"
+                      if reason == "wrong_frame" else "")
+            self.reject("pose", reason, detail)
             return reason
         t = self.sim.t if stamp is None else stamp
         self.filter.set_target((position[0], position[2]), t)

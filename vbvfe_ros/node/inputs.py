@@ -11,7 +11,8 @@ import math
 import numpy as np
 
 #: reasons an input is rejected (the keys of the counters in /diagnostics)
-POSE_REASONS = ("non_finite", "absurd", "out_of_order", "from_future", "too_fast")
+POSE_REASONS = ("wrong_frame", "non_finite", "absurd", "out_of_order", "from_future",
+                "too_fast")
 WATER_REASONS = ("non_finite", "absurd", "jump")   # a jump is slewed, not dropped
 #: coordinates beyond this (m) are absurd for a tethered drone
 ABSURD = 1.0e5
@@ -80,17 +81,23 @@ def _finite(values):
 
 
 class PoseGate:
-    """Accepts a pose (stamp, position, orientation) or names what is wrong with it."""
+    """Accepts a pose (stamp, position, orientation, frame) or names what is wrong with it.
+    A pose must be in `frame_id` (the node's frame) or say no frame at all (empty): the node
+    does not transform, so a pose in any other frame is rejected, not read as if it were in
+    frame_id."""
 
-    def __init__(self, max_speed, max_future):
+    def __init__(self, max_speed, max_future, frame_id="world"):
         self.max_speed = float(max_speed)
         self.max_future = float(max_future)
+        self.frame_id = str(frame_id)
         self.last_t = None
         self.last_p = None
 
-    def check(self, stamp, position, orientation, now):
+    def check(self, stamp, position, orientation, now, frame_id=""):
         """None if accepted (and remembered), else a reason from POSE_REASONS.  stamp is the
-        header stamp in s (None: unstamped, taken as now)."""
+        header stamp in s (None: unstamped, taken as now); frame_id the header's."""
+        if frame_id and frame_id != self.frame_id:
+            return "wrong_frame"
         if not _finite(list(position) + list(orientation)) or (
                 stamp is not None and not math.isfinite(stamp)):
             return "non_finite"

@@ -215,7 +215,8 @@ class SimNode:
         st = msg.header.stamp
         stamp = None if st.sec == 0 and st.nanosec == 0 else st.sec + 1e-9 * st.nanosec
         p, o = msg.pose.position, msg.pose.orientation
-        reason = self.core.on_pose(stamp, (p.x, p.y, p.z), (o.x, o.y, o.z, o.w))
+        reason = self.core.on_pose(stamp, (p.x, p.y, p.z), (o.x, o.y, o.z, o.w),
+                                   msg.header.frame_id)
         if self.lockstep and reason is None:
             target = now + self.core.period if stamp is None else stamp
             self.core.run_until(target)
