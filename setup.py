@@ -22,6 +22,8 @@ setup(
         ("share/" + package_name, ["package.xml"]),
         ("share/" + package_name + "/config", sorted(glob("config/*.yaml"))),
         ("share/" + package_name + "/config/scenarios", sorted(glob("config/scenarios/*.yaml"))),
+        # ros2 launch vbvfe_ros sim.launch.yaml (or sim.launch.py)
+        ("share/" + package_name + "/launch", sorted(glob("launch/*.launch.*"))),
     ],
     python_requires=">=3.10",
     install_requires=[
@@ -52,6 +54,7 @@ setup(
             "rosbags",
             # `colcon build` of this package, as on a ROS 2 install (the test of `ros2 run`)
             "colcon-core",
+            "colcon-bash",
             "colcon-ros",
             "colcon-python-setup-py",
             "colcon-library-path",

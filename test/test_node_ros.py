@@ -271,6 +271,8 @@ def colcon_install(tmp_path_factory):
     built = subprocess.run([colcon, "build"], cwd=ws, env=env,
                            capture_output=True, text=True, timeout=600)
     assert built.returncode == 0, built.stdout + built.stderr
+    # what `source install/setup.bash` needs (colcon-bash writes it)
+    assert (ws / "install" / "setup.bash").is_file(), sorted(os.listdir(ws / "install"))
     return ws / "install"
 
 
@@ -291,6 +293,8 @@ def test_colcon_build_and_the_ament_index_find_sim_node_and_it_runs(colcon_insta
     assert exe.startswith(str(colcon_install)) and os.access(exe, os.X_OK), exe
     share = colcon_install / "vbvfe_ros" / "share" / "vbvfe_ros" / "config" / "sim_node.yaml"
     assert share.is_file()
+    for launch in ("sim.launch.yaml", "sim.launch.py"):     # where `ros2 launch` finds them
+        assert (colcon_install / "vbvfe_ros" / "share" / "vbvfe_ros" / "launch" / launch).is_file()
     domain = new_domain()
     client = Client(domain)
     env.update(node_env(domain))
@@ -491,3 +495,4 @@ def test_a_pose_in_another_frame_is_rejected_counted_and_logged_once(session, tm
     log = (tmp_path / "node.log").read_text()
     lines = [line for line in log.splitlines() if "wrong frame" in line]
     assert len(lines) == 1 and "'world'" in lines[0] and "'odom'" in lines[0], log
+
