@@ -255,3 +255,31 @@ def test_the_node_documentation_lists_every_parameter_with_its_default():
         text = ("true" if d else "false") if isinstance(d, bool) else (
             f'"{d}"' if isinstance(d, str) else str(d))
         assert documented[p.name] == text, (p.name, documented[p.name], text)
+
+
+# --- the first start's compilation --------------------------------------------------------
+def test_the_compile_watch_announces_a_cold_cache_once_and_is_silent_when_warm(tmp_path,
+                                                                               monkeypatch):
+    """A function of its own (njit, cache=True) in a module of the test's: the first call
+    compiles it (on_first once, counted, timed), a fresh import loads it from the on-disk
+    cache (nothing counted); a function without cache=True is never counted."""
+    import importlib
+    import sys
+
+    from vbvfe_ros.node.compile_watch import CompileWatch
+    name = f"watch_kernels_{os.getpid()}"
+    (tmp_path / f"{name}.py").write_text(
+        "from numba import njit\n\n\n@njit(cache=True)\ndef twice(x):\n    return 2.0 * x\n\n\n"
+        "@njit\ndef thrice(x):\n    return 3.0 * x\n")
+    monkeypatch.syspath_prepend(str(tmp_path))
+    announced = []
+    with CompileWatch(lambda: announced.append(1)) as cold:
+        module = importlib.import_module(name)
+        assert module.twice(1.5) == 3.0 and module.thrice(1.0) == 3.0
+    assert announced == [1] and cold.count == 1 and cold.names == ["twice"]
+    assert cold.seconds > 0.0
+    del sys.modules[name]
+    with CompileWatch(lambda: announced.append(2)) as warm:
+        module = importlib.import_module(name)
+        assert module.twice(2.0) == 4.0
+    assert announced == [1] and warm.count == 0 and warm.seconds == 0.0

@@ -1,6 +1,7 @@
 """sim_node over real DDS: another process (this one) publishes inputs and reads every output.
 Each test has its own ROS_DOMAIN_ID; discovery is localhost only."""
 import os
+import re
 import shutil
 import signal
 import subprocess
@@ -495,4 +496,54 @@ def test_a_pose_in_another_frame_is_rejected_counted_and_logged_once(session, tm
     log = (tmp_path / "node.log").read_text()
     lines = [line for line in log.splitlines() if "wrong frame" in line]
     assert len(lines) == 1 and "'world'" in lines[0] and "'odom'" in lines[0], log
+
+
+# --- first start -------------------------------------------------------------------------
+def _wait_for_text(path, text, proc, timeout):
+    """Until `text` is in the file at `path` (a log); False if `proc` ended or time ran out."""
+    end = time.monotonic() + timeout
+    while time.monotonic() < end:
+        if path.exists() and text in path.read_text():
+            return True
+        if proc.poll() is not None:
+            return path.exists() and text in path.read_text()
+        time.sleep(0.2)
+    return False
+
+
+@pytest.mark.slow
+def test_a_cold_start_says_it_compiles_stops_at_sigint_and_a_warm_start_does_not_compile(
+        tmp_path, monkeypatch):
+    """An empty on-disk numba cache (NUMBA_CACHE_DIR): the node logs a line before it
+    compiles; SIGINT then stops it at once (no minute of compiling first), the recording it
+    began finished.  The next start compiles, with a line saying how long it took; the one
+    after loads everything from the cache and says nothing of compiling."""
+    from vbvfe_ros import __version__
+    domain = new_domain()
+    # start_node's environment is this process's
+    monkeypatch.setenv("NUMBA_CACHE_DIR", str(tmp_path / "numba_cache"))
+    log = tmp_path / "a.log"
+    proc = start_node(domain, {**HOVER, "record": str(tmp_path / "bag")}, log=str(log))
+    assert _wait_for_text(log, "compiling the numba kernels", proc, 300.0), log.read_text()
+    asked = time.monotonic()
+    assert stop(proc, signal.SIGINT, timeout=60) == 0, log.read_text()
+    assert time.monotonic() - asked < 30.0
+    text = log.read_text()
+    assert "stopped while starting" in text and "recording finished" in text, text
+    assert "Traceback" not in text
+    assert (tmp_path / "bag" / "metadata.yaml").is_file()
+    runs = {}
+    for name in ("b", "c"):
+        log = tmp_path / f"{name}.log"
+        proc = start_node(domain, HOVER, log=str(log))
+        try:
+            # the start-up line comes after the kernels are ready
+            assert _wait_for_text(log, f"sim_node {__version__}:", proc, 600.0), \
+                log.read_text()
+        finally:
+            assert stop(proc) == 0
+        runs[name] = log.read_text()
+    assert "compiling the numba kernels" in runs["b"], runs["b"]
+    assert re.search(r"numba kernels compiled in \d+\.\d s \(\d+ functions\)", runs["b"])
+    assert "compiling" not in runs["c"] and "compiled" not in runs["c"], runs["c"]
 

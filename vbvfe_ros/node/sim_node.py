@@ -16,6 +16,7 @@ import traceback
 
 from .. import __version__
 from ..outputs import to_3d
+from .compile_watch import CompileWatch
 from .core import SimCore
 from .messages import clock_cdr, diagnostic_array, marker_array, message_class
 from .params import PARAMETERS, ParameterError, configure
@@ -130,7 +131,18 @@ class SimNode:
                                else max(1, round(config["publish_rate"] / config["markers_rate"])))
         self.log = node.get_logger()
         self.core = None                             # SimCore emits its first sample at once
-        self.core = SimCore(config, self._emit, self._log)
+        # the first start compiles the kernels (numba's on-disk cache is cold): say so before
+        # the wait, and how long it took after
+        try:
+            with CompileWatch(lambda: self.log.info(
+                    "compiling the numba kernels (first start only, about a minute)...")) as watch:
+                self.core = SimCore(config, self._emit, self._log)
+        except BaseException:
+            self.close()             # e.g. SIGINT while compiling: a recording begun is finished
+            raise
+        if watch.count:
+            self.log.info(f"numba kernels compiled in {watch.seconds:.1f} s ({watch.count} "
+                          "functions); later starts load them from the on-disk cache")
         from geometry_msgs.msg import PoseStamped
         from std_msgs.msg import Float64
         self._pose_cls, self._float_cls = PoseStamped, Float64
@@ -295,19 +307,30 @@ class SimNode:
 
 def main(args=None):
     # SIGINT and SIGTERM only ask the spin loop to stop: rclpy's own handlers would raise
-    # KeyboardInterrupt inside whatever callback runs, e.g. while the recorder writes a chunk
+    # KeyboardInterrupt inside whatever callback runs, e.g. while the recorder writes a chunk.
+    # While the node starts (the first start compiles for a minute) they stop it at once.
     stop = []
-    previous = {sig: signal.signal(sig, lambda signum, frame: stop.append(signum))
-                for sig in (signal.SIGINT, signal.SIGTERM)}
+    starting = [True]
+
+    def on_signal(signum, frame):
+        stop.append(signum)
+        if starting[0]:
+            starting[0] = False        # once: a second signal must not cut the clean-up short
+            raise KeyboardInterrupt
+    previous = {sig: signal.signal(sig, on_signal) for sig in (signal.SIGINT, signal.SIGTERM)}
     try:
-        return _run(args, stop)
+        return _run(args, stop, starting)
+    except KeyboardInterrupt:          # a signal before rclpy was up
+        print(f"{NAME}: stopped while starting", file=sys.stderr)
+        return 0
     finally:
         for sig, handler in previous.items():
             signal.signal(sig, handler)
 
 
-def _run(args, stop):
-    """Start the node and spin it until `stop` is not empty; 0, or 2 when it cannot start."""
+def _run(args, stop, starting):
+    """Start the node and spin it until `stop` is not empty; 0, or 2 when it cannot start.
+    starting[0] is set False once the node spins."""
     import rclpy
     from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
     from rclpy.exceptions import ParameterException
@@ -318,22 +341,31 @@ def _run(args, stop):
     except Exception as exc:               # noqa: BLE001 - e.g. a parameter file that is not YAML
         print(f"{NAME}: cannot start: {exc}", file=sys.stderr)
         return 2
-    node = rclpy.create_node(NAME)
+    node = None
     try:
+        node = rclpy.create_node(NAME)
         unknown = unknown_parameters(node)
         if unknown:
             raise ParameterError(unknown[0], "no such parameter (a typo?); the parameters are "
                                              "listed in docs/node.md")
         config = configure(declare_parameters(node))
         sim_node = SimNode(node, config)
+        executor = SingleThreadedExecutor()
+        executor.add_node(node)
+        starting[0] = False
     except (ParameterError, ParameterException, FileExistsError) as exc:
         print(f"{NAME}: {exc}", file=sys.stderr)
-        node.get_logger().fatal(f"refusing to start: {exc}")
-        node.destroy_node()
+        if node is not None:
+            node.get_logger().fatal(f"refusing to start: {exc}")
+            node.destroy_node()
         rclpy.try_shutdown()
         return 2
-    executor = SingleThreadedExecutor()
-    executor.add_node(node)
+    except KeyboardInterrupt:
+        print(f"{NAME}: stopped while starting", file=sys.stderr)
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()
+        return 0
     gc.freeze()        # what start-up built stays: the collector's full passes skip it (jitter)
     try:
         while not stop:                    # a signal ends the loop after the callback it hit
