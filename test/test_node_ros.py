@@ -547,3 +547,54 @@ def test_a_cold_start_says_it_compiles_stops_at_sigint_and_a_warm_start_does_not
     assert re.search(r"numba kernels compiled in \d+\.\d s \(\d+ functions\)", runs["b"])
     assert "compiling" not in runs["c"] and "compiled" not in runs["c"], runs["c"]
 
+
+# --- Ctrl-C on vbvfe-fly ------------------------------------------------------------------
+LONG_MISSION = MISSION.replace("duration: 3.0", "duration: 600.0").replace(
+    "[3, 0.3, 0, 3.5]]", "[600, 0.3, 0, 3.5]]")
+
+
+def test_ctrl_c_on_vbvfe_fly_prints_what_was_flown_and_where_the_recording_is(tmp_path):
+    """vbvfe-fly on a 600 s mission, interrupted as a terminal's Ctrl-C does (SIGINT to its
+    process group) once the recording has samples: it stops both nodes, and prints the
+    summary of what was flown and where the recording is; no traceback anywhere."""
+    mission = tmp_path / "long.yaml"
+    mission.write_text(LONG_MISSION)
+    params = tmp_path / "params.yaml"                 # the shipped file, the drone at 4 m
+    params.write_text(open(os.path.join(ROOT, "config", "sim_node.yaml")).read().replace(
+        "top.fixed: [0.0, 0.0, 12.0]", "top.fixed: [0.0, 0.0, 4.0]"))
+    out = tmp_path / "flight"
+    domain = new_domain()
+    fly = subprocess.Popen([executable("vbvfe-fly"), "--scenario", str(mission), "--params",
+                            str(params), "--out", str(out), "--domain-id", str(domain)],
+                           env=node_env(domain), stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                           text=True, start_new_session=True)
+    try:
+        import yaml
+
+        def samples():
+            try:
+                meta = yaml.safe_load((out / "metadata.yaml").read_text())
+                return meta["rosbag2_bagfile_information"]["message_count"]
+            except (OSError, TypeError, KeyError, yaml.YAMLError):
+                return 0
+        end = time.monotonic() + 180.0
+        while samples() < 1000 and fly.poll() is None and time.monotonic() < end:
+            time.sleep(0.2)
+        assert fly.poll() is None and samples() >= 1000, samples()
+        os.killpg(fly.pid, signal.SIGINT)                 # what Ctrl-C in a terminal does
+        stdout, stderr = fly.communicate(timeout=120)
+    finally:
+        if fly.poll() is None:
+            os.killpg(fly.pid, signal.SIGKILL)
+            fly.wait()
+    assert fly.returncode == 130, stdout + stderr
+    assert "Traceback" not in stdout + stderr, stdout + stderr
+    assert "context is invalid" not in stderr, stderr     # mission_node's last line went out
+    m = re.search(r"^interrupted: recording: (\S+)  \|  t = (\d+\.\d+) s in .* peak top force "
+                  r"(\d+\.\d+) N", stdout, re.M)
+    assert m, stdout + stderr
+    assert m.group(1) == str(out) and float(m.group(2)) > 0.5
+    assert float(m.group(3)) > 1.0                       # the payload hangs on it
+    assert "recording finished" in stderr                # sim_node closed the bag itself
+    from vbvfe_ros.node.fly import summarize
+    assert summarize(out)["t_end"] == pytest.approx(float(m.group(2)), abs=0.01)

@@ -8,6 +8,7 @@ exits `linger` s after the trajectory's end.  With sim_node in lockstep the pair
 the simulation can, deterministically.
 """
 import os
+import signal
 import sys
 import time
 
@@ -65,6 +66,13 @@ class Mission:
 
 
 def main(args=None):
+    try:
+        return _fly(args)
+    except KeyboardInterrupt:                  # a signal while it started
+        return 0
+
+
+def _fly(args):
     import rclpy
     from rclpy.executors import ExternalShutdownException
     from rcl_interfaces.msg import ParameterDescriptor
@@ -72,7 +80,15 @@ def main(args=None):
     from rosgraph_msgs.msg import Clock
     from std_msgs.msg import Float64
 
-    rclpy.init(args=args)
+    from rclpy.signals import SignalHandlerOptions
+
+    # SIGINT and SIGTERM end the loop below as a KeyboardInterrupt, with the ROS context still
+    # up (rclpy's own handlers would shut it down first: the last log line could not go out)
+    def interrupt(signum, frame):
+        raise KeyboardInterrupt
+    signal.signal(signal.SIGTERM, interrupt)
+    signal.signal(signal.SIGINT, interrupt)
+    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
     node = rclpy.create_node(NAME)
     scenario_path = node.declare_parameter(
         "scenario", default_scenario(),
@@ -128,7 +144,10 @@ def main(args=None):
             rclpy.spin_once(node, timeout_sec=0.1)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
-    node.get_logger().info(f"mission finished at t = {state['last']:.3f} s")
+    for sig in (signal.SIGINT, signal.SIGTERM):  # the clean-up is short: let it finish
+        signal.signal(sig, signal.SIG_IGN)
+    node.get_logger().info(f"mission finished at t = {state['last']:.3f} s" if state["last"] >= 0
+                           else "mission stopped before the first /clock")
     node.destroy_node()
     rclpy.try_shutdown()
     return 0
