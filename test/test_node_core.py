@@ -283,3 +283,10 @@ def test_the_compile_watch_announces_a_cold_cache_once_and_is_silent_when_warm(t
         module = importlib.import_module(name)
         assert module.twice(2.0) == 4.0
     assert announced == [1] and warm.count == 0 and warm.seconds == 0.0
+
+
+def test_vbvfe_replay_hands_the_ros_arguments_after_its_own_to_rclpy():
+    from vbvfe_ros.node.replay import split_ros_args
+    assert split_ros_args(["bag", "--lockstep", "--ros-args", "-r", "__ns:=/uav1"]) == (
+        ["bag", "--lockstep"], ["--ros-args", "-r", "__ns:=/uav1"])
+    assert split_ros_args(["bag", "--rate", "2"]) == (["bag", "--rate", "2"], [])
