@@ -1,6 +1,7 @@
 """sim_node over real DDS: another process (this one) publishes inputs and reads every output.
 Each test has its own ROS_DOMAIN_ID; discovery is localhost only."""
 import os
+import re
 import shutil
 import signal
 import subprocess
@@ -271,6 +272,8 @@ def colcon_install(tmp_path_factory):
     built = subprocess.run([colcon, "build"], cwd=ws, env=env,
                            capture_output=True, text=True, timeout=600)
     assert built.returncode == 0, built.stdout + built.stderr
+    # what `source install/setup.bash` needs (colcon-bash writes it)
+    assert (ws / "install" / "setup.bash").is_file(), sorted(os.listdir(ws / "install"))
     return ws / "install"
 
 
@@ -291,6 +294,8 @@ def test_colcon_build_and_the_ament_index_find_sim_node_and_it_runs(colcon_insta
     assert exe.startswith(str(colcon_install)) and os.access(exe, os.X_OK), exe
     share = colcon_install / "vbvfe_ros" / "share" / "vbvfe_ros" / "config" / "sim_node.yaml"
     assert share.is_file()
+    for launch in ("sim.launch.yaml", "sim.launch.py"):     # where `ros2 launch` finds them
+        assert (colcon_install / "vbvfe_ros" / "share" / "vbvfe_ros" / "launch" / launch).is_file()
     domain = new_domain()
     client = Client(domain)
     env.update(node_env(domain))
@@ -407,3 +412,189 @@ def test_lowering_the_drone_into_the_water_makes_body_b_appear(session):
     junction = [m for m in client.received["/tether/markers"][-1].markers if m.id == 2][0]
     assert junction.action == 0 and abs(junction.pose.position.z) < 0.01
     assert np.isfinite(_force_z(client.received["/tether/top_force"])).all()
+
+
+# --- names, namespaces and frames ---------------------------------------------------------
+def test_two_nodes_in_two_namespaces_run_side_by_side_on_one_domain(tmp_path):
+    """The node's topic names are relative: `-r __ns:=/uav1` moves them all but /clock and
+    /diagnostics.  Two nodes (payloads of 0.5 and 1 kg) in /uav1 and /uav2 on one domain: each
+    one's top force arrives on its own name with its own value, nothing on the root names, an
+    input sent to one namespace reaches that node alone, and each node's /diagnostics status
+    names it."""
+    domain = new_domain()
+    client = Client(domain)
+    masses = {"/uav1": 0.5, "/uav2": 1.0}
+    procs = []
+    try:
+        for ns, mass in masses.items():
+            client.listen(ns, "/tether/top_force")
+            client.listen(ns, "/tether/top_pose")
+            procs.append(start_node(domain, {**HOVER, "bottom.mass": mass, "diagnostics_rate": 5.0},
+                                    log=str(tmp_path / f"{ns[1:]}.log"),
+                                    ros_args=("-r", f"__ns:={ns}")))
+        names = {ns: f"{ns[1:]}/sim_node: tether simulation" for ns in masses}
+
+        def running():
+            return (all(len(client.received[f"{ns}/tether/top_force"]) > 20 for ns in masses)
+                    and all(client.diagnostics(n) for n in names.values()))
+        assert client.spin_until(running, 120.0), (
+            {topic: len(msgs) for topic, msgs in client.received.items()},
+            {p.name: p.read_text()[-2000:] for p in tmp_path.glob("*.log")})
+        assert client.received["/clock"]                          # /clock stays absolute
+        for topic in Client.OUTPUTS:                              # the rest moved
+            if topic not in ("/clock", "/diagnostics"):
+                assert not client.received[topic], f"something on {topic} at the root"
+        for ns, mass in masses.items():
+            late = _force_z(client.received[f"{ns}/tether/top_force"][-10:])
+            expected = hover_top_force(configure({**HOVER, "bottom.mass": mass}).values, 4.0)
+            assert abs(late.mean() / expected - 1) < 0.03, (ns, late.mean(), expected)
+        # a pose for /uav1 moves /uav1's top alone, a water level for /uav2 reaches /uav2 alone
+        pose1, water2 = client.publisher("/uav1/drone/pose"), client.publisher("/uav2/water_level")
+
+        def top_x(ns):
+            return client.received[f"{ns}/tether/top_pose"][-1].pose.position.x
+        assert client.deliver(lambda: client.pose(0.05, 4.0, pub=pose1),
+                              lambda: abs(top_x("/uav1") - 0.05) < 1e-3, 60.0)
+        assert client.deliver(lambda: client.water(0.0, pub=water2), lambda: int(
+            client.diagnostics(names["/uav2"])["input.water_level.accepted"]) >= 1, 60.0)
+        seen = len(client.received["/diagnostics"])
+        assert client.spin_until(lambda: any(m.status[0].name == names["/uav1"] for m in
+                                             client.received["/diagnostics"][seen:]), 30.0)
+        d1, d2 = client.diagnostics(names["/uav1"]), client.diagnostics(names["/uav2"])
+        assert int(d1["input.pose.accepted"]) >= 1 and d2["input.pose.accepted"] == "0"
+        assert d1["input.water_level.accepted"] == "0"
+        assert top_x("/uav2") == 0.0
+    finally:
+        for p in procs:
+            stop(p)
+        client.close()
+
+
+def test_a_pose_in_another_frame_is_rejected_counted_and_logged_once(session, tmp_path):
+    """frame_id odom: poses stamped in `world` are rejected (input.pose.wrong_frame), the
+    first one logged; poses in `odom` or without a frame are flown."""
+    _, client, start = session
+    proc = start({"frame_id": "odom", "diagnostics_rate": 10.0})
+    assert client.spin_until(lambda: client.diagnostics() is not None, 60.0)
+    # the first pose, sent until the node has it: in no frame at all
+    assert client.deliver(lambda: client.pose(0.0, 4.0, frame_id=""),
+                          lambda: _counts(client)["pose.accepted"] >= 1, 60.0)
+    for _ in range(5):
+        client.pose(0.3, 4.0, frame_id="world")
+    assert client.spin_until(lambda: _counts(client)["pose.wrong_frame"] == 5, 60.0), \
+        _counts(client)
+    accepted = _counts(client)["pose.accepted"]
+    assert client.received["/tether/top_pose"][-1].pose.position.x == pytest.approx(0.0, abs=1e-9)
+    client.pose(0.05, 4.0, frame_id="odom")
+    assert client.spin_until(
+        lambda: abs(client.received["/tether/top_pose"][-1].pose.position.x - 0.05) < 1e-3
+        and _counts(client)["pose.accepted"] == accepted + 1, 60.0), _counts(client)
+    assert _counts(client)["pose.wrong_frame"] == 5
+    assert client.received["/tether/nodes"][-1].header.frame_id == "odom"
+    assert client.diagnostics()["internal_errors"] == "0"
+    assert stop(proc) == 0
+    log = (tmp_path / "node.log").read_text()
+    lines = [line for line in log.splitlines() if "wrong frame" in line]
+    assert len(lines) == 1 and "'world'" in lines[0] and "'odom'" in lines[0], log
+
+
+# --- first start -------------------------------------------------------------------------
+def _wait_for_text(path, text, proc, timeout):
+    """Until `text` is in the file at `path` (a log); False if `proc` ended or time ran out."""
+    end = time.monotonic() + timeout
+    while time.monotonic() < end:
+        if path.exists() and text in path.read_text():
+            return True
+        if proc.poll() is not None:
+            return path.exists() and text in path.read_text()
+        time.sleep(0.2)
+    return False
+
+
+@pytest.mark.slow
+def test_a_cold_start_says_it_compiles_stops_at_sigint_and_a_warm_start_does_not_compile(
+        tmp_path, monkeypatch):
+    """An empty on-disk numba cache (NUMBA_CACHE_DIR): the node logs a line before it
+    compiles; SIGINT then stops it at once (no minute of compiling first), the recording it
+    began finished.  The next start compiles, with a line saying how long it took; the one
+    after loads everything from the cache and says nothing of compiling."""
+    from vbvfe_ros import __version__
+    domain = new_domain()
+    # start_node's environment is this process's
+    monkeypatch.setenv("NUMBA_CACHE_DIR", str(tmp_path / "numba_cache"))
+    log = tmp_path / "a.log"
+    proc = start_node(domain, {**HOVER, "record": str(tmp_path / "bag")}, log=str(log))
+    assert _wait_for_text(log, "compiling the numba kernels", proc, 300.0), log.read_text()
+    asked = time.monotonic()
+    assert stop(proc, signal.SIGINT, timeout=60) == 0, log.read_text()
+    assert time.monotonic() - asked < 30.0
+    text = log.read_text()
+    assert "stopped while starting" in text and "recording finished" in text, text
+    assert "Traceback" not in text
+    assert (tmp_path / "bag" / "metadata.yaml").is_file()
+    runs = {}
+    for name in ("b", "c"):
+        log = tmp_path / f"{name}.log"
+        proc = start_node(domain, HOVER, log=str(log))
+        try:
+            # the start-up line comes after the kernels are ready
+            assert _wait_for_text(log, f"sim_node {__version__}:", proc, 600.0), \
+                log.read_text()
+        finally:
+            assert stop(proc) == 0
+        runs[name] = log.read_text()
+    assert "compiling the numba kernels" in runs["b"], runs["b"]
+    assert re.search(r"numba kernels compiled in \d+\.\d s \(\d+ functions\)", runs["b"])
+    assert "compiling" not in runs["c"] and "compiled" not in runs["c"], runs["c"]
+
+
+# --- Ctrl-C on vbvfe-fly ------------------------------------------------------------------
+LONG_MISSION = MISSION.replace("duration: 3.0", "duration: 600.0").replace(
+    "[3, 0.3, 0, 3.5]]", "[600, 0.3, 0, 3.5]]")
+
+
+def test_ctrl_c_on_vbvfe_fly_prints_what_was_flown_and_where_the_recording_is(tmp_path):
+    """vbvfe-fly on a 600 s mission, interrupted as a terminal's Ctrl-C does (SIGINT to its
+    process group) once the recording has samples: it stops both nodes, and prints the
+    summary of what was flown and where the recording is; no traceback anywhere."""
+    mission = tmp_path / "long.yaml"
+    mission.write_text(LONG_MISSION)
+    params = tmp_path / "params.yaml"                 # the shipped file, the drone at 4 m
+    params.write_text(open(os.path.join(ROOT, "config", "sim_node.yaml")).read().replace(
+        "top.fixed: [0.0, 0.0, 12.0]", "top.fixed: [0.0, 0.0, 4.0]"))
+    out = tmp_path / "flight"
+    domain = new_domain()
+    fly = subprocess.Popen([executable("vbvfe-fly"), "--scenario", str(mission), "--params",
+                            str(params), "--out", str(out), "--domain-id", str(domain)],
+                           env=node_env(domain), stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                           text=True, start_new_session=True)
+    try:
+        import yaml
+
+        def samples():
+            try:
+                meta = yaml.safe_load((out / "metadata.yaml").read_text())
+                return meta["rosbag2_bagfile_information"]["message_count"]
+            except (OSError, TypeError, KeyError, yaml.YAMLError):
+                return 0
+        end = time.monotonic() + 180.0
+        while samples() < 1000 and fly.poll() is None and time.monotonic() < end:
+            time.sleep(0.2)
+        assert fly.poll() is None and samples() >= 1000, samples()
+        os.killpg(fly.pid, signal.SIGINT)                 # what Ctrl-C in a terminal does
+        stdout, stderr = fly.communicate(timeout=120)
+    finally:
+        if fly.poll() is None:
+            os.killpg(fly.pid, signal.SIGKILL)
+            fly.wait()
+    assert fly.returncode == 130, stdout + stderr
+    assert "Traceback" not in stdout + stderr, stdout + stderr
+    assert "context is invalid" not in stderr, stderr     # mission_node's last line went out
+    m = re.search(r"^interrupted: recording: (\S+)  \|  t = (\d+\.\d+) s in .* peak top force "
+                  r"(\d+\.\d+) N", stdout, re.M)
+    assert m, stdout + stderr
+    assert m.group(1) == str(out) and float(m.group(2)) > 0.5
+    assert float(m.group(3)) > 1.0                       # the payload hangs on it
+    assert "recording finished" in stderr                # sim_node closed the bag itself
+    from vbvfe_ros.node.fly import summarize
+    assert summarize(out)["t_end"] == pytest.approx(float(m.group(2)), abs=0.01)

@@ -1,9 +1,11 @@
 """sim_node: the live ROS 2 node.  `ros2 run vbvfe_ros sim_node --ros-args --params-file F`.
 
-Subscribes /drone/pose (geometry_msgs/PoseStamped) and /water_level (std_msgs/Float64);
-publishes /tether/nodes, /tether/tension, /tether/top_force, /tether/boundary,
-/tether/top_pose, /tether/markers, /clock and /diagnostics; records every stream (the inputs
-as the bytes received) to a rosbag2 directory when `record` is set.  See README.md.
+Subscribes drone/pose (geometry_msgs/PoseStamped) and water_level (std_msgs/Float64);
+publishes tether/nodes, tether/tension, tether/top_force, tether/boundary, tether/bodies,
+tether/top_pose, tether/markers, /clock and /diagnostics.  The names are relative, so that
+`-r __ns:=/uav1` (or a launch file's namespace) moves them; /clock and /diagnostics stay
+absolute, as ROS expects them.  Records every stream (the inputs as the bytes received) to a
+rosbag2 directory when `record` is set.  See docs/node.md.
 """
 import gc
 import json
@@ -14,6 +16,7 @@ import traceback
 
 from .. import __version__
 from ..outputs import to_3d
+from .compile_watch import CompileWatch
 from .core import SimCore
 from .messages import clock_cdr, diagnostic_array, marker_array, message_class
 from .params import PARAMETERS, ParameterError, configure
@@ -29,6 +32,8 @@ METADATA_EVERY = 2.0
 #: on a loaded machine must not drop the poses that wait (2 s of a 50 Hz flight stack)
 INPUT_DEPTH = 100
 
+#: the streams by the names they have at the root namespace (and in a recording, wherever the
+#: node runs); on DDS they are resolved in the node's namespace (ros_name)
 OUTPUT_TYPES = {
     "/tether/nodes": "geometry_msgs/msg/PoseArray",
     "/tether/tension": "std_msgs/msg/Float64MultiArray",
@@ -40,6 +45,18 @@ OUTPUT_TYPES = {
     "/clock": "rosgraph_msgs/msg/Clock",
     "/diagnostics": "diagnostic_msgs/msg/DiagnosticArray",
 }
+INPUT_TYPES = {
+    "/water_level": "std_msgs/msg/Float64",
+    "/drone/pose": "geometry_msgs/msg/PoseStamped",
+}
+#: topics that stay absolute in any namespace: sim time is /clock for every node that uses it,
+#: and diagnostics aggregators listen on /diagnostics
+ABSOLUTE = ("/clock", "/diagnostics")
+
+
+def ros_name(topic):
+    """The name the node gives a stream on DDS: relative to its namespace, except ABSOLUTE."""
+    return topic if topic in ABSOLUTE else topic.lstrip("/")
 
 
 def declare_parameters(node):
@@ -95,6 +112,8 @@ class SimNode:
         self.lockstep = config["lockstep"]
         self.recorder = None
         self.errors = {}                             # unexpected errors in callbacks, by kind
+        # "sim_node" at the root, "uav1/sim_node" in /uav1: two nodes on one /diagnostics
+        self.qualified_name = node.get_fully_qualified_name().lstrip("/")
         if config["record"]:
             from ..io.rosbag2 import Rosbag2Recorder
             self.recorder = Rosbag2Recorder(config["record"])
@@ -102,21 +121,37 @@ class SimNode:
                                                     "source": "sim_node parameters"})
             self.recorder.add_metadata("parameters", {k: json.dumps(v)
                                                       for k, v in config.values.items()})
-            self.recorder.add_metadata("node", {"version": __version__, "name": NAME})
-        self.pubs = {topic: node.create_publisher(message_class(t), topic, 10)
+            # the streams are recorded by their root names (OUTPUT_TYPES); where the node ran:
+            self.recorder.add_metadata("node", {"version": __version__, "name": NAME,
+                                                "fully_qualified_name": self.qualified_name,
+                                                "namespace": node.get_namespace()})
+        self.pubs = {topic: node.create_publisher(message_class(t), ros_name(topic), 10)
                      for topic, t in OUTPUT_TYPES.items()}
         self._markers_every = (0 if config["markers_rate"] <= 0
                                else max(1, round(config["publish_rate"] / config["markers_rate"])))
         self.log = node.get_logger()
         self.core = None                             # SimCore emits its first sample at once
-        self.core = SimCore(config, self._emit, self._log)
+        # the first start compiles the kernels (numba's on-disk cache is cold): say so before
+        # the wait, and how long it took after
+        try:
+            with CompileWatch(lambda: self.log.info(
+                    "compiling the numba kernels (first start only, about a minute)...")) as watch:
+                self.core = SimCore(config, self._emit, self._log)
+        except BaseException:
+            self.close()             # e.g. SIGINT while compiling: a recording begun is finished
+            raise
+        if watch.count:
+            self.log.info(f"numba kernels compiled in {watch.seconds:.1f} s ({watch.count} "
+                          "functions); later starts load them from the on-disk cache")
         from geometry_msgs.msg import PoseStamped
         from std_msgs.msg import Float64
         self._pose_cls, self._float_cls = PoseStamped, Float64
         # the water level first: when both wait, the executor takes them in this order, and a
         # mission (mission_node, vbvfe-replay) sends the level before the pose it goes with
-        node.create_subscription(Float64, "/water_level", self._on_water, INPUT_DEPTH, raw=True)
-        node.create_subscription(PoseStamped, "/drone/pose", self._on_pose, INPUT_DEPTH, raw=True)
+        node.create_subscription(Float64, ros_name("/water_level"), self._on_water, INPUT_DEPTH,
+                                 raw=True)
+        node.create_subscription(PoseStamped, ros_name("/drone/pose"), self._on_pose,
+                                 INPUT_DEPTH, raw=True)
         self.steady = Clock(clock_type=ClockType.STEADY_TIME)
         period = 0.001 if self.rtf == 0 else min(max(self.core.period / self.rtf, 0.001), 0.1)
         if not self.lockstep:
@@ -192,7 +227,8 @@ class SimNode:
         st = msg.header.stamp
         stamp = None if st.sec == 0 and st.nanosec == 0 else st.sec + 1e-9 * st.nanosec
         p, o = msg.pose.position, msg.pose.orientation
-        reason = self.core.on_pose(stamp, (p.x, p.y, p.z), (o.x, o.y, o.z, o.w))
+        reason = self.core.on_pose(stamp, (p.x, p.y, p.z), (o.x, o.y, o.z, o.w),
+                                   msg.header.frame_id)
         if self.lockstep and reason is None:
             target = now + self.core.period if stamp is None else stamp
             self.core.run_until(target)
@@ -252,7 +288,8 @@ class SimNode:
             level, notes = 2, [f"model stopped: {core.stopped}"]
         message = "; ".join(notes) or "ok"
         self._publish_serialized("/diagnostics",
-                                 diagnostic_array(core.sim.t, f"{NAME}: tether simulation",
+                                 diagnostic_array(core.sim.t,
+                                                  f"{self.qualified_name}: tether simulation",
                                                   level, message, values), core.sim.t)
         if self.lockstep and wall - self._idle_since > 0.5:
             # heartbeat: who waits for /clock sees it
@@ -270,19 +307,30 @@ class SimNode:
 
 def main(args=None):
     # SIGINT and SIGTERM only ask the spin loop to stop: rclpy's own handlers would raise
-    # KeyboardInterrupt inside whatever callback runs, e.g. while the recorder writes a chunk
+    # KeyboardInterrupt inside whatever callback runs, e.g. while the recorder writes a chunk.
+    # While the node starts (the first start compiles for a minute) they stop it at once.
     stop = []
-    previous = {sig: signal.signal(sig, lambda signum, frame: stop.append(signum))
-                for sig in (signal.SIGINT, signal.SIGTERM)}
+    starting = [True]
+
+    def on_signal(signum, frame):
+        stop.append(signum)
+        if starting[0]:
+            starting[0] = False        # once: a second signal must not cut the clean-up short
+            raise KeyboardInterrupt
+    previous = {sig: signal.signal(sig, on_signal) for sig in (signal.SIGINT, signal.SIGTERM)}
     try:
-        return _run(args, stop)
+        return _run(args, stop, starting)
+    except KeyboardInterrupt:          # a signal before rclpy was up
+        print(f"{NAME}: stopped while starting", file=sys.stderr)
+        return 0
     finally:
         for sig, handler in previous.items():
             signal.signal(sig, handler)
 
 
-def _run(args, stop):
-    """Start the node and spin it until `stop` is not empty; 0, or 2 when it cannot start."""
+def _run(args, stop, starting):
+    """Start the node and spin it until `stop` is not empty; 0, or 2 when it cannot start.
+    starting[0] is set False once the node spins."""
     import rclpy
     from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
     from rclpy.exceptions import ParameterException
@@ -293,22 +341,31 @@ def _run(args, stop):
     except Exception as exc:               # noqa: BLE001 - e.g. a parameter file that is not YAML
         print(f"{NAME}: cannot start: {exc}", file=sys.stderr)
         return 2
-    node = rclpy.create_node(NAME)
+    node = None
     try:
+        node = rclpy.create_node(NAME)
         unknown = unknown_parameters(node)
         if unknown:
             raise ParameterError(unknown[0], "no such parameter (a typo?); the parameters are "
                                              "listed in docs/node.md")
         config = configure(declare_parameters(node))
         sim_node = SimNode(node, config)
+        executor = SingleThreadedExecutor()
+        executor.add_node(node)
+        starting[0] = False
     except (ParameterError, ParameterException, FileExistsError) as exc:
         print(f"{NAME}: {exc}", file=sys.stderr)
-        node.get_logger().fatal(f"refusing to start: {exc}")
-        node.destroy_node()
+        if node is not None:
+            node.get_logger().fatal(f"refusing to start: {exc}")
+            node.destroy_node()
         rclpy.try_shutdown()
         return 2
-    executor = SingleThreadedExecutor()
-    executor.add_node(node)
+    except KeyboardInterrupt:
+        print(f"{NAME}: stopped while starting", file=sys.stderr)
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()
+        return 0
     gc.freeze()        # what start-up built stays: the collector's full passes skip it (jitter)
     try:
         while not stop:                    # a signal ends the loop after the callback it hit
