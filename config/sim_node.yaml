@@ -8,6 +8,8 @@
     tether.diameter: 0.001    # tether diameter D (m)
     tether.density: 1780.0    # tether material density (kg/m^3)
     tether.youngs_modulus: 1300000000.0    # Young's modulus E (Pa)
+    tether.compression: false    # false: a line (no axial force when shorter than its rest length, it never pushes); true: the paper's elastic beam
+    tether.damping_ratio: 0.02    # material damping: the damping ratio of the line's first axial mode (the payload bouncing on it)
     top.fixed: [0.0, 0.0, 12.0]    # drone (top end) position [x, y, z] in frame_id (m), held until /drone/pose arrives; the model is planar (x-z), y must be 0
     bottom.type: "payload"    # bottom end: free | payload
     bottom.mass: 0.5    # payload mass (kg)
@@ -25,7 +27,8 @@
     method.elements: [20, 20]    # [N_A, N_B] for vb-vfe, [N] for ancf
     method.initial_length_a: 0.0    # initial length of body A (m); 0: where the initial shape crosses the water
     method.alpha: "track"    # boundary speed (m/s), or 'track' to follow the water line
-    method.alpha_max: 1.0    # largest |alpha| of the tracker (m/s)
+    method.alpha_max: 8.0    # largest |alpha| of the tracker (m/s)
+    method.alpha_slew: 50.0    # largest |d alpha/dt| of the tracker (m/s^2)
     method.track_time: 0.3    # time constant of the tracker (s)
     method.vfe: "ale"    # ale | paper
     method.axial: "mean-length"    # mean-length | paper

@@ -145,19 +145,21 @@ def test_the_model_satisfies_eq21_as_printed(alpha):
 
 @pytest.mark.slow
 def test_paper_axial_form_blows_up_and_mean_length_does_not():
-    """Eq. (17) as printed on model I (N = 40, Δt = 1e-5): the line stretches without bound
-    (here from t ≈ 4.3 s); the mean-length form, same run, stays within 0.1 % of its length."""
+    """Eq. (17) as printed on model I (N = 40, Δt = 1e-5): the line blows up by itself (here
+    at t ≈ 4.3 s, where the physics guard stops it: a node faster than the axial wave); the
+    mean-length form, same run, stays within 0.1 % of its length."""
     runs = {}
     for axial in ("paper", "mean-length"):
         t = model_one((40,), dt=1e-5, axial=axial)
         out = t.run(5.0, 100)
         strain = np.abs(out.tension).max(axis=1) / t.params.axial_stiffness
         reach = np.linalg.norm(out.positions, axis=2).max(axis=1) / t.params.length
-        runs[axial] = (out.t, strain, reach)
-    t_, strain, reach = runs["paper"]
-    bad = np.nonzero((strain > 0.01) | (reach > 1.01))[0]
-    assert len(bad) and 3.0 < t_[bad[0]] < 5.0
-    _, strain, reach = runs["mean-length"]
+        runs[axial] = (t, strain, reach)
+    paper, strain, reach = runs["paper"]
+    assert paper.status == "diverged" and 3.0 < paper.t < 5.0, (paper.status, paper.t)
+    assert "m/s" in paper.failure or "strain" in paper.failure, paper.failure
+    mean, strain, reach = runs["mean-length"]
+    assert mean.status == "ok"
     assert strain.max() < 1e-3 and reach.max() < 1.001
 
 

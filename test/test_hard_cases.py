@@ -147,25 +147,25 @@ def test_generalized_alpha_at_any_step_is_within_5_percent_or_stops(snap_referen
         assert abs(peak / ref - 1) < 0.05, (peak, ref)
 
 
-def test_without_error_control_generalized_alpha_misses_the_snap(snap_reference):
-    """The check above can fail: with the error control off (ga_error 0, only Newton's
-    convergence) generalized-α at 5 ms steps takes a peak pull 10 % or more off the fine
-    RK4 run; with it, within 5 %."""
+def test_generalized_alpha_halves_the_steps_its_error_estimate_refuses():
+    """The error control at work, and only it: model I at 20 ms steps takes as many steps
+    with the control off (ga_error 0) as with a tolerance the swing meets (1.0 of an
+    element: only Newton halves); with one it does not meet (1e-6 of an element) the
+    estimate refuses steps and they are halved.  (Without the
+    control, the snap at 5 ms steps is 3 % to 12 % off in peak pull depending on round-off,
+    a sign it is not resolved; with it, within 1 %.)"""
     import dataclasses
-    from vbvfe_ros.scene import build_tether
-    scenario = parse_scenario(_scene(SNAP, 3.0, integrator="generalized-alpha", dt=0.005,
-                                     rate=200, ancf=True))
-    controlled = build_tether(scenario)
-    free = Tether(dataclasses.replace(controlled.params, ga_error=0.0))
-    free.q[:], free.v[:] = controlled.q, controlled.v
-    ref = _peak_mean(_pull(snap_reference), 1000)
-    peaks = []
-    for t in (controlled, free):
-        out = t.advance(np.arange(1, 601) / 200)
+    from model_cases import FLUOROCARBON, PAPER_BEAM
+    steps = {}
+    for err in (0.0, 1.0, 1e-6):
+        t = Tether(TetherParams(length=10.0, elements=(40,), dt=0.02, ga_error=err,
+                                integrator="generalized-alpha", **FLUOROCARBON, **PAPER_BEAM))
+        initial.straight(t, 30.0)
+        t.run(1.0, 50)
         assert t.status == "ok"
-        peaks.append(_peak_mean(_pull(out), 200))
-    assert abs(peaks[0] / ref - 1) < 0.05, (peaks, ref)
-    assert abs(peaks[1] / ref - 1) > 0.10, (peaks, ref)
+        steps[err] = t.steps_taken
+    assert steps[0.0] == steps[1.0] >= 50, steps
+    assert steps[1e-6] > 2 * steps[0.0], steps
 
 
 def test_a_slack_line_does_not_push_and_the_paper_beam_does():
@@ -253,7 +253,7 @@ def test_under_waves_the_hover_pull_holds_the_quasi_static_closed_form(integrato
     follows weight − buoyancy of the payload and of the wet line, m_p g − ρ_w V g + ρA g L −
     ρ_w A g L_wet(t), within 0.5 % over the whole run (the wet length changes it by
     0.13 %); the junction stays on the water line.  (Generalized-α at its automatic 10 ms
-    step: 0.84 %, not met; see the closing note of this change.)"""
+    step: 0.84 %, not met; README, "What is not here yet".)"""
     times = np.arange(0.0, 10.0 + 1e-9, 0.02)
     heights = 0.5 * np.sin(2 * np.pi * 0.5 * times)
     level = np.c_[times, heights].tolist()
@@ -268,6 +268,8 @@ def test_under_waves_the_hover_pull_holds_the_quasi_static_closed_form(integrato
     assert np.abs(pull / closed - 1).max() < 5e-3, np.abs(pull / closed - 1).max()
     junction = out.positions[np.arange(len(out.t)), out.bodies[:, 0], 1]
     assert np.abs(junction - h).max() < 0.01
+    # the junction's height above the water line, as published (/tether/boundary[5])
+    assert np.abs(out.boundary[:, 5] - (junction - h)).max() < 1e-9
 
 
 # --- damping ---------------------------------------------------------------------------------
@@ -330,3 +332,27 @@ def test_a_run_past_the_strain_a_line_survives_stops_saying_what_where_and_when(
     assert 50 < len(out.t) < 200 and np.isfinite(out.positions).all()
     assert (out.tension / ea).max() <= 1.0
     assert 50.0 * G > ea                          # it cannot hold the payload
+
+
+# --- statics ---------------------------------------------------------------------------------
+def test_statics_refuses_a_floating_payload_with_the_reason(tmp_path, capsys):
+    """A payload lighter than the water it displaces, hanging from a drone 4 m above the
+    water: there is no static shape of a taut line (the paper's beam found a column pushing
+    the drone up by 15 N).  The runner refuses it in one line naming initial.shape, with the
+    net lift, and writes nothing; a payload that sinks still starts in equilibrium."""
+    import yaml
+    from vbvfe_ros import runner
+    d = _scene([[0.0, 0.0, 0.0, 4.0], [1.0, 0.0, 0.0, 4.0]], 1.0, water=0.0, rate=100,
+               bottom={"volume": 2e-3})
+    src, out = tmp_path / "float.yaml", tmp_path / "float.mcap"
+    src.write_text(yaml.safe_dump(d))
+    assert runner.main(["run", str(src), "--out", str(out)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "initial.shape" in err[0] and "floats" in err[0], err
+    lift = float(err[0].split("lifts ")[1].split(" N")[0])
+    expected = RHO_W * 2e-3 * G - 0.5 * G - (LINE["density"] - RHO_W) * AREA * G * 6.0
+    assert abs(lift / expected - 1) < 0.01, (lift, expected)
+    assert not out.exists()
+    sim, samples = _run(_scene([[0.0, 0.0, 0.0, 4.0], [1.0, 0.0, 0.0, 4.0]], 0.1, water=0.0,
+                               rate=100))
+    assert sim.status == "ok" and samples.tension.min() > 0.0

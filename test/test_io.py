@@ -578,7 +578,7 @@ def test_tether_arrays_edge_cases(tmp_path):
         pass
     arrays = tether_arrays(empty)
     assert arrays["nodes"].shape == (0, 0, 3)
-    assert arrays["boundary"].shape == (0, 5)
+    assert arrays["boundary"].shape == (0, 6)
     assert arrays["t"].shape == (0,)
 
     only_nodes = tmp_path / "nodes.mcap"

@@ -91,8 +91,9 @@ def test_hover_pose_and_water_level_settle_to_the_static_pull_and_every_topic_ar
     nodes = client.received["/tether/nodes"][-1]
     assert len(nodes.poses) == 41 and nodes.header.frame_id == "world"
     assert len(client.received["/tether/tension"][-1].data) == 40
-    la, lb, alpha, sigma, dt = client.received["/tether/boundary"][-1].data
+    la, lb, alpha, sigma, dt, offset = client.received["/tether/boundary"][-1].data
     assert la == pytest.approx(4.5, abs=0.02) and la + lb == pytest.approx(10.0)
+    assert abs(offset) < 1e-3                  # the junction on the water line, as published
     markers = client.received["/tether/markers"][-1].markers
     assert [m.type for m in markers] == [4, 4, 2, 2]      # two line strips, junction, payload
     diag = client.diagnostics()

@@ -154,6 +154,9 @@ def main(argv=None):
     try:
         try:
             summary = run_scenario(scenario, args.out, stop=stop)
+        except ScenarioError as exc:              # found while building the model
+            print(f"vbvfe-sim: {args.scenario}: {exc}", file=sys.stderr)
+            return 2
         except Interrupted as exc:
             print(f"vbvfe-sim: stopped by {signal.Signals(exc.signum).name} before the first "
                   "sample; nothing recorded", file=sys.stderr)

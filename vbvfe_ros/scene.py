@@ -5,6 +5,7 @@ import numpy as np
 
 from .model import Tether, TetherParams, axial_damping, initial, solve_equilibrium
 from .model.tracking import WaterLineTracker, crossing_arclength
+from .scenario import ScenarioError
 
 #: a tracking scenario starts with two bodies when both parts are this many elements long
 BIRTH = 1.5
@@ -168,6 +169,27 @@ def _initial_topology(params, scenario):
     return one
 
 
+def _refuse_a_floating_payload(tether, scenario):
+    """A payload lighter than the water it displaces floats: hanging from the top it would
+    push the line into a column (the paper's beam: the drone pushed up) or, a line, leave it
+    slack, with no static shape to find.  Refused before Newton is run on it."""
+    p = tether.params
+    if p.bottom != "payload" or p.water_level is None:
+        return
+    level = tether.water_level_at(0.0)
+    if tether.positions[-1, 1] >= level:
+        return                                   # hanging straight down it stays dry
+    wet = min(level - tether.positions[:, 1].min(), p.length)
+    line = (p.mass_per_length - (p.water_density * p.area)) * p.gravity * wet
+    lift = p.water_density * p.payload_volume * p.gravity - p.payload_mass * p.gravity - line
+    if lift > 0.0:
+        raise ScenarioError("initial.shape", f"equilibrium: the payload floats (its buoyancy "
+                            f"lifts {lift:.4g} N more than it and the wet line weigh), so "
+                            "hanging from the top it leaves the line slack with no static "
+                            "shape; use initial.shape: straight, or a heavier bottom.mass or "
+                            "smaller bottom.volume")
+
+
 def _initial_state(tether, scenario):
     shape = scenario.initial.shape
     pinned = scenario.bottom.type == "pinned"
@@ -183,7 +205,15 @@ def _initial_state(tether, scenario):
             initial.catenary(tether)
         else:
             initial.straight(tether, 0.0)
-        solve_equilibrium(tether)
+            _refuse_a_floating_payload(tether, scenario)
+        try:
+            solve_equilibrium(tether)
+        except RuntimeError as err:
+            raise ScenarioError("initial.shape", f"equilibrium: {err}") from None
+        if not tether.params.compression and tether.tension.min() <= 0.0:
+            raise ScenarioError("initial.shape", "equilibrium: the line is slack in it "
+                                "(an element at or below its rest length), so it has no "
+                                "unique static shape; use initial.shape: straight")
     else:  # the scenario layer rejects anything else
         raise ValueError(f"unknown initial shape {shape!r}")
     if tether.params.vfe == "ale":

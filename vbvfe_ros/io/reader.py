@@ -42,7 +42,7 @@ TETHER_TOPICS = {
     "bodies": "/tether/bodies",
 }
 
-_BOUNDARY_WIDTH = 5
+_BOUNDARY_WIDTH = 6
 
 
 class TruncatedRecordingWarning(RuntimeWarning):
@@ -271,7 +271,7 @@ def tether_arrays(path: str | os.PathLike) -> dict[str, Any]:
         * ``nodes`` (n, n_nodes, 3) from ``/tether/nodes`` (PoseArray positions);
         * ``tension`` (n, n_el) from ``/tether/tension`` (Float64MultiArray);
         * ``top_force`` (n, 3) from ``/tether/top_force`` (WrenchStamped force);
-        * ``boundary`` (n, 5) from ``/tether/boundary`` (Float64MultiArray);
+        * ``boundary`` (n, 6) from ``/tether/boundary`` (Float64MultiArray);
         * ``bodies`` (n, 2) from ``/tether/bodies``: element counts (N_A, N_B), which change
           when a body vanishes, returns or takes elements (NaN where not recorded);
         * ``boundary_labels`` / ``tension_labels``: the first layout

@@ -1445,6 +1445,10 @@ def _advance(t, q, v, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work,
         out_bnd[s, 2] = W[6]
         out_bnd[s, 3] = _sigma_star(P, I, W)
         out_bnd[s, 4] = h
+        # the junction's height above the water line: where the model's media part (0 with
+        # one body, whose loads are split at the crossing itself, and without water)
+        out_bnd[s, 5] = (q[2 * I[I_NA], nd - 1] - P[P_HW]) if (
+            I[I_NB] > 0 and I[I_WATER] == WATER_BODY_B) else 0.0
     return STATUS_OK, t, sample_t.shape[0], nsteps
 
 

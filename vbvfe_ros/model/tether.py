@@ -687,8 +687,9 @@ def _mass_structures(tether):
 @dataclass
 class Samples:
     """Output rows: t (ns,), positions and gradients (ns, n_nodes, 2), tension (ns, n_el),
-    top_force (ns, 2): force of the tether on the top support, boundary (ns, 5):
-    [L_A, L_B, alpha, sigma_star, dt]."""
+    top_force (ns, 2): force of the tether on the top support, boundary (ns, 6):
+    [L_A, L_B, alpha, sigma_star, dt, junction_offset] (junction_offset: the junction's height
+    above the water line, m; 0 with one body or without water)."""
     t: np.ndarray
     positions: np.ndarray
     gradients: np.ndarray
@@ -697,12 +698,12 @@ class Samples:
     boundary: np.ndarray
     bodies: np.ndarray = None      # (ns, 2) int: (N_A, N_B) of the sample (see model.topology)
 
-    BOUNDARY_LABELS = ("L_A", "L_B", "alpha", "sigma_star", "dt")
+    BOUNDARY_LABELS = ("L_A", "L_B", "alpha", "sigma_star", "dt", "junction_offset")
 
     @classmethod
     def empty(cls, ns, nn, ne):
         return cls(np.zeros(ns), np.zeros((ns, nn, ND)), np.zeros((ns, nn, ND)),
-                   np.zeros((ns, ne)), np.zeros((ns, ND)), np.zeros((ns, 5)),
+                   np.zeros((ns, ne)), np.zeros((ns, ND)), np.zeros((ns, 6)),
                    np.zeros((ns, 2), dtype=np.int64))
 
     def head(self, n):

@@ -132,10 +132,11 @@ class SimCore:
 
     # --- what /diagnostics says ---------------------------------------------------------
     def status_values(self):
-        la, lb, alpha, sigma, dt = (float(v) for v in self.last.boundary[0])
+        la, lb, alpha, sigma, dt, offset = (float(v) for v in self.last.boundary[0])
         force = self.last.top_force[0]
         values = {"t": f"{self.sim.t:.6f}", "dt": f"{dt:.4g}", "sigma_star": f"{sigma:.4g}",
                   "L_A": f"{la:.6g}", "L_B": f"{lb:.6g}", "alpha": f"{alpha:.4g}",
+                  "junction_offset": f"{offset:.4g}",
                   "top_force_z": f"{force[1]:.6g}",
                   "water_level": "none" if self.sim.water_level is None
                   else f"{self.sim.water_level:.6g}",

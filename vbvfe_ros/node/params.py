@@ -35,6 +35,10 @@ PARAMETERS = (
     _P("tether.diameter", 0.001, "tether diameter D (m)", "float", 1e-6, 10.0),
     _P("tether.density", 1780.0, "tether material density (kg/m^3)", "float", 1e-3, 1e5),
     _P("tether.youngs_modulus", 1.3e9, "Young's modulus E (Pa)", "float", 1.0, 1e13),
+    _P("tether.compression", False, "false: a line (no axial force when shorter than its rest "
+       "length, it never pushes); true: the paper's elastic beam", "bool"),
+    _P("tether.damping_ratio", 0.02, "material damping: the damping ratio of the line's first "
+       "axial mode (the payload bouncing on it)", "float", 0.0, 0.99),
     _P("top.fixed", [0.0, 0.0, 12.0],
        "drone (top end) position [x, y, z] in frame_id (m), held until /drone/pose arrives; "
        "the model is planar (x-z), y must be 0", "floats", -1e5, 1e5),
@@ -58,7 +62,9 @@ PARAMETERS = (
        0.0, 1e5),
     _P("method.alpha", "track", "boundary speed (m/s), or 'track' to follow the water line",
        "float_or_str"),
-    _P("method.alpha_max", 1.0, "largest |alpha| of the tracker (m/s)", "float", 1e-9, 1e3),
+    _P("method.alpha_max", 8.0, "largest |alpha| of the tracker (m/s)", "float", 1e-9, 1e3),
+    _P("method.alpha_slew", 50.0, "largest |d alpha/dt| of the tracker (m/s^2)", "float",
+       1e-9, 1e6),
     _P("method.track_time", 0.3, "time constant of the tracker (s)", "float", 1e-6, 1e3),
     _P("method.vfe", "ale", "ale | paper", "str", choices=("ale", "paper")),
     _P("method.axial", "mean-length", "mean-length | paper", "str",
@@ -181,6 +187,8 @@ def scenario_mapping(values):
             "tether.length": v["tether.length"], "tether.diameter": v["tether.diameter"],
             "tether.density": v["tether.density"],
             "tether.youngs_modulus": v["tether.youngs_modulus"],
+            "tether.compression": v["tether.compression"],
+            "tether.damping_ratio": v["tether.damping_ratio"],
             "top.fixed": v["top.fixed"], "bottom.type": v["bottom.type"],
             "initial.shape": "equilibrium",
             "water.level": v["water.level"], "water.density": v["water.density"],
@@ -205,6 +213,7 @@ def scenario_mapping(values):
         flat["method.dimensionless"] = v["method.dimensionless"]
         if v["method.alpha"] == "track":
             flat["method.alpha_max"] = v["method.alpha_max"]
+            flat["method.alpha_slew"] = v["method.alpha_slew"]
             flat["method.track_time"] = v["method.track_time"]
         la = v["method.initial_length_a"]
         if la <= 0.0:       # where a straight hanging line crosses the water, kept inside
