@@ -356,3 +356,19 @@ def test_statics_refuses_a_floating_payload_with_the_reason(tmp_path, capsys):
     sim, samples = _run(_scene([[0.0, 0.0, 0.0, 4.0], [1.0, 0.0, 0.0, 4.0]], 0.1, water=0.0,
                                rate=100))
     assert sim.status == "ok" and samples.tension.min() > 0.0
+
+
+@pytest.mark.parametrize("dt", ["auto", 1e-4])
+def test_a_heavy_payload_dropped_on_its_unstretched_line_stays_finite(dt):
+    """50 kg released on the 1 mm line hanging straight and unstretched (an element at rest
+    length is taut or slack by its last bit), with the default damping (ζ = 0.02: c = 29
+    N s): where taut and slack elements alternate the line's dashpot would act on single
+    light nodes, 1e5 1/s, far beyond the step; held to what the step takes, the run is
+    finite and never pushes (it diverged within 64 steps before)."""
+    d = _scene([[0.0, 0.0, 0.0, 12.0], [1.0, 0.0, 0.0, 12.0]], 0.3, dt=dt, rate=100,
+               bottom={"mass": 50.0}, initial_shape="straight", ancf=True)
+    sim, out = _run(d)
+    assert sim.status == "ok", sim.tether.failure
+    assert np.isfinite(out.positions).all() and out.tension.min() >= 0.0
+    pull = _pull(out)
+    assert pull[-1] > 10.0 and np.all(np.diff(pull[5:]) > 0.0)     # taking up the load

@@ -63,6 +63,9 @@ TAUT = 1.0 - 1e-9
 P_DAMP, P_STRAIN_MAX, P_SPEED_MAX = 58, 59, 60
 # generalized-α: the local error a step may leave (m, on positions; _ga_step)
 P_GA_ERR = 61
+# the explicit integrator's stability limit of the line taut (s; 0: not known yet), the step
+# the damping's limit is taken at (_damping_limit), so that it is the same at every step size
+P_HSTAB = 62
 NP_FLOAT = 64
 # int parameter slots
 I_NA, I_NB, I_AXIAL, I_BOTTOM, I_STEP, I_JA, I_WATER, I_INTEGRATOR, I_VFE = range(9)
@@ -89,8 +92,13 @@ W_GUARD = 56
 GUARD_NONE, GUARD_FINITE, GUARD_STRAIN, GUARD_SPEED = 0, 1, 2, 3
 # W slot: the explicit step being taken (0: implicit, or none), for the damping's limit
 W_STEP = 59
-# the line's dashpot is held to h (c/L) gᵀM⁻¹g ≤ DAMP_CFL (_element_forces)
+# W slot: the damping coefficient the explicit step in hand takes (_damping_limit)
+W_DAMP = 8
+# the line's dashpot is held to h (c/L) gᵀM⁻¹g ≤ DAMP_CFL (_damping_limit), found again
+# every DAMP_EVERY explicit steps (every 16 let a 50 kg payload dropped on its unstretched
+# line diverge within 64 steps at half the step limit; every 4 holds it)
 DAMP_CFL = 1.0
+DAMP_EVERY = 4
 # water: none; body B in water (VB-VFE); or the conventional split at the crossing (one body)
 WATER_NONE, WATER_BODY_B, WATER_SPLIT = 0, 1, 2
 
@@ -511,15 +519,14 @@ def _axial_rows(w, k0, k1, l, ea, ei, mg, paper, tension, nv, slack):
         w[9, k] = l * (cc * dz + ce * az + cd * bz - mg * (1.0 / 12.0))
 
 
-@njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
+@njit(cache=True, **_FAST, fastmath={"contract", "reassoc"}, error_model="numpy")
 def _stretch_rate(w, k0, k1, l, ld, paper, slack):
     """Σ ṡ_k over the elements [k0, k1) of one body that carry axial force (with slack,
-    those longer than their rest length l; else all): ṡ the rate of the element's length
-    measure s (the mean length √(eᵀK̄_l e), or the chord with paper), from the node arrays of
-    q in w[0:4] and of v in w[16:20]; ė = (v_k, l̇ r'_k + l v'_k, …).  Unit-stride and
-    branch-free (a reduction the compiler vectorises).  The gradient ∂s/∂e of each taut
-    element (rows r0, a, r1, b of x, then of z: 0 for a slack one) goes to w[30:38] for
-    _damping_mobility."""
+    those longer than TAUT × their rest length l; else all): ṡ the rate of the element's
+    length measure s (the mean length √(eᵀK̄_l e), or the chord with paper), from the node
+    arrays of q in w[0:4] and of v in w[16:20]; ė = (v_k, l̇ r'_k + l v'_k, …).  Unit-stride
+    and branch-free; the sum vectorises only with reassociation (0.93 µs for 40 elements
+    without, 0.1 µs with)."""
     pf = 1.0 if paper else 0.0
     rate = 0.0
     for kk in range(k0, k1):
@@ -550,53 +557,122 @@ def _stretch_rate(w, k0, k1, l, ld, paper, slack):
         s = np.sqrt(pf * d2 + (1.0 - pf) * s2)
         on = 1.0 - slack * (0.0 if s > TAUT * l else 1.0)
         rate += on * (pf * dd + (1.0 - pf) * ds2) / s
-        # ∂s/∂e: the chord's (pf) or the mean length's (K̄_l e)/s
-        c = on / s
-        mb = 1.0 - pf
+    return rate
+
+
+@njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
+def _length_gradients(w, k0, k1, l, paper, slack):
+    """∂s/∂e of each taut element of [k0, k1) (rows r0, a, r1, b of x, then of z; 0 for a
+    slack one) into w[30:36], from the node arrays of q in w[0:4]: the chord's (paper) or
+    the mean length's (K̄_l e)/s."""
+    pf = 1.0 if paper else 0.0
+    mb = 1.0 - pf
+    for kk in range(k0, k1):
+        k = np.uint64(kk)
+        k1u = k + np.uint64(1)
+        dx = w[0, k1u] - w[0, k]
+        dz = w[1, k1u] - w[1, k]
+        ax = l * w[2, k]
+        az = l * w[3, k]
+        bx = l * w[2, k1u]
+        bz = l * w[3, k1u]
+        d2 = dx * dx + dz * dz
+        s2 = (36.0 * d2 - 6.0 * (dx * (ax + bx) + dz * (az + bz))
+              + 4.0 * (ax * ax + az * az + bx * bx + bz * bz)
+              - 2.0 * (ax * bx + az * bz)) * (1.0 / 30.0)
+        s = np.sqrt(pf * d2 + mb * s2)
+        c = (1.0 - slack * (0.0 if s > TAUT * l else 1.0)) / s
         w[30, k] = c * (-pf * dx + mb * (-36.0 * dx + 3.0 * (ax + bx)) * (1.0 / 30.0))
         w[31, k] = c * mb * (-3.0 * dx + 4.0 * ax - bx) * (1.0 / 30.0)
         w[32, k] = c * mb * (-3.0 * dx - ax + 4.0 * bx) * (1.0 / 30.0)
         w[33, k] = c * (-pf * dz + mb * (-36.0 * dz + 3.0 * (az + bz)) * (1.0 / 30.0))
         w[34, k] = c * mb * (-3.0 * dz + 4.0 * az - bz) * (1.0 / 30.0)
         w[35, k] = c * mb * (-3.0 * dz - az + 4.0 * bz) * (1.0 / 30.0)
-    return rate
+
+
+@njit(cache=True, **_FAST, fastmath={"contract", "reassoc"}, error_model="numpy")
+def _mobility_interior(w, k0, k1, l, m):
+    """Σ over the nodes k0+1 … k1−1 inside one body (element mass m, length l) of
+    |g_pos|²/m_pos + |g_slope|²/m_slope, g the sum of the two elements' ∂s/∂q at the node
+    (w[30:36], _length_gradients); lumped masses 2 × 156/420 m and 2 × 4/420 m l².  Unit-stride
+    and branch-free: the loop is vectorised."""
+    ip = 420.0 / (2.0 * 156.0 * m)
+    isl = 420.0 / (2.0 * 4.0 * m * l * l)
+    out = 0.0
+    for kk in range(k0 + 1, k1):
+        k = np.uint64(kk)
+        p = k - np.uint64(1)
+        gx = w[30, p] - w[30, k]
+        gz = w[33, p] - w[33, k]
+        hx = l * (w[32, p] + w[31, k])
+        hz = l * (w[35, p] + w[34, k])
+        out += (gx * gx + gz * gz) * ip + (hx * hx + hz * hz) * isl
+    return out
 
 
 @njit(cache=True, **_FAST, error_model="numpy")
 def _damping_mobility(w, P, I, lens):
     """gᵀ M⁻¹ g (lumped M) of the line's damping, g = ∂S/∂q the gradient of the taut
-    elements' total length (from w[30:36], _stretch_rate): the line's dashpot c/L acts at
+    elements' total length (from w[30:36], _length_gradients): the line's dashpot c/L acts at
     the rate (c/L) gᵀM⁻¹g.  Along a straight or smoothly curved taut line g telescopes to the
     payload's row (a rate 2ζω₁); where taut and slack elements alternate it does not, and
-    the dashpot becomes one of each taut element's light nodes (_element_forces limits it)."""
+    the dashpot becomes one of each taut element's light nodes (_element_forces limits it).
+    The top node is prescribed; the junction and the bottom node are taken on their own."""
     na = I[I_NA]
     ne = na + I[I_NB]
-    out = 0.0
-    for i in range(1, ne + 1):                  # the top node is prescribed
-        gx = gz = hx = hz = 0.0
-        m = 0.0
-        ms = 0.0
-        for k in (i - 1, i):                    # the elements either side
-            if k < 0 or k >= ne:
-                continue
-            l = lens[0] if k < na else lens[1]
-            me = (P[P_RHOA] if k < na else P[P_RHOA_B]) * l
-            if k == i:                          # node i is the element's first
-                gx += -w[30, k]
-                gz += -w[33, k]
-                hx += l * w[31, k]
-                hz += l * w[34, k]
-            else:                               # its second: row 2 = −row 0, row 3
-                gx += w[30, k]
-                gz += w[33, k]
-                hx += l * w[32, k]
-                hz += l * w[35, k]
-            m += me * (156.0 / 420.0)
-            ms += me * l * l * (4.0 / 420.0)
-        if i == ne and I[I_BOTTOM] == BOTTOM_PAYLOAD:
-            m += P[P_MP]
-        out += (gx * gx + gz * gz) / m + (hx * hx + hz * hz) / ms
+    la = lens[0]
+    ma = P[P_RHOA] * la
+    out = _mobility_interior(w, 0, na, la, ma)
+    if ne > na:
+        lb = lens[1]
+        mb = P[P_RHOA_B] * lb
+        out += _mobility_interior(w, na, ne, lb, mb)
+        # the junction: A's last element ends there, B's first starts there
+        k, p = na, na - 1
+        gx = w[30, p] - w[30, k]
+        gz = w[33, p] - w[33, k]
+        hx = la * w[32, p] + lb * w[31, k]
+        hz = la * w[35, p] + lb * w[34, k]
+        out += ((gx * gx + gz * gz) * 420.0 / (156.0 * (ma + mb))
+                + (hx * hx + hz * hz) * 420.0 / (4.0 * (ma * la * la + mb * lb * lb)))
+        lend, mend = lb, mb
+    else:
+        lend, mend = la, ma
+    # the bottom node: the last element's end (and the payload)
+    p = ne - 1
+    mass = mend * (156.0 / 420.0) + (P[P_MP] if I[I_BOTTOM] == BOTTOM_PAYLOAD else 0.0)
+    gx = w[30, p]
+    gz = w[33, p]
+    hx = lend * w[32, p]
+    hz = lend * w[35, p]
+    out += (gx * gx + gz * gz) / mass + (hx * hx + hz * hz) * 420.0 / (4.0 * mend * lend * lend)
     return out
+
+
+@njit(cache=True, **_FAST, error_model="numpy")
+def _damping_limit(q, P, I, W, w, h):
+    """The line's damping coefficient for an explicit step from the state q (W[0:7] its body
+    lengths): P[P_DAMP], held to h (c/L) gᵀM⁻¹g ≤ DAMP_CFL (the dashpot rate at which RK4 and
+    Verlet stay stable with a margin; only where taut and slack elements alternate does it
+    bind), h the integrator's stability limit of the taut line (P[P_HSTAB]; the step h in
+    hand until that is known), so the damping does not change with the step a run takes.
+    Once a step, not once a right-hand side (the gradients and the mobility cost as much as
+    the axial pass)."""
+    na = I[I_NA]
+    ne = na + I[I_NB]
+    paper = I[I_AXIAL] == AXIAL_PAPER
+    slack = 1.0 if I[I_SLACK] else 0.0
+    _node_arrays(q, w, 0, ne + 1)
+    _length_gradients(w, 0, na, W[0], paper, slack)
+    if ne > na:
+        _length_gradients(w, na, ne, W[1], paper, slack)
+    mob = _damping_mobility(w, P, I, W)
+    if P[P_HSTAB] > 0.0:
+        h = P[P_HSTAB]
+    damp = P[P_DAMP]
+    if h * damp * mob > DAMP_CFL * P[P_L]:
+        damp = DAMP_CFL * P[P_L] / (h * mob)
+    return damp
 
 
 @njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
@@ -974,14 +1050,9 @@ def _element_forces(q, v, P, I, lens, f, tension, w, ale):
         rate = _stretch_rate(w, 0, na, la, lens[2], paper, slack)
         if ne > na:
             rate += _stretch_rate(w, na, ne, lens[1], lens[3], paper, slack)
-        # an explicit step h is stable for the dashpot while h (c/L) gᵀM⁻¹g stays below
-        # ~2.8 (RK4) or 2 (Verlet): c is held to DAMP_CFL of that (only where the taut
-        # elements alternate with slack ones; a taut line is damped as set)
-        h = lens[W_STEP]
-        if h > 0.0:
-            mob = _damping_mobility(w, P, I, lens)
-            if h * damp * mob > DAMP_CFL * P[P_L]:
-                damp = DAMP_CFL * P[P_L] / (h * mob)
+        # an explicit step holds c to what it can take (_damping_limit, once a step)
+        if lens[W_STEP] > 0.0:
+            damp = lens[W_DAMP]
         nv = damp * rate / P[P_L]
     _axial_rows(w, 0, na, la, ea, ei, rhoa * la * g, paper, tension, nv, slack)
     if ne > na:
@@ -1372,6 +1443,7 @@ def _advance(t, q, v, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work,
     nsteps = 0
     budget = I[I_MAX_STEPS]
     check = 64
+    damp_check = 0
     h = 0.0
     verlet = I[I_INTEGRATOR] == VERLET
     galpha = I[I_INTEGRATOR] == GALPHA
@@ -1408,6 +1480,10 @@ def _advance(t, q, v, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work,
             else:
                 h = rem / np.ceil(rem / hn - 1e-9)
             W[W_STEP] = 0.0 if galpha else h
+            if not galpha and P[P_DAMP] > 0.0 and nsteps >= damp_check:
+                # every DAMP_EVERY steps (0.4 µs, more than the axial pass)
+                damp_check = nsteps + DAMP_EVERY
+                W[W_DAMP] = _damping_limit(q, P, I, W, work, h)
             if galpha:
                 ok, k, its, done = _ga_interval(t, h, q, v, P, I, sch_t, sch_la, sch_alpha,
                                                 tr_t, tr_c, W, mass, work, tension, react, ga,

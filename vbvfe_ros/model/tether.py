@@ -473,6 +473,8 @@ class Tether:
         if not omega > 0.0:
             return True                   # nothing to check against (the guard watches)
         limit = STABILITY[self.params.integrator] / omega
+        if not self.P[K.P_HSTAB] > 0.0:
+            self.P[K.P_HSTAB] = limit     # the damping's limit is taken at it (_damping_limit)
         safety = self.params.auto_step
         if safety is None:
             if step <= limit:
