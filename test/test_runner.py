@@ -63,8 +63,10 @@ def test_every_topic_decodes_with_rosbags_and_has_one_message_per_sample(recordi
     assert np.all(r[:, 1] == 0.0)
     assert abs(np.linalg.norm(r[-1]) - 10.0) < 1e-2
     boundary = seen["/tether/boundary"][-1][1]
-    assert [d.label for d in boundary.layout.dim] == ["L_A,L_B,alpha,sigma_star,dt"]
-    la, lb, alpha, sigma, dt = boundary.data
+    assert ([d.label for d in boundary.layout.dim]
+            == ["L_A,L_B,alpha,sigma_star,dt,junction_offset"])
+    la, lb, alpha, sigma, dt, offset = boundary.data
+    assert offset == 0.0                         # no water: the model's media do not part
     assert la == pytest.approx(5.0 + 0.2 * 0.05) and lb == pytest.approx(5.0 - 0.2 * 0.05)
     assert alpha == 0.2
     # Eq. (26) with the shorter body B: σ* = α_s² t / (√(L g) L_s)
