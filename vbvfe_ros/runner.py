@@ -122,8 +122,11 @@ def run_scenario(scenario, out, progress=None, stop=None):
 
 
 def _why_stopped(sim, status):
-    """A model that stopped early, in words: with two bodies, their lengths, and for a body
-    vanished, which one."""
+    """A model that stopped early, in words: what the model found, where and when
+    (Tether.failure); with two bodies, their lengths, and for a body vanished, which one."""
+    failure = sim.tether.failure
+    if failure and status != "body vanished":
+        status = f"{status}: {failure}"
     if sim.scenario.method.formulation != "vb-vfe" or 0 in sim.elements:
         return status
     la, lb, _ = sim.body_lengths()

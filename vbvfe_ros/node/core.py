@@ -103,7 +103,9 @@ class SimCore:
         self.sim.set_top_pieces(breaks, coef)
         samples = self.sim.advance(np.array([t1]))
         if self.sim.status != "ok" or len(samples) == 0:
-            self.stopped = f"{self.sim.status} at t = {self.sim.t:.6g} s"
+            self.stopped = (f"{self.sim.status}: {self.sim.tether.failure}"
+                            if self.sim.tether.failure else
+                            f"{self.sim.status} at t = {self.sim.t:.6g} s")
             self.log("error", f"the model stopped: {self.stopped}; inputs are ignored from now on")
             return False
         self.k += 1
