@@ -19,6 +19,7 @@ from ..outputs import to_3d
 from .compile_watch import CompileWatch
 from .core import SimCore
 from .messages import clock_cdr, diagnostic_array, marker_array, message_class
+from ..scenario import ScenarioError
 from .params import PARAMETERS, ParameterError, configure
 
 NAME = "sim_node"
@@ -353,7 +354,8 @@ def _run(args, stop, starting):
         executor = SingleThreadedExecutor()
         executor.add_node(node)
         starting[0] = False
-    except (ParameterError, ParameterException, FileExistsError) as exc:
+    except (ParameterError, ParameterException, FileExistsError, ScenarioError) as exc:
+        # ScenarioError: found building the model (a payload that floats, say)
         print(f"{NAME}: {exc}", file=sys.stderr)
         if node is not None:
             node.get_logger().fatal(f"refusing to start: {exc}")
