@@ -596,7 +596,6 @@ def _parse_method(root: Mapping, duration: float, tether: TetherSpec) -> MethodS
     for key in ("alpha_max", "alpha_slew", "track_time"):
         if key in node and not tracking:
             raise ScenarioError(_join(path, key), "only allowed with method.alpha: track")
-    # defaults that follow a 5 m/s crossing and 0.5 m waves at 0.5 Hz (1.6 m/s, 4.9 m/s²)
     alpha_max = (_float(node, "alpha_max", path, default=ALPHA_MAX, gt=0.0) if tracking
                  else None)
     alpha_slew = (_float(node, "alpha_slew", path, default=ALPHA_SLEW, gt=0.0) if tracking

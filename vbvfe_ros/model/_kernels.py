@@ -84,10 +84,10 @@ RK4, VERLET, GALPHA = 0, 1, 2
 # VFE kinetic energy: the paper's ½ m ėᵀM̄ė, or the material's (ALE: nodes slide along it)
 VFE_PAPER, VFE_ALE = 0, 1
 STATUS_OK, STATUS_DIVERGED, STATUS_BODY_VANISHED, STATUS_NEWTON = 0, 1, 2, 3
-# the physics guard tripped (_unphysical: W[W_GUARD:W_GUARD+3] say what, where and how much);
 # the step budget of one call is spent (not a failure: call again)
-STATUS_UNPHYSICAL, STATUS_YIELD = 4, 5
-# W slots of the guard: the check that tripped (GUARD_*), the element or node, its value
+STATUS_YIELD = 4
+# W slots of the physics guard (_unphysical; a trip is STATUS_DIVERGED): the check that
+# tripped (GUARD_*), the element or node, its value
 W_GUARD = 56
 GUARD_NONE, GUARD_FINITE, GUARD_STRAIN, GUARD_SPEED = 0, 1, 2, 3
 # W slot: the explicit step being taken (0: implicit, or none), for the damping's limit
@@ -468,6 +468,16 @@ def _mass_solve(a, P, I, W, mass, q, v, ra, rb):
                     + zvb * wi) * so - _ybar(q, v, i, 1, rb))
 
 
+@njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy", inline="always")
+def _mean_length_sq(dx, dz, ax, az, bx, bz):
+    """s² = eᵀ K̄_l e of an element, K̄_l = (1/30)[[36,3,-36,3],[3,4,-3,-1],[-36,-3,36,-3],
+    [3,-1,-3,4]], from its chord Δ = (dx, dz) and end slopes a = l r'_0, b = l r'_1 (inlined
+    into the vectorised element loops)."""
+    return (36.0 * (dx * dx + dz * dz) - 6.0 * (dx * (ax + bx) + dz * (az + bz))
+            + 4.0 * (ax * ax + az * az + bx * bx + bz * bz)
+            - 2.0 * (ax * bx + az * bz)) * (1.0 / 30.0)
+
+
 @njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
 def _axial_rows(w, k0, k1, l, ea, ei, mg, paper, tension, nv, slack):
     """Element rows of cax K̄_l e + cb K̄_t e + m g ∫S for the elements [k0, k1) of one body,
@@ -494,9 +504,7 @@ def _axial_rows(w, k0, k1, l, ea, ei, mg, paper, tension, nv, slack):
         # [3,-1,-3,4]]; or the chord d of Eq. (17): the squares blended, one square root
         # (a root costs as much as the rest of the element)
         d2 = dx * dx + dz * dz
-        s2 = (36.0 * d2 - 6.0 * (dx * (ax + bx) + dz * (az + bz))
-              + 4.0 * (ax * ax + az * az + bx * bx + bz * bz)
-              - 2.0 * (ax * bx + az * bz)) * (1.0 / 30.0)
+        s2 = _mean_length_sq(dx, dz, ax, az, bx, bz)
         s = np.sqrt(pf * d2 + (1.0 - pf) * s2)
         n = eal * (s - l) + nv
         taut = 1.0 if s > TAUT * l else 0.0
@@ -545,9 +553,7 @@ def _stretch_rate(w, k0, k1, l, ld, paper, slack):
         dbx = ld * w[2, k1u] + l * w[18, k1u]
         dbz = ld * w[3, k1u] + l * w[19, k1u]
         d2 = dx * dx + dz * dz
-        s2 = (36.0 * d2 - 6.0 * (dx * (ax + bx) + dz * (az + bz))
-              + 4.0 * (ax * ax + az * az + bx * bx + bz * bz)
-              - 2.0 * (ax * bx + az * bz)) * (1.0 / 30.0)
+        s2 = _mean_length_sq(dx, dz, ax, az, bx, bz)
         # s ṡ = ½ d(s²)/dt
         dd = dx * ddx + dz * ddz
         ds2 = (36.0 * dd - 3.0 * (ddx * (ax + bx) + ddz * (az + bz)
@@ -577,9 +583,7 @@ def _length_gradients(w, k0, k1, l, paper, slack):
         bx = l * w[2, k1u]
         bz = l * w[3, k1u]
         d2 = dx * dx + dz * dz
-        s2 = (36.0 * d2 - 6.0 * (dx * (ax + bx) + dz * (az + bz))
-              + 4.0 * (ax * ax + az * az + bx * bx + bz * bz)
-              - 2.0 * (ax * bx + az * bz)) * (1.0 / 30.0)
+        s2 = _mean_length_sq(dx, dz, ax, az, bx, bz)
         s = np.sqrt(pf * d2 + mb * s2)
         c = (1.0 - slack * (0.0 if s > TAUT * l else 1.0)) / s
         w[30, k] = c * (-pf * dx + mb * (-36.0 * dx + 3.0 * (ax + bx)) * (1.0 / 30.0))
@@ -1466,7 +1470,7 @@ def _advance(t, q, v, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work,
             if nsteps >= check:
                 check = nsteps + 64
                 if _unphysical(q, v, P, I, W, tension, limit) != GUARD_NONE:
-                    return STATUS_UNPHYSICAL, t, s, nsteps
+                    return STATUS_DIVERGED, t, s, nsteps
                 if budget > 0 and nsteps >= budget:
                     return STATUS_YIELD, t, s, nsteps      # the caller calls again
             if table:
@@ -1507,7 +1511,7 @@ def _advance(t, q, v, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work,
         _accel(t, q, v, ka, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work,
                tension, react)
         if _unphysical(q, v, P, I, W, tension, limit) != GUARD_NONE:
-            return STATUS_UNPHYSICAL, t, s, nsteps
+            return STATUS_DIVERGED, t, s, nsteps
         for k in range(ne + 1):
             for c in range(nd):
                 out_pos[s, k, c] = q[2 * k, c]

@@ -27,8 +27,7 @@ VFE_FORMS = {"paper": K.VFE_PAPER, "ale": K.VFE_ALE}
 #: Verlet: 2); generalized-α is unconditionally stable
 STABILITY = {"rk4": 2.0 * math.sqrt(2.0), "verlet": 2.0}
 STATUS = {K.STATUS_OK: "ok", K.STATUS_DIVERGED: "diverged",
-          K.STATUS_BODY_VANISHED: "body vanished", K.STATUS_NEWTON: "newton failed",
-          K.STATUS_UNPHYSICAL: "diverged"}
+          K.STATUS_BODY_VANISHED: "body vanished", K.STATUS_NEWTON: "newton failed"}
 #: what the physics guard found (K._unphysical), as the status names it
 GUARDS = {K.GUARD_FINITE: "a coordinate not finite or beyond 1e6 L",
           K.GUARD_STRAIN: "strain", K.GUARD_SPEED: "speed"}
@@ -498,7 +497,7 @@ class Tether:
         if status == K.STATUS_OK:
             return ""
         where = f"at t = {self.t:.6g} s"
-        if status == K.STATUS_UNPHYSICAL:
+        if status == K.STATUS_DIVERGED:
             kind = int(self.W[K.W_GUARD])
             at, value = int(self.W[K.W_GUARD + 1]), self.W[K.W_GUARD + 2]
             if kind == K.GUARD_STRAIN:
