@@ -1,5 +1,7 @@
-"""vbvfe-analyze: ε* and σ* of a recording against a fine conventional reference."""
+"""vbvfe-analyze: ε* and σ* of a recording against a fine conventional reference, and the
+pilot's quantities (top force, tension along the line, wetted length)."""
 import json
+import math
 
 import numpy as np
 import pytest
@@ -63,9 +65,11 @@ def test_eps_star_equals_an_independent_computation_from_both_files(moving, tmp_
     eps = 100 * np.linalg.norm(_tip_positions(moving) - _tip_positions(ref), axis=1) / 10.0
     assert summary["eps_star_max"] == pytest.approx(eps.max(), rel=1e-9)
     assert summary["eps_star_final"] == pytest.approx(eps[-1], rel=1e-9)
-    for name in ("eps_sigma.png", "snapshots.png", "force_alpha.png", "report.md"):
-        assert (out / name).stat().st_size > 1000 or name == "report.md"
-    assert "eps_star_max" in (out / "report.md").read_text()
+    for name in PILOT_PLOTS + ("eps_sigma.png", "force_alpha.png"):
+        _assert_png(out / name)
+    report = (out / "report.md").read_text()
+    assert "eps_star_max" in report
+    assert all(f"- `{name}`: " in report for name in PILOT_PLOTS + ("eps_sigma.png",))
 
 
 def test_a_truncated_recording_is_analysed_to_its_end_with_a_warning(tmp_path, capsys):
@@ -138,3 +142,110 @@ def test_the_reference_rule_keeps_the_reference_step_stable_for_any_n():
     n, dt = reference_rule(s, elements=240)
     assert n == 240 and dt == pytest.approx(0.5e-5 * 80 / 240)
     assert reference_rule(s, elements=40)[1] == 0.5e-5                    # never larger
+
+
+# -- the pilot's quantities ----------------------------------------------------------------
+
+PILOT_PLOTS = ("snapshots.png", "top_force.png", "tension_along_line.png", "wetted_sigma.png")
+
+
+def _assert_png(path):
+    """A PNG a third-party decoder opens, of a plot's size."""
+    from PIL import Image
+    assert path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n", path
+    with Image.open(path) as image:
+        image.load()                                # decodes every row
+        assert image.format == "PNG" and min(image.size) > 200, (path, image.size)
+
+
+def _wrench_forces(path):
+    """(log times in s, forces (n, 3)) of /tether/top_force, read with rosbags."""
+    typestore = typesys.get_typestore(typesys.Stores.ROS2_JAZZY)
+    times, forces = [], []
+    with highlevel.AnyReader([path], default_typestore=typestore) as reader:
+        conns = [c for c in reader.connections if c.topic == "/tether/top_force"]
+        for conn, log_ns, raw in reader.messages(connections=conns):
+            f = reader.deserialize(raw, conn.msgtype).wrench.force
+            times.append(log_ns * 1e-9)
+            forces.append((f.x, f.y, f.z))
+    return np.array(times), np.array(forces)
+
+
+def test_the_peak_top_force_is_the_largest_recorded_one_at_a_recorded_time(moving, tmp_path):
+    """Model I swinging from 30°: the summary's peak is the largest |F| of /tether/top_force as
+    a third-party reader decodes it, at the log time of that message; the plots are PNGs."""
+    out = tmp_path / "pilot"
+    assert analyze([str(moving), "--out", str(out), "--no-reference"]) == 0
+    summary = json.loads((out / "summary.json").read_text())
+    times, forces = _wrench_forces(moving)
+    magnitude = np.linalg.norm(forces, axis=1)
+    assert np.ptp(magnitude) > 0.01 * magnitude.max()           # a run with a real peak
+    assert summary["top_force_peak"] == pytest.approx(magnitude.max(), rel=1e-12)
+    assert summary["top_force_peak_t"] == pytest.approx(times[np.argmax(magnitude)], abs=1e-12)
+    assert summary["wetted_length_max"] is None                  # model I has no water
+    for name in PILOT_PLOTS:
+        _assert_png(out / name)
+    assert "eps_star_max" not in summary
+    report = (out / "report.md").read_text()
+    assert all(f"- `{name}`: " in report for name in PILOT_PLOTS)
+
+
+def test_the_tension_at_the_top_is_the_top_force_at_the_peak(moving):
+    """The top element's tension against |F| at the peak, within the weight of that element
+    (the tension is the element's, at its middle; the top force is at the node)."""
+    r = analyse_recording(moving, reference=False)
+    pilot = r["pilot"]
+    i = pilot["peak"]
+    d = load_scenario("config/scenarios/model1_vbvfe_alpha0.2.yaml").to_dict()["tether"]
+    element = pilot["s_nodes"][i, 1]
+    weight = d["density"] * math.pi * d["diameter"] ** 2 / 4 * 9.81 * element
+    assert abs(r["tension"][i, 0] - pilot["top_force_magnitude"][i]) < weight
+
+
+def _hover_scene(tmp_path, formulation):
+    """The payload hanging at rest from a fixed point 4 m above still water, 0.3 s."""
+    d = load_scenario("config/scenarios/hanging_payload_tracking.yaml").to_dict()
+    d["duration"], d["output"]["rate"] = 0.3, 50
+    if formulation == "vb-vfe":
+        d["method"].update(elements=[24, 36], initial_length_a=4.0, dt="auto")
+    else:
+        d["method"] = {"formulation": "ancf", "elements": [60], "dt": "auto"}
+    src = tmp_path / f"hover_{formulation}.yaml"
+    src.write_text(yaml.safe_dump(d))
+    out = tmp_path / f"hover_{formulation}.mcap"
+    assert runner.main(["run", str(src), "--out", str(out)]) == 0
+    return d, out
+
+
+def _hover_closed_form(d):
+    """Dry length L_A (unstretched) of a vertical line hanging from height H above the water:
+    H = ∫_0^L_A (1 + T(s)/EA) ds with T(s) = W_p + w_w (L − L_A) + w_a (L_A − s), a
+    quadratic in L_A; and the payload's apparent weight W_p."""
+    g, line, payload, water = d["gravity"], d["tether"], d["bottom"], d["water"]
+    area = math.pi * line["diameter"] ** 2 / 4
+    ea = line["youngs_modulus"] * area
+    w_air = line["density"] * area * g
+    w_water = (line["density"] - water["density"]) * area * g
+    w_p = (payload["mass"] - water["density"] * payload["volume"]) * g
+    height = d["top"]["fixed"][-1] - water["level"]
+    a, b = (w_air / 2 - w_water) / ea, 1 + (w_p + w_water * line["length"]) / ea
+    l_a = (-b + math.sqrt(b * b + 4 * a * height)) / (2 * a)
+    return l_a, w_p, w_air, w_water
+
+
+@pytest.mark.parametrize("formulation", ["vb-vfe", "ancf"])
+def test_a_hover_has_the_wetted_length_and_the_tensions_of_the_closed_form(tmp_path, formulation):
+    """VB-VFE 24 + 36 (the junction on the water line) and the conventional ANCF 60 (the water
+    line inside an element): the length under water is L − L_A of the closed form over the
+    whole run; the bottom element carries the payload's apparent weight and the top element
+    the top force, each within the weight of that element."""
+    d, path = _hover_scene(tmp_path, formulation)
+    l_a, w_p, w_air, w_water = _hover_closed_form(d)
+    r = analyse_recording(path, reference=False)
+    pilot, length = r["pilot"], d["tether"]["length"]
+    assert pilot["wetted_length"] == pytest.approx(length - l_a, abs=1e-6)
+    assert r["summary"]["wetted_length_min"] == pytest.approx(length - l_a, abs=1e-6)
+    for i in (pilot["peak"], pilot["end"]):
+        s = pilot["s_nodes"][i]
+        assert abs(r["tension"][i, -1] - w_p) < w_water * (s[-1] - s[-2])
+        assert abs(r["tension"][i, 0] - pilot["top_force_magnitude"][i]) < w_air * s[1]

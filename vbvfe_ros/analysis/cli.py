@@ -1,7 +1,7 @@
 """vbvfe-analyze: how far the recorded model was from a fine conventional ANCF reference.
 
     vbvfe-analyze RECORDING.mcap [--out DIR] [--reference-elements N] [--reference-dt DT]
-                  [--save-reference REF.mcap]
+                  [--save-reference REF.mcap] [--no-reference]
     vbvfe-analyze sweep [--alphas A ...] [--times T ...] [--axial FORM] [--workers N]
                         [--scheduler tcp://HOST:8786]
 
@@ -27,13 +27,101 @@ def _progress(i, n):
             print(file=sys.stderr)
 
 
+def _save(fig, out, name, files, what):
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, name), dpi=110)
+    files[name] = what
+    import matplotlib.pyplot as plt
+    plt.close(fig)
+
+
+def _pilot_plots(result, out, files):
+    """Snapshots, top force, tension along the line, wetted length and σ*: what the
+    recording itself says, without the reference."""
+    import matplotlib
+    import matplotlib.pyplot as plt
+    t, pilot, summary = result["t"], result["pilot"], result["summary"]
+    scenario = result["scenario"]
+    nodes = result["nodes_3d"]
+
+    fig, ax = plt.subplots(figsize=(6, 5))
+    picks = np.unique(np.linspace(0, len(t) - 1, min(11, len(t))).astype(int))
+    cmap = plt.get_cmap("viridis")
+    norm = matplotlib.colors.Normalize(t[0], t[-1] if t[-1] > t[0] else t[0] + 1.0)
+    for i in picks:
+        ax.plot(nodes[i, :, 0], nodes[i, :, 2], color=cmap(norm(t[i])), lw=1.2)
+        ax.plot(nodes[i, -1, 0], nodes[i, -1, 2], "o", ms=3, color=cmap(norm(t[i])))
+    if scenario.water is not None:
+        ax.axhline(scenario.water.level_at(t[-1]), color="C0", ls=":", label="water line")
+        ax.legend(loc="best")
+    fig.colorbar(matplotlib.cm.ScalarMappable(norm=norm, cmap=cmap), ax=ax, label="t (s)")
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("z (m)")
+    ax.set_title(f"the line at {len(picks)} instants (dot: the bottom end)")
+    _save(fig, out, "snapshots.png", files,
+          "the line in the x–z plane at evenly spaced times (colour: t), the water line dotted")
+
+    force = result["top_force_3d"]
+    fig, ax = plt.subplots(figsize=(7, 3.8))
+    ax.plot(t, pilot["top_force_magnitude"], "k", label="|F|")
+    for c, name in ((0, "x"), (1, "y"), (2, "z")):
+        if c != 1 or np.any(force[:, 1] != 0.0):     # y only when the recording has one
+            ax.plot(t, force[:, c], lw=0.9, label=f"F_{name}")
+    ax.plot(summary["top_force_peak_t"], summary["top_force_peak"], "rv", ms=8,
+            label=f"peak {summary['top_force_peak']:.3g} N at {summary['top_force_peak_t']:.3g} s")
+    ax.axhline(0.0, color="0.6", lw=0.5)
+    ax.set_xlabel("t (s)")
+    ax.set_ylabel("force on the top (N)")
+    ax.set_title("force of the line on the drone")
+    ax.legend(loc="best", fontsize=8)
+    _save(fig, out, "top_force.png", files,
+          "force of the line on the drone against time: magnitude and components, peak marked")
+
+    fig, ax = plt.subplots(figsize=(7, 3.8))
+    for i, label in ((pilot["peak"], "at the peak top force"), (pilot["end"], "at the end")):
+        edges, tension = pilot["s_nodes"][i], result["tension"][i]
+        ax.stairs(tension, edges, baseline=None, label=f"t = {t[i]:.3g} s, {label}")
+        ax.plot(0.0, pilot["top_force_magnitude"][i], "k_", ms=14)
+    ax.plot([], [], "k_", ms=14, label="|top force| at s = 0")
+    if summary["wetted_length_max"] is not None:
+        for i in (pilot["peak"], pilot["end"]):
+            wet = pilot["wetted_length"][i]
+            if wet > 0:
+                ax.axvline(scenario.tether.length - wet, color="C0", ls=":", lw=0.8)
+        ax.plot([], [], color="C0", ls=":", label="water line (on the line)")
+    ax.set_xlabel("s, material length from the top (m)")
+    ax.set_ylabel("tension (N)")
+    ax.set_title("tension along the line")
+    ax.legend(loc="best", fontsize=8)
+    _save(fig, out, "tension_along_line.png", files,
+          "tension against the length from the top, at the peak top force and at the end")
+
+    fig, axes = plt.subplots(2, 1, figsize=(7, 5), sharex=True)
+    if pilot["wetted_length"] is not None:
+        axes[0].plot(t, pilot["wetted_length"])
+    else:
+        axes[0].text(0.5, 0.5, "no water in this scene", ha="center", va="center",
+                     transform=axes[0].transAxes)
+    axes[0].set_ylabel("wetted length (m)")
+    axes[0].set_title("line under water, and σ* (Eq. 26)")
+    axes[1].plot(t, result["sigma_star"], color="C3")
+    axes[1].set_ylabel("σ* (–)")
+    axes[1].set_xlabel("t (s)")
+    _save(fig, out, "wetted_sigma.png", files,
+          "length of line below the water line (unstretched) and σ* against time")
+
+
 def _plots(result, out):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    t = result["t"]
     files = {}
+    _pilot_plots(result, out, files)
+    if "eps_star" not in result:
+        return files
+    t = result["t"]
     fig, ax = plt.subplots(figsize=(7, 3.5))
     ax.plot(t, result["eps_star"], label="ε* tip")
     ax.plot(t, result["eps_star_worst_node"], label="ε* worst node", lw=0.8)
@@ -41,59 +129,53 @@ def _plots(result, out):
     ax.set_ylabel("ε* (% of L)")
     ax2 = ax.twinx()
     ax2.plot(t, result["sigma_star"], color="C3", ls="--", label="σ*")
-    ax2.set_ylabel("σ*")
+    ax2.set_ylabel("σ* (–)")
     ax.legend(loc="upper left")
     ax2.legend(loc="upper right")
-    files["eps_sigma"] = "eps_sigma.png"
-    fig.tight_layout()
-    fig.savefig(os.path.join(out, files["eps_sigma"]), dpi=110)
-    plt.close(fig)
-
-    fig, ax = plt.subplots(figsize=(5, 5))
-    nodes = result["nodes"]
-    for i in np.linspace(0, len(t) - 1, min(11, len(t))).astype(int):
-        ax.plot(nodes[i, :, 0], nodes[i, :, 1], lw=1)
-    scenario = result["scenario"]
-    if scenario.water is not None:
-        ax.axhline(scenario.water.level_at(0.0), color="C0", ls=":", label="water line")
-        ax.legend()
-    ax.set_aspect("equal")
-    ax.set_xlabel("x (m)")
-    ax.set_ylabel("z (m)")
-    ax.set_title("tether snapshots")
-    files["snapshots"] = "snapshots.png"
-    fig.tight_layout()
-    fig.savefig(os.path.join(out, files["snapshots"]), dpi=110)
-    plt.close(fig)
+    ax.set_title("distance from the conventional reference (Eq. 25) and σ*")
+    _save(fig, out, "eps_sigma.png", files,
+          "ε* of the tip and of the worst node against the reference, with σ*")
 
     fig, axes = plt.subplots(2, 1, figsize=(7, 5), sharex=True)
     axes[0].plot(t, result["top_force"][:, 1], label="recorded")
     axes[0].plot(t, result["top_force_reference"][:, 1], ls="--", label="reference")
     axes[0].set_ylabel("top force z (N)")
+    axes[0].set_title("top force against the reference, and the boundary speed")
     axes[0].legend()
     axes[1].plot(t, result["alpha"])
     axes[1].set_ylabel("α (m/s)")
     axes[1].set_xlabel("t (s)")
-    files["force_alpha"] = "force_alpha.png"
-    fig.tight_layout()
-    fig.savefig(os.path.join(out, files["force_alpha"]), dpi=110)
-    plt.close(fig)
+    _save(fig, out, "force_alpha.png", files,
+          "the top force's z component, recorded and reference; α against time")
     return files
 
 
+def _fmt(value):
+    return f"{value:.4g}" if isinstance(value, float) else f"{value}"
+
+
 def _report(summary, files, recording):
-    lines = [f"# Analysis of `{os.path.basename(recording)}`", "",
-             f"Reference: conventional ANCF, N = {summary['reference_elements']}, fixed "
-             f"Δt = {summary['reference_dt']:.3g} s.", "",
-             "| quantity | value |", "|---|---|"]
-    for key in ("eps_star_max", "eps_star_final", "eps_star_worst_node_max", "sigma_star_max",
-                "top_force_error_max", "samples", "truncated", "wall_s"):
-        value = summary[key]
-        lines.append(f"| {key} | {value:.4g} |" if isinstance(value, float) else
-                     f"| {key} | {value} |")
-    lines += ["", "ε* is Eq. (25) in % of L; σ* is Eq. (26).", ""]
-    lines += [f"![{name}]({fname})" for name, fname in files.items()]
-    return "\n".join(lines) + "\n"
+    lines = [f"# Analysis of `{os.path.basename(recording)}`", ""]
+    if "reference_elements" in summary:
+        lines += [f"Reference: conventional ANCF, N = {summary['reference_elements']}, fixed "
+                  f"Δt = {summary['reference_dt']:.3g} s.", ""]
+    else:
+        lines += ["No reference run (`--no-reference`): what the recording itself says.", ""]
+    lines += [f"- Peak top force: {summary['top_force_peak']:.4g} N at "
+              f"t = {summary['top_force_peak_t']:.4g} s.",
+              f"- Peak tension: {summary['tension_peak']:.4g} N, "
+              f"{summary['tension_peak_s']:.3g} m from the top, at "
+              f"t = {summary['tension_peak_t']:.4g} s."]
+    if summary["wetted_length_max"] is not None:
+        lines.append(f"- Wetted length: {summary['wetted_length_min']:.4g} to "
+                     f"{summary['wetted_length_max']:.4g} m.")
+    lines += ["", "| quantity | value |", "|---|---|"]
+    lines += [f"| {key} | {_fmt(value)} |" for key, value in summary.items()]
+    lines += ["", "ε* is Eq. (25) in % of L; σ* is Eq. (26). Lengths along the line are "
+              "unstretched (material) lengths.", "", "## Plots", ""]
+    for fname, what in files.items():
+        lines += [f"- `{fname}`: {what}.", "", f"![{fname}]({fname})", ""]
+    return "\n".join(lines)
 
 
 def sweep_main(argv):
@@ -149,6 +231,9 @@ def main(argv=None):
     ap.add_argument("--reference-elements", type=int, help="N of the ANCF reference")
     ap.add_argument("--reference-dt", type=float, help="fixed step of the reference (s)")
     ap.add_argument("--save-reference", metavar="MCAP", help="also record the reference run")
+    ap.add_argument("--no-reference", action="store_true",
+                    help="no reference run: only what the recording itself gives (top force, "
+                         "tension, wetted length, σ*)")
     args = ap.parse_args(argv)
     out = args.out or os.path.splitext(args.recording)[0] + "_analysis"
     os.makedirs(out, exist_ok=True)
@@ -157,7 +242,8 @@ def main(argv=None):
         try:
             result = analyse_recording(args.recording, args.reference_elements,
                                        args.reference_dt, progress=_progress,
-                                       save_reference=args.save_reference)
+                                       save_reference=args.save_reference,
+                                       reference=not args.no_reference)
         except (OSError, ValueError, RuntimeError) as exc:
             print(f"vbvfe-analyze: {exc}", file=sys.stderr)
             return 2
@@ -169,9 +255,13 @@ def main(argv=None):
         json.dump(summary, f, indent=2)
     with open(os.path.join(out, "report.md"), "w") as f:
         f.write(_report(summary, files, args.recording))
-    print(f"{out}: ε* max {summary['eps_star_max']:.3g} % (tip), worst node "
-          f"{summary['eps_star_worst_node_max']:.3g} %, σ* max {summary['sigma_star_max']}, "
-          f"top force error max {summary['top_force_error_max']:.3g} N")
+    print(f"{out}: peak top force {summary['top_force_peak']:.4g} N at "
+          f"{summary['top_force_peak_t']:.4g} s, peak tension {summary['tension_peak']:.4g} N, "
+          f"σ* max {summary['sigma_star_max']}")
+    if "eps_star_max" in summary:
+        print(f"{out}: ε* max {summary['eps_star_max']:.3g} % (tip), worst node "
+              f"{summary['eps_star_worst_node_max']:.3g} %, "
+              f"top force error max {summary['top_force_error_max']:.3g} N")
     return 0
 
 

@@ -12,6 +12,7 @@ from ..outputs import sample_messages
 from ..model.remesh import field_at
 from ..scenario import parse_scenario
 from ..scene import build_tether
+from .pilot import pilot_quantities, sample_bodies
 
 
 def reference_rule(scenario, first_step=None, elements=None):
@@ -62,11 +63,9 @@ def _top_from_recording(path, t_end):
     return np.r_[np.c_[t, pose], np.c_[t[-1] + k[:, 0] * h, pose[-1] + k * h * slope]]
 
 
-def analyse_recording(path, reference_elements=None, reference_dt=None, progress=None,
-                      save_reference=None):
-    """Everything vbvfe-analyze reports, as arrays and a summary dict.  With save_reference
-    (a path), the reference run is recorded too, on the same topics."""
-    wall0 = time.perf_counter()
+def read_recording(path):
+    """The scenario and the complete samples of a recording (a truncated one: up to its last
+    whole sample, with a warning), as arrays; `complete` says whether every sample was."""
     path = mcap_file(path)                      # a node's rosbag2 directory: its .mcap
     meta = read_metadata(path)
     if "scenario" not in meta:
@@ -83,21 +82,60 @@ def analyse_recording(path, reference_elements=None, reference_dt=None, progress
     keep = keep[:np.argmax(np.diff(np.r_[keep, -1]) != 1) + 1] if len(keep) else keep
     if len(keep) == 0:
         raise ValueError(f"{path}: no complete sample to analyse")
-    t = t[keep]
-    nodes = arr["nodes"][keep][:, :, [0, 2]]
-    boundary = arr["boundary"][keep]
-    force = arr["top_force"][keep][:, [0, 2]]
-    n_ref, dt_ref = reference_rule(scenario, boundary[1, 4] if len(boundary) > 1 else None,
-                                   reference_elements)
+    return {"path": path, "scenario": scenario, "t": t[keep], "nodes": arr["nodes"][keep],
+            "tension": arr["tension"][keep], "top_force": arr["top_force"][keep],
+            "boundary": arr["boundary"][keep],
+            "counts": sample_bodies(arr["bodies"][keep], scenario.method.elements),
+            "complete": bool(complete.all())}
+
+
+def analyse_recording(path, reference_elements=None, reference_dt=None, progress=None,
+                      save_reference=None, reference=True):
+    """Everything vbvfe-analyze reports, as arrays and a summary dict.  With save_reference
+    (a path), the reference run is recorded too, on the same topics; with reference=False,
+    only what the recording itself gives (the pilot's quantities, no re-simulation)."""
+    wall0 = time.perf_counter()
+    rec = read_recording(path)
+    path, scenario, t, boundary = rec["path"], rec["scenario"], rec["t"], rec["boundary"]
+    pilot = pilot_quantities(t, rec["nodes"], rec["tension"], rec["top_force"], boundary,
+                             rec["counts"], scenario.tether.length,
+                             scenario.water.level_at if scenario.water is not None else None)
+    sigma = boundary[:, 3]
+    result = {
+        "t": t, "sigma_star": sigma, "alpha": boundary[:, 2], "L_A": boundary[:, 0],
+        "boundary": boundary,
+        "nodes": rec["nodes"][:, :, [0, 2]], "nodes_3d": rec["nodes"],
+        "top_force_3d": rec["top_force"], "tension": rec["tension"],
+        "top_force": rec["top_force"][:, [0, 2]], "scenario": scenario, "pilot": pilot,
+    }
+    summary = {
+        "sigma_star_max": float(np.nanmax(sigma)) if np.any(np.isfinite(sigma)) else None,
+        **pilot["summary"],
+        "samples": int(len(t)),
+        "truncated": not rec["complete"],
+    }
+    result["summary"] = summary
+    if reference:
+        result.update(_compare_with_reference(path, scenario, result, reference_elements,
+                                              reference_dt, progress, save_reference))
+        summary.update(result.pop("reference_summary"))
+    summary["wall_s"] = time.perf_counter() - wall0
+    return result
+
+
+def _compare_with_reference(path, scenario, result, reference_elements, reference_dt, progress,
+                            save_reference):
+    """ε* of every sample against the conventional reference re-simulated from the
+    recording's inputs, and the top force's error."""
+    t, nodes, force = result["t"], result["nodes"], result["top_force"]
+    step = result["boundary"][1, 4] if len(t) > 1 else None
+    n_ref, dt_ref = reference_rule(scenario, step, reference_elements)
     dt_ref = reference_dt or dt_ref
     top = _top_from_recording(path, t[-1])
     if dt_ref is None:                           # half of auto's 0.8 × the limit
         dt_ref = 0.5 * build_tether(_reference_scenario(scenario, top, n_ref, "auto")).params.dt
     ref = build_tether(_reference_scenario(scenario, top, n_ref, dt_ref))
     length = scenario.tether.length
-    n_a0, n_b0 = (scenario.method.elements + (0,))[:2] if len(scenario.method.elements) == 2 \
-        else (scenario.method.elements[0], 0)
-    bodies = arr["bodies"][keep]                 # (N_A, N_B) per sample, if recorded
     eps_tip, eps_worst, ref_force, ref_tip = [], [], [], []
     recorder = McapRecorder(save_reference) if save_reference else None
     for i, ti in enumerate(t):
@@ -110,13 +148,7 @@ def analyse_recording(path, reference_elements=None, reference_dt=None, progress
             raise RuntimeError(f"the reference stopped at t = {ref.t:.6g} s ({ref.status})")
         # the recording's nodes are material points s_k(t): from L_A(t) of /tether/boundary
         # and the element counts of /tether/bodies (which change with the topology)
-        n_a, n_b = (n_a0, n_b0) if np.isnan(bodies[i, 0]) else (int(bodies[i, 0]),
-                                                                 int(bodies[i, 1]))
-        if n_a == 0:                              # one body, all under water
-            n_a, n_b = n_b, 0
-        la = boundary[i, 0] if n_b else length
-        s = (np.linspace(0.0, la, n_a + 1) if not n_b else
-             np.r_[np.linspace(0.0, la, n_a + 1), la + np.linspace(0.0, length - la, n_b + 1)[1:]])
+        s = result["pilot"]["s_nodes"][i]
         r_ref = field_at(ref, s)[0]
         d = np.linalg.norm(nodes[i] - r_ref, axis=1)
         eps_tip.append(100.0 * d[-1] / length)
@@ -128,24 +160,17 @@ def analyse_recording(path, reference_elements=None, reference_dt=None, progress
     if recorder is not None:
         recorder.close()
     ref_force = np.array(ref_force)
-    result = {
-        "t": t, "eps_star": np.array(eps_tip), "eps_star_worst_node": np.array(eps_worst),
-        "sigma_star": boundary[:, 3], "alpha": boundary[:, 2], "L_A": boundary[:, 0],
-        "top_force": force, "top_force_reference": ref_force, "nodes": nodes,
-        "reference_tip": np.array(ref_tip), "scenario": scenario,
+    eps_tip, eps_worst = np.array(eps_tip), np.array(eps_worst)
+    return {
+        "eps_star": eps_tip, "eps_star_worst_node": eps_worst,
+        "top_force_reference": ref_force, "reference_tip": np.array(ref_tip),
         "reference": {"elements": n_ref, "dt": dt_ref},
+        "reference_summary": {
+            "eps_star_max": float(np.max(eps_tip)),
+            "eps_star_final": float(eps_tip[-1]),
+            "eps_star_worst_node_max": float(np.max(eps_worst)),
+            "top_force_error_max": float(np.max(np.linalg.norm(force - ref_force, axis=1))),
+            "reference_elements": int(n_ref),
+            "reference_dt": float(dt_ref),
+        },
     }
-    sigma = boundary[:, 3]
-    result["summary"] = {
-        "eps_star_max": float(np.max(result["eps_star"])),
-        "eps_star_final": float(result["eps_star"][-1]),
-        "eps_star_worst_node_max": float(np.max(result["eps_star_worst_node"])),
-        "sigma_star_max": float(np.nanmax(sigma)) if np.any(np.isfinite(sigma)) else None,
-        "top_force_error_max": float(np.max(np.linalg.norm(force - ref_force, axis=1))),
-        "samples": int(len(t)),
-        "truncated": bool(not complete.all()),
-        "reference_elements": int(n_ref),
-        "reference_dt": float(dt_ref),
-        "wall_s": time.perf_counter() - wall0,
-    }
-    return result
