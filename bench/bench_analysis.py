@@ -42,7 +42,7 @@ def main():
     timings = {}
     for workers in (1, 2):
         w0 = time.perf_counter()
-        run_sweep(*grid, workers=workers)
+        vfe = run_sweep(*grid, workers=workers)["vfe"]        # the default form
         timings[workers] = time.perf_counter() - w0
     lines = [
         "# vbvfe-analyze: cost", "",
@@ -55,7 +55,12 @@ def main():
         f"| ε* max (tip) / worst node | {s['eps_star_max']:.3g} / "
         f"{s['eps_star_worst_node_max']:.3g} % of L |",
         f"| top force error max | {s['top_force_error_max']:.3g} N |",
-        f"| sweep, {len(grid[0]) + 1} runs of model I to {grid[1][-1]:g} s, 1 process | "
+        f"| peak top force | {s['top_force_peak']:.4g} N at {s['top_force_peak_t']:.4g} s |",
+        f"| peak tension | {s['tension_peak']:.4g} N, {s['tension_peak_s']:.3g} m from the "
+        f"top, at {s['tension_peak_t']:.4g} s |",
+        f"| wetted length | {s['wetted_length_min']:.3g} to {s['wetted_length_max']:.4g} m |",
+        f"| sweep (vfe: {vfe}), {len(grid[0]) + 1} runs of model I to {grid[1][-1]:g} s, "
+        "1 process | "
         f"{timings[1]:.1f} s |",
         f"| same, 2 processes | {timings[2]:.1f} s (speed-up {timings[1] / timings[2]:.2f} "
         "on 2 cores) |", "",

@@ -90,7 +90,8 @@ def test_sweep_returns_the_fit_and_the_papers_check_as_data(tmp_path):
     shows (recorded in the README): at a fixed time ε* grows in proportion to |α|, i.e. like
     √σ*, not linearly in σ* ∝ α² as the paper's Fig. 13 has it."""
     from vbvfe_ros.analysis.sweep import run_sweep
-    r = run_sweep([0.1, 0.2], [0.5, 1.0], workers=2)
+    r = run_sweep([0.1, 0.2], [0.5, 1.0], workers=2, vfe="paper")
+    assert r["vfe"] == "paper"
     assert {"slope", "intercept", "correlation", "paper_check", "points"} <= set(r)
     assert len(r["points"]) == 4 and r["slope"] > 0
     assert r["paper_check"]["points_below_0.38"] == 4 and r["paper_check"]["holds"]
@@ -99,6 +100,25 @@ def test_sweep_returns_the_fit_and_the_papers_check_as_data(tmp_path):
     for t in (0.5, 1.0):
         assert sig[(0.2, t)] / sig[(0.1, t)] == pytest.approx(4.0, rel=0.05)     # σ* ∝ α²
         assert eps[(0.2, t)] / eps[(0.1, t)] == pytest.approx(2.0, rel=0.15)     # ε* ∝ α
+
+
+def test_the_sweep_defaults_to_the_simulators_vfe():
+    """One VFE form across the tools: what a scenario without method.vfe gets (vbvfe-sim),
+    sim_node's parameter default and the sweep's (function and command line) are the same."""
+    import inspect
+    from vbvfe_ros.analysis.cli import sweep_parser
+    from vbvfe_ros.analysis.sweep import run_sweep
+    from vbvfe_ros.model import TetherParams
+    from vbvfe_ros.node.params import PARAMETERS
+    from vbvfe_ros.scenario import parse_scenario
+    d = load_scenario("config/scenarios/model1_vbvfe_alpha0.2.yaml").to_dict()
+    d["method"].pop("vfe")
+    simulator = parse_scenario(d).method.vfe
+    node = next(p.default for p in PARAMETERS if p.name == "method.vfe")
+    assert simulator == node == TetherParams.__dataclass_fields__["vfe"].default == "ale"
+    assert inspect.signature(run_sweep).parameters["vfe"].default == simulator
+    assert sweep_parser().parse_args([]).vfe == simulator
+    assert sweep_parser().parse_args(["--vfe", "paper"]).vfe == "paper"
 
 
 def test_the_sweep_on_a_dask_cluster_gives_what_the_local_pool_gives():

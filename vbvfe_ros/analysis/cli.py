@@ -2,8 +2,8 @@
 
     vbvfe-analyze RECORDING.mcap [--out DIR] [--reference-elements N] [--reference-dt DT]
                   [--save-reference REF.mcap] [--no-reference]
-    vbvfe-analyze sweep [--alphas A ...] [--times T ...] [--axial FORM] [--workers N]
-                        [--scheduler tcp://HOST:8786]
+    vbvfe-analyze sweep [--alphas A ...] [--times T ...] [--axial FORM] [--vfe ale|paper]
+                        [--workers N] [--scheduler tcp://HOST:8786]
 
 Writes DIR/summary.json, PNG plots and DIR/report.md (DIR defaults to RECORDING's name with
 `_analysis`)."""
@@ -178,22 +178,32 @@ def _report(summary, files, recording):
     return "\n".join(lines)
 
 
-def sweep_main(argv):
-    from .sweep import run_sweep
-    ap = argparse.ArgumentParser(prog="vbvfe-analyze sweep",
-                                 description="ε* against σ* on model I (Figs. 11-13)")
+def sweep_parser():
+    """The command line of `vbvfe-analyze sweep`."""
+    ap = argparse.ArgumentParser(
+        prog="vbvfe-analyze sweep",
+        description="ε* against σ* on model I (Figs. 11-13). The swept model uses the "
+                    "simulator's VFE kinetic energy (ale) unless asked otherwise; the paper's "
+                    "study, Eq. (16) as printed, is --vfe paper.")
     ap.add_argument("--alphas", type=float, nargs="+", default=[-0.4, -0.2, -0.1, 0.1, 0.2, 0.4],
                     help="boundary speeds α (m/s)")
     ap.add_argument("--times", type=float, nargs="+", default=[0.5, 1.0, 1.5, 2.0],
                     help="times at which ε* and σ* are taken (s)")
     ap.add_argument("--axial", choices=["mean-length", "paper"], default="mean-length")
-    ap.add_argument("--vfe", choices=["paper", "ale"], default="paper",
-                    help="VFE kinetic energy of the swept model (the paper's study: paper)")
+    ap.add_argument("--vfe", choices=["ale", "paper"], default="ale",
+                    help="VFE kinetic energy of the swept model: ale (default, as in vbvfe-sim "
+                         "and sim_node) or paper (Eq. 16 as printed: reproduces the paper's "
+                         "Figs. 11-13 study, not its accuracy)")
     ap.add_argument("--workers", type=int, help="processes (default: one per core)")
     ap.add_argument("--scheduler", help="run on a Dask cluster: its scheduler's address "
                                         "(tcp://host:8786); needs the package `distributed`")
     ap.add_argument("--out", default="sweep", help="output folder")
-    args = ap.parse_args(argv)
+    return ap
+
+
+def sweep_main(argv):
+    from .sweep import run_sweep
+    args = sweep_parser().parse_args(argv)
     os.makedirs(args.out, exist_ok=True)
     result = run_sweep(args.alphas, args.times, axial=args.axial, workers=args.workers,
                        vfe=args.vfe, scheduler=args.scheduler)

@@ -41,10 +41,12 @@ def _on_dask(scheduler, jobs):
             client.close()
 
 
-def run_sweep(alphas, times, axial="mean-length", dt=1e-5, workers=None, vfe="paper",
+def run_sweep(alphas, times, axial="mean-length", dt=1e-5, workers=None, vfe="ale",
               scheduler=None):
     """ε* (tip, % of L) and σ* at every (α, t) of the grid; the least-squares line
     ε* = slope σ* + intercept; and the paper's check σ* < 0.38 ⇒ ε* < 5 %, as data.
+    vfe: the VB-VFE model's kinetic energy, "ale" (the model's default) or "paper" (Eq. 16 as
+    printed, the paper's own study).
     The runs go to a process pool on this machine, or with `scheduler` (a Dask scheduler's
     address, e.g. tcp://host:8786, or a distributed.Client) to a Dask cluster."""
     times = sorted(float(x) for x in times)
