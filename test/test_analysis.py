@@ -121,6 +121,13 @@ def test_the_sweep_defaults_to_the_simulators_vfe():
     assert sweep_parser().parse_args(["--vfe", "paper"]).vfe == "paper"
 
 
+def test_a_sweep_with_no_elements_is_refused_in_one_line(tmp_path, capsys):
+    assert analyze(["sweep", "--elements", "0", "--out", str(tmp_path / "s")]) == 2
+    err = capsys.readouterr().err.strip()
+    assert "elements must be a positive integer" in err and "\n" not in err
+    assert not (tmp_path / "s").exists()
+
+
 def test_the_sweep_on_a_dask_cluster_gives_what_the_local_pool_gives():
     """The same small grid on a Dask cluster (a local one: a scheduler and two worker
     processes on this machine, reached by its address, as a remote one would be)."""

@@ -3,7 +3,7 @@
     vbvfe-analyze RECORDING.mcap [--out DIR] [--reference-elements N] [--reference-dt DT]
                   [--save-reference REF.mcap] [--no-reference]
     vbvfe-analyze sweep [--alphas A ...] [--times T ...] [--axial FORM] [--vfe ale|paper]
-                        [--workers N] [--scheduler tcp://HOST:8786]
+                        [--elements N] [--workers N] [--scheduler tcp://HOST:8786]
 
 Writes DIR/summary.json, PNG plots and DIR/report.md (DIR defaults to RECORDING's name with
 `_analysis`)."""
@@ -194,6 +194,9 @@ def sweep_parser():
                     help="VFE kinetic energy of the swept model: ale (default, as in vbvfe-sim "
                          "and sim_node) or paper (Eq. 16 as printed: reproduces the paper's "
                          "Figs. 11-13 study, not its accuracy)")
+    ap.add_argument("--elements", type=int, default=20,
+                    help="N per body of VB-VFE, against the conventional ANCF with 2N "
+                         "(default 20: the paper's 20 + 20 against 40)")
     ap.add_argument("--workers", type=int, help="processes (default: one per core)")
     ap.add_argument("--scheduler", help="run on a Dask cluster: its scheduler's address "
                                         "(tcp://host:8786); needs the package `distributed`")
@@ -204,9 +207,13 @@ def sweep_parser():
 def sweep_main(argv):
     from .sweep import run_sweep
     args = sweep_parser().parse_args(argv)
+    try:
+        result = run_sweep(args.alphas, args.times, axial=args.axial, workers=args.workers,
+                           vfe=args.vfe, scheduler=args.scheduler, elements=args.elements)
+    except (ValueError, RuntimeError) as exc:
+        print(f"vbvfe-analyze sweep: {exc}", file=sys.stderr)
+        return 2
     os.makedirs(args.out, exist_ok=True)
-    result = run_sweep(args.alphas, args.times, axial=args.axial, workers=args.workers,
-                       vfe=args.vfe, scheduler=args.scheduler)
     with open(os.path.join(args.out, "sweep.json"), "w") as f:
         json.dump(result, f, indent=2)
     import matplotlib

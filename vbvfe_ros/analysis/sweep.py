@@ -42,16 +42,20 @@ def _on_dask(scheduler, jobs):
 
 
 def run_sweep(alphas, times, axial="mean-length", dt=1e-5, workers=None, vfe="ale",
-              scheduler=None):
+              scheduler=None, elements=20):
     """ε* (tip, % of L) and σ* at every (α, t) of the grid; the least-squares line
     ε* = slope σ* + intercept; and the paper's check σ* < 0.38 ⇒ ε* < 5 %, as data.
     vfe: the VB-VFE model's kinetic energy, "ale" (the model's default) or "paper" (Eq. 16 as
-    printed, the paper's own study).
+    printed, the paper's own study).  elements: N per body of the VB-VFE model, against the
+    conventional ANCF with 2N (the paper's: 20 + 20 against 40).
     The runs go to a process pool on this machine, or with `scheduler` (a Dask scheduler's
     address, e.g. tcp://host:8786, or a distributed.Client) to a Dask cluster."""
     times = sorted(float(x) for x in times)
-    jobs = [((40,), 0.0, axial, dt, times, vfe)] + [((20, 20), float(a), axial, dt, times, vfe)
-                                                     for a in alphas]
+    if int(elements) != elements or elements < 1:
+        raise ValueError(f"elements must be a positive integer (per body), got {elements!r}")
+    n = int(elements)
+    jobs = [((2 * n,), 0.0, axial, dt, times, vfe)] + [((n, n), float(a), axial, dt, times, vfe)
+                                                       for a in alphas]
     workers = workers or min(len(jobs), os.cpu_count() or 1)
     if scheduler is not None:
         results = _on_dask(scheduler, jobs)
@@ -77,7 +81,7 @@ def run_sweep(alphas, times, axial="mean-length", dt=1e-5, workers=None, vfe="al
     r = float(np.corrcoef(sigma, eps)[0, 1]) if len(points) > 2 else float("nan")
     below = sigma < 0.38
     return {
-        "axial": axial, "vfe": vfe, "dt": dt, "alphas": [float(a) for a in alphas], "times": times,
+        "axial": axial, "vfe": vfe, "elements": [n, n], "reference_elements": 2 * n, "dt": dt, "alphas": [float(a) for a in alphas], "times": times,
         "points": points, "slope": float(slope), "intercept": float(intercept),
         "correlation": r,
         "paper_check": {"points_below_0.38": int(below.sum()),
