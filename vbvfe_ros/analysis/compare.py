@@ -73,8 +73,12 @@ def read_recording(path):
     scenario = parse_scenario(json.loads(meta["scenario"]["yaml"]), source=str(path))
     arr = tether_arrays(path)
     t = np.asarray(arr["t"], dtype=float)
-    complete = np.all(np.isfinite(arr["nodes"]), axis=(1, 2)) & np.all(
-        np.isfinite(arr["boundary"]), axis=1)
+    if arr["tension"].shape[1] == 0:
+        raise ValueError(f"{path}: no tension messages; not a vbvfe_ros tether recording")
+    # a sample is whole with every tether topic (a node's bag may cut between them)
+    complete = np.all(np.isfinite(arr["nodes"]), axis=(1, 2))
+    for key in ("tension", "top_force", "boundary"):
+        complete &= np.all(np.isfinite(arr[key]), axis=1)
     if not complete.all():
         warnings.warn(f"{path}: the last {np.sum(~complete)} sample(s) are incomplete "
                       "(a truncated recording); analysing up to the last whole sample")
