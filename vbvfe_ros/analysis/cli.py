@@ -28,6 +28,7 @@ def _progress(i, n):
 
 
 def _save(fig, out, name, files, what):
+    """Write the figure to out/name and note in files what it shows."""
     fig.tight_layout()
     fig.savefig(os.path.join(out, name), dpi=110)
     files[name] = what

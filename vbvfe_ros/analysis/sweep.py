@@ -81,7 +81,8 @@ def run_sweep(alphas, times, axial="mean-length", dt=1e-5, workers=None, vfe="al
     r = float(np.corrcoef(sigma, eps)[0, 1]) if len(points) > 2 else float("nan")
     below = sigma < 0.38
     return {
-        "axial": axial, "vfe": vfe, "elements": [n, n], "reference_elements": 2 * n, "dt": dt, "alphas": [float(a) for a in alphas], "times": times,
+        "axial": axial, "vfe": vfe, "elements": [n, n], "reference_elements": 2 * n,
+        "dt": dt, "alphas": [float(a) for a in alphas], "times": times,
         "points": points, "slope": float(slope), "intercept": float(intercept),
         "correlation": r,
         "paper_check": {"points_below_0.38": int(below.sum()),
