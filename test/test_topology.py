@@ -137,6 +137,44 @@ def test_every_change_of_the_drone_scene_maps_the_state(scene_changes, capsys):
             assert dv < 2e-2 * vmax, (t, kind, dv)
 
 
+def _top_force(tether):
+    return np.linalg.norm(tether.sample_now().top_force[0])
+
+
+def test_a_move_keeps_the_line_s_pull():
+    """Two bodies hovering (the payload 6 m under water): moving an element between them
+    re-meshes the line, it does not change it, so the pull at the top stays that of the same
+    state within 1e-4 (the hover's bar against its closed form).  Mapped point by point, each
+    new element's chord took up the old cubic between its nodes and the top node's slope
+    error: 0.03–0.1 % of the pull a moved element, a jolt that rang through the line
+    (remesh.restretch).  What is left, 4.8e-5 an element, is the end slopes' equilibrium, which
+    depends on the element length (a consistent load's moment, w l²/12)."""
+    from vbvfe_ros.model.topology import moved
+    sim = Simulation(_tracking_scene(0.0))
+    sim.advance(np.arange(1, 201) / 100)
+    two = sim.tether
+    assert two.n_b > 0
+    f0 = _top_force(two)
+    for na in (two.n_a - 1, two.n_a + 1):
+        new = moved(two, na)
+        assert abs(_top_force(new) / f0 - 1.0) < 1e-4, na
+        dr, _, _, _ = _compare(two, new)
+        assert dr < 2e-6, (na, dr)
+
+
+@pytest.mark.slow
+def test_every_move_and_absorption_of_the_drone_scene_keeps_the_pull(scene_changes):
+    """The same on every change of topology the drone lowering scene met (descending,
+    drifting, the payload in water): the top force of the new form is the old one's."""
+    for kind, old, new in scene_changes:
+        if kind == "birth":
+            continue
+        f0, f1 = _top_force(old), _top_force(new)
+        moves = max(abs(new.n_a - old.n_a), 1)
+        print(f"  {old.t:.3f} {kind} {moves} {abs(f1 / f0 - 1.0):.2e}")
+        assert abs(f1 / f0 - 1.0) < 5e-5 * moves, (old.t, kind, f0, f1)
+
+
 @pytest.mark.xfail(strict=True, reason="material velocities are mapped to ~1e-3 m/s, not "
                                        "1e-6 L/s, at a move or an absorption (see above)")
 @pytest.mark.slow

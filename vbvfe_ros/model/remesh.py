@@ -158,6 +158,65 @@ def map_state(old, new):
     c = mesh_speed(new, s)[:, None]
     new.q[0::2], new.q[1::2] = r, rs
     new.v[0::2], new.v[1::2] = vel + c * rs, vs + c * rss
+    restretch(old, new)
+
+
+def element_stretch(tether):
+    """(material mid-points, rest lengths l, mean lengths s) of the tether's elements (s as the
+    axial force sees it: √(eᵀK̄_l e), _kernels._mean_length_sq)."""
+    la, lb, _ = tether.body_lengths()
+    l = np.r_[np.full(tether.n_a, la / tether.n_a),
+              np.full(tether.n_b, lb / max(tether.n_b, 1))]
+    q = tether.q
+    d = q[2::2] - q[0:-2:2]
+    a = l[:, None] * q[1:-2:2]
+    b = l[:, None] * q[3::2]
+    s2 = (36.0 * np.sum(d * d, 1) - 6.0 * np.sum(d * (a + b), 1)
+          + 4.0 * np.sum(a * a + b * b, 1) - 2.0 * np.sum(a * b, 1)) / 30.0
+    nodes = tether.node_arclength()
+    return 0.5 * (nodes[1:] + nodes[:-1]), l, np.sqrt(s2)
+
+
+def restretch(old, new):
+    """Put each of new's elements at the strain of old's line there (after the mapping of
+    map_state; positions only, the top node and the slopes stay).
+
+    The axial force of an element sees its mean length, which the chord sets (s depends on
+    the end slopes only at second order about a straight element).  Mapped point by point, a
+    new element's chord takes up the old elements' cubic between their nodes, and with it
+    their slopes' error at the ends (the top node's slope is 5e-4 off the line's strain under
+    a hanging payload): the strain of the top element jumped by 1e-6 at a move of one element,
+    0.04 % of the top force, and the jolt rang through the line (0.2 % peaks in
+    drone_lowering).  The strain field of old's elements is smooth: each new element's chord
+    is set, along its mapped direction, to the mean length that field gives at the element's
+    mid-point (linear between old mid-points, linear beyond the end ones), node after node
+    from the top.  The nodes move by the interpolation error (1e-5 m), and the top force goes
+    on to 1e-5 of itself.  Not for a line with a slack element (its strain is not a field the
+    chord can follow) or a pinned bottom (its node must stay)."""
+    mo, lo, so = element_stretch(old)
+    if np.any(so <= K.TAUT * lo) or new.params.bottom == "pinned":
+        return
+    eo = so / lo - 1.0
+    mn, ln, _ = element_stretch(new)
+    en = np.interp(mn, mo, eo)
+    if len(mo) > 1:
+        lo_end, hi_end = mn < mo[0], mn > mo[-1]
+        en[lo_end] = eo[0] + (mn[lo_end] - mo[0]) * (eo[1] - eo[0]) / (mo[1] - mo[0])
+        en[hi_end] = eo[-1] + (mn[hi_end] - mo[-1]) * (eo[-1] - eo[-2]) / (mo[-1] - mo[-2])
+    target = (ln * (1.0 + en)) ** 2
+    q = new.q
+    chord = q[2::2] - q[0:-2:2]
+    u = chord / np.linalg.norm(chord, axis=1)[:, None]
+    a = ln[:, None] * q[1:-2:2]
+    b = ln[:, None] * q[3::2]
+    # 36 c² − 6 c u·(a + b) + 4 (|a|² + |b|²) − 2 a·b = 30 s²: the chord length c
+    bb = -6.0 * np.sum(u * (a + b), 1)
+    cc = 4.0 * np.sum(a * a + b * b, 1) - 2.0 * np.sum(a * b, 1) - 30.0 * target
+    disc = bb * bb - 144.0 * cc
+    if np.any(disc < 0.0):
+        return
+    c = (-bb + np.sqrt(disc)) / 72.0
+    q[2::2] = q[0] + np.cumsum(c[:, None] * u, axis=0)
 
 
 def material_points(tether, per_element=4):
