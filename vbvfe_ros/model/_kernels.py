@@ -76,7 +76,9 @@ I_SLACK = 10
 # at most this many steps an _advance call (then it returns STATUS_YIELD: the caller checks
 # its signals and calls again); 0: no limit
 I_MAX_STEPS = 11
-NP_INT = 12
+# bending: linear in r'' (BENDING_LINEAR) or on the material curvature (BENDING_CURVATURE)
+I_BENDING = 12
+NP_INT = 13
 AXIAL_MEAN_LENGTH, AXIAL_PAPER = 0, 1
 BOTTOM_FREE, BOTTOM_PINNED, BOTTOM_PAYLOAD = 0, 1, 2
 STEP_FIXED, STEP_REANCHORED, STEP_GLOBAL, STEP_COURANT = 0, 1, 2, 3
@@ -101,6 +103,9 @@ DAMP_CFL = 1.0
 DAMP_EVERY = 4
 # water: none; body B in water (VB-VFE); or the conventional split at the crossing (one body)
 WATER_NONE, WATER_BODY_B, WATER_SPLIT = 0, 1, 2
+# bending energy: ½ EI ∫ |r''|² dx (linear in e: (EI/l³) K̄_t e), or ½ EI ∫ κ² dx on the
+# material curvature κ = (r' × r'')/|r'|² (_curvature_rows)
+BENDING_LINEAR, BENDING_CURVATURE = 0, 1
 
 _M = np.array([[156.0, 22.0, 54.0, -13.0], [22.0, 4.0, 13.0, -3.0],
                [54.0, 13.0, 156.0, -22.0], [-13.0, -3.0, -22.0, 4.0]]) / 420.0
@@ -110,6 +115,14 @@ _GW = np.array([5.0, 8.0, 5.0]) / 18.0
 # 4-point Gauss–Legendre on [0, 1] (exact for the degree-6 products of the added mass)
 _G4X = 0.5 * (np.polynomial.legendre.leggauss(4)[0] + 1.0)
 _G4W = 0.5 * np.polynomial.legendre.leggauss(4)[1]
+# the curvature's quadrature (_curvature_rows): 3-point Gauss–Legendre on [0, 1], Exudyn's
+# order 5 for the bending of its ObjectANCFCable2D.  Per point: the weight, and the
+# coefficients of u = e_ξ = p_Δ Δ + p_a a + p_b b and w = e_ξξ = h_Δ Δ + h_a a + h_b b
+# (Δ = r_1 − r_0, a = l r'_0, b = l r'_1), s2' = −s1' and s3'' = −s1'' (translation invariance)
+_BQ = _GW.copy()
+_BU = np.stack([6.0 * _GX - 6.0 * _GX**2, 1.0 - 4.0 * _GX + 3.0 * _GX**2,
+                -2.0 * _GX + 3.0 * _GX**2], axis=1)
+_BW = np.stack([6.0 - 12.0 * _GX, -4.0 + 6.0 * _GX, -2.0 + 6.0 * _GX], axis=1)
 
 
 @njit(cache=True, **_FAST, error_model="numpy")
@@ -525,6 +538,149 @@ def _axial_rows(w, k0, k1, l, ea, ei, mg, paper, tension, nv, slack):
         w[7, k] = l * (cc * dz + cd * az + ce * bz + mg * (1.0 / 12.0))
         w[8, k] = l * (cc * dx + ce * ax + cd * bx)
         w[9, k] = l * (cc * dz + ce * az + cd * bz - mg * (1.0 / 12.0))
+
+
+@njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
+def _curvature_rows(w, k0, k1, l, ei):
+    """Adds the bending rows of the material curvature to the element rows w[4:11] of
+    _axial_rows (called there with EI = 0) for the elements [k0, k1) of one body, from the
+    node arrays w[0:4].  With u = e_ξ = l r', w = e_ξξ = l² r'' the material curvature is
+    κ = (r' × r'')/|r'|² = κ̂/l, κ̂ = (u × w)/|u|², and the element's energy
+    U = ½ EI ∫₀ˡ κ² dx = (EI/2l) ∫₀¹ κ̂² dξ (3-point Gauss, _BQ), whose gradient is
+    ∂U/∂e = (EI/l) Σ_g W_g κ̂ (S_ξᵀ ∂κ̂/∂u + S_ξξᵀ ∂κ̂/∂w), ∂κ̂/∂u = ((w_z, −w_x) − 2 κ̂ u)/|u|²,
+    ∂κ̂/∂w = (−u_z, u_x)/|u|².  The rows of r_0 are minus those of r_1 (κ does not change under a
+    translation), so the gather's r2x = −r0x, r2z = r0z − m g stay true.  Unit-stride and
+    branch-free, the Gauss loop unrolled: the element loop vectorises."""
+    c0 = ei / l
+    il2 = 1.0 / (l * l)
+    for kk in range(k0, k1):
+        k = np.uint64(kk)
+        k1u = k + np.uint64(1)
+        dx = w[0, k1u] - w[0, k]
+        dz = w[1, k1u] - w[1, k]
+        ax = l * w[2, k]
+        az = l * w[3, k]
+        bx = l * w[2, k1u]
+        bz = l * w[3, k1u]
+        f2x = f2z = f1x = f1z = f3x = f3z = 0.0
+        for g in range(3):
+            pd, pa, pb = _BU[g, 0], _BU[g, 1], _BU[g, 2]
+            hd, ha, hb = _BW[g, 0], _BW[g, 1], _BW[g, 2]
+            ux = pd * dx + pa * ax + pb * bx
+            uz = pd * dz + pa * az + pb * bz
+            vx = hd * dx + ha * ax + hb * bx
+            vz = hd * dz + ha * az + hb * bz
+            ig = 1.0 / (ux * ux + uz * uz)
+            kap = (ux * vz - uz * vx) * ig
+            c = _BQ[g] * c0 * kap * ig
+            pux = c * (vz - 2.0 * kap * ux)          # W (EI/l) κ̂ ∂κ̂/∂u
+            puz = c * (-vx - 2.0 * kap * uz)
+            pwx = -c * uz                            # W (EI/l) κ̂ ∂κ̂/∂w
+            pwz = c * ux
+            # the stretch gradient, p = u·w: W (EI/l) ∂/∂(u, w) of ½ p²/(l² |u|²)
+            pt = ux * vx + uz * vz
+            ct = _BQ[g] * c0 * pt * ig * il2
+            pux += ct * (vx - pt * ig * ux)
+            puz += ct * (vz - pt * ig * uz)
+            pwx += ct * ux
+            pwz += ct * uz
+            f2x += pd * pux + hd * pwx
+            f2z += pd * puz + hd * pwz
+            f1x += pa * pux + ha * pwx
+            f1z += pa * puz + ha * pwz
+            f3x += pb * pux + hb * pwx
+            f3z += pb * puz + hb * pwz
+        w[4, k] -= f2x
+        w[5, k] -= f2z
+        w[10, k] -= f2z
+        w[6, k] += l * f1x
+        w[7, k] += l * f1z
+        w[8, k] += l * f3x
+        w[9, k] += l * f3z
+
+
+@njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
+def _curvature_energy(dx, dz, ax, az, bx, bz, l, ei):
+    """(EI/2l) Σ_g W_g κ̂_g² of one element (see _curvature_rows)."""
+    acc = 0.0
+    for g in range(3):
+        ux = _BU[g, 0] * dx + _BU[g, 1] * ax + _BU[g, 2] * bx
+        uz = _BU[g, 0] * dz + _BU[g, 1] * az + _BU[g, 2] * bz
+        vx = _BW[g, 0] * dx + _BW[g, 1] * ax + _BW[g, 2] * bx
+        vz = _BW[g, 0] * dz + _BW[g, 1] * az + _BW[g, 2] * bz
+        gg = ux * ux + uz * uz
+        kap = (ux * vz - uz * vx) / gg
+        pt = ux * vx + uz * vz
+        acc += _BQ[g] * (kap * kap + pt * pt / (gg * l * l))
+    return 0.5 * ei / l * acc
+
+
+@njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
+def _curvature_tangent(band, k, l, ei, bp, ex, ez):
+    """band += β' ∂²U/∂q² of element k's curvature energy (_curvature_rows), exact:
+    per Gauss point, in z = (u_x, u_z, w_x, w_z), H = (EI/l) W (∇κ̂ ∇κ̂ᵀ + κ̂ ∇²κ̂) with
+    ∇²κ̂ = ∇²f/g − (∇f ∇gᵀ + ∇g ∇fᵀ)/g² + 2 κ̂ ∇g ∇gᵀ/g² − κ̂ ∇²g/g (f = u × w, g = |u|²),
+    mapped by z = (S_ξ e_x, S_ξ e_z, S_ξξ e_x, S_ξξ e_z) and e = D q into the interleaved
+    band of _ga_matrix.  ex, ez: the element's e per direction (slopes × l)."""
+    for g in range(3):
+        sp = (-_BU[g, 0], _BU[g, 1], _BU[g, 0], _BU[g, 2])
+        sh = (-_BW[g, 0], _BW[g, 1], _BW[g, 0], _BW[g, 2])
+        ux = sp[0] * ex[0] + sp[1] * ex[1] + sp[2] * ex[2] + sp[3] * ex[3]
+        uz = sp[0] * ez[0] + sp[1] * ez[1] + sp[2] * ez[2] + sp[3] * ez[3]
+        vx = sh[0] * ex[0] + sh[1] * ex[1] + sh[2] * ex[2] + sh[3] * ex[3]
+        vz = sh[0] * ez[0] + sh[1] * ez[1] + sh[2] * ez[2] + sh[3] * ez[3]
+        ig = 1.0 / (ux * ux + uz * uz)
+        ig2 = ig * ig
+        kap = (ux * vz - uz * vx) * ig
+        # ∇f = (w_z, −w_x, −u_z, u_x), ∇g = (2u_x, 2u_z, 0, 0)
+        f0, f1, f2, f3 = vz, -vx, -uz, ux
+        g0, g1 = 2.0 * ux, 2.0 * uz
+        k0, k1, k2, k3 = (f0 - kap * g0) * ig, (f1 - kap * g1) * ig, f2 * ig, f3 * ig
+        c = bp * _BQ[g] * ei / l
+        h00 = c * (k0 * k0 + kap * (-2.0 * f0 * g0 * ig2 + 2.0 * kap * g0 * g0 * ig2
+                                     - 2.0 * kap * ig))
+        h11 = c * (k1 * k1 + kap * (-2.0 * f1 * g1 * ig2 + 2.0 * kap * g1 * g1 * ig2
+                                     - 2.0 * kap * ig))
+        h01 = c * (k0 * k1 + kap * (-(f0 * g1 + g0 * f1) * ig2 + 2.0 * kap * g0 * g1 * ig2))
+        h02 = c * (k0 * k2 - kap * g0 * f2 * ig2)
+        h03 = c * (k0 * k3 + kap * (ig - g0 * f3 * ig2))
+        h12 = c * (k1 * k2 + kap * (-ig - g1 * f2 * ig2))
+        h13 = c * (k1 * k3 - kap * g1 * f3 * ig2)
+        h22 = c * k2 * k2
+        h23 = c * k2 * k3
+        h33 = c * k3 * k3
+        # the stretch gradient ½ p²/(l² g), p = u·w: ∇p = (w_x, w_z, u_x, u_z), ∇²p = 1 at
+        # (u_x, w_x), (u_z, w_z); ½ ∇²(p²/g) = ∇p∇pᵀ/g + p ∇²p/g − p (∇p∇gᵀ + ∇g∇pᵀ)/g²
+        # + p² ∇g∇gᵀ/g³ − ½ p² ∇²g/g²
+        pt = ux * vx + uz * vz
+        p0, p1, p2, p3 = vx, vz, ux, uz
+        ct = c / (l * l)
+        pp2 = pt * pt * ig2
+        h00 += ct * (p0 * p0 * ig - 2.0 * pt * p0 * g0 * ig2 + pp2 * g0 * g0 * ig - pp2)
+        h11 += ct * (p1 * p1 * ig - 2.0 * pt * p1 * g1 * ig2 + pp2 * g1 * g1 * ig - pp2)
+        h01 += ct * (p0 * p1 * ig - pt * (p0 * g1 + g0 * p1) * ig2 + pp2 * g0 * g1 * ig)
+        h02 += ct * (p0 * p2 * ig + pt * ig - pt * g0 * p2 * ig2)
+        h03 += ct * (p0 * p3 * ig - pt * g0 * p3 * ig2)
+        h12 += ct * (p1 * p2 * ig - pt * g1 * p2 * ig2)
+        h13 += ct * (p1 * p3 * ig + pt * ig - pt * g1 * p3 * ig2)
+        h22 += ct * p2 * p2 * ig
+        h23 += ct * p2 * p3 * ig
+        h33 += ct * p3 * p3 * ig
+        for a in range(4):
+            da = l if (a & 1) else 1.0
+            ix = 4 * k + 2 * a
+            for b in range(a + 1):
+                db = l if (b & 1) else 1.0
+                pp = da * db * sp[a] * sp[b]
+                ph = da * db * sp[a] * sh[b]
+                hp = da * db * sh[a] * sp[b]
+                hh = da * db * sh[a] * sh[b]
+                off = 2 * (a - b)
+                band[ix, off] += pp * h00 + ph * h02 + hp * h02 + hh * h22        # (x_a, x_b)
+                band[ix + 1, off] += pp * h11 + ph * h13 + hp * h13 + hh * h33    # (z_a, z_b)
+                band[ix + 1, off + 1] += pp * h01 + ph * h12 + hp * h03 + hh * h23  # (z_a, x_b)
+                if b < a:
+                    band[ix, off - 1] += pp * h01 + ph * h03 + hp * h12 + hh * h23  # (x_a, z_b)
 
 
 @njit(cache=True, **_FAST, fastmath={"contract", "reassoc"}, error_model="numpy")
@@ -1035,6 +1191,8 @@ def _element_forces(q, v, P, I, lens, f, tension, w, ale):
     g = P[P_G]
     ea = P[P_EA]
     ei = P[P_EI]
+    curv = I[I_BENDING] == BENDING_CURVATURE
+    eil = 0.0 if curv else ei                    # the linear bending of _axial_rows
     paper = I[I_AXIAL] == AXIAL_PAPER
     slack = 1.0 if I[I_SLACK] else 0.0
     damp = P[P_DAMP]
@@ -1058,13 +1216,17 @@ def _element_forces(q, v, P, I, lens, f, tension, w, ale):
         if lens[W_STEP] > 0.0:
             damp = lens[W_DAMP]
         nv = damp * rate / P[P_L]
-    _axial_rows(w, 0, na, la, ea, ei, rhoa * la * g, paper, tension, nv, slack)
+    _axial_rows(w, 0, na, la, ea, eil, rhoa * la * g, paper, tension, nv, slack)
+    if curv:
+        _curvature_rows(w, 0, na, la, ei)
     if ne > na:
         lb = lens[1]
         # body B in water: buoyancy ρ_w A g folded into its weight
         area = np.pi * P[P_DIAM] ** 2 / 4.0
         mgb = lb * g * (rhoa - (P[P_RHOW] * area if water else 0.0))
-        _axial_rows(w, na, ne, lb, ea, ei, mgb, paper, tension, nv, slack)
+        _axial_rows(w, na, ne, lb, ea, eil, mgb, paper, tension, nv, slack)
+        if curv:
+            _curvature_rows(w, na, ne, lb, ei)
     if ale:
         # a body at rest (l̇ = 0) gives r = 0: zero rows
         ma = rhoa * la
@@ -1534,14 +1696,19 @@ def _advance(t, q, v, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work,
 
 @njit(cache=True, **_FAST, error_model="numpy")
 def _energy(t, q, v, P, I, sch_t, sch_la, sch_alpha, W, out):
-    """out <- [kinetic, axial strain, bending, gravity potential] of the state (the kinetic
-    energy of a VFE body is ½ m ėᵀ M̄ ė with ė = Ṫ q + T q̇; in water with added mass, and the
-    weight less the line's buoyancy; the payload's buoyancy is left out)."""
+    """out <- [kinetic, axial strain, bending, gravity potential] of the material in the
+    domain at the state (in water with added mass, and the weight less the line's buoyancy;
+    the payload's buoyancy is left out).  The kinetic energy is the material's,
+    ½ m ∫₀¹ |ṙ|² dξ with the material velocity ṙ = S ė − c(ξ) S_ξ e, c = (l̇/l)(j + ξ) (j the
+    element's index from its body's fixed end, _ale_rows), not the mesh points' S ė: a VFE
+    node slides along the material (4-point Gauss, exact for the degree-6 integrand).
+    Bending: ½ (EI/l³) eᵀK̄_t e, or the curvature's energy (_curvature_energy)."""
     _body_lengths(t, P, I, sch_t, sch_la, sch_alpha, W)
     na = I[I_NA]
     ne = na + I[I_NB]
     nd = q.shape[1]
     ea, ei, rhoa, g = P[P_EA], P[P_EI], P[P_RHOA], P[P_G]
+    curv = I[I_BENDING] == BENDING_CURVATURE
     ke = 0.0
     ua = 0.0
     ub = 0.0
@@ -1553,23 +1720,35 @@ def _energy(t, q, v, P, I, sch_t, sch_la, sch_alpha, W, out):
         ld = W[2] if k < na else W[3]
         m = rhoa * l if k < na else P[P_RHOA_B] * l         # inertia, with added mass in B
         mw = rhoa * l if k < na else (rhoa - buoy) * l      # weight, less buoyancy in B
+        j = float(k if k < na else k - ne)
         i0 = 2 * k
         s2 = 0.0
         for c in range(nd):
             e = (q[i0, c], l * q[i0 + 1, c], q[i0 + 2, c], l * q[i0 + 3, c])
             ed = (v[i0, c], ld * q[i0 + 1, c] + l * v[i0 + 1, c], v[i0 + 2, c],
                   ld * q[i0 + 3, c] + l * v[i0 + 3, c])
-            for a in range(4):
-                for b in range(4):
-                    ke += 0.5 * m * ed[a] * _M[a, b] * ed[b]
+            for gp in range(4):
+                x = _G4X[gp]
+                s0, s1, s2_, s3 = 1 - 3 * x * x + 2 * x ** 3, x - 2 * x * x + x ** 3, \
+                    3 * x * x - 2 * x ** 3, -x * x + x ** 3
+                d0, d1, d2, d3 = -6 * x + 6 * x * x, 1 - 4 * x + 3 * x * x, 6 * x - 6 * x * x, \
+                    -2 * x + 3 * x * x
+                vm = (s0 * ed[0] + s1 * ed[1] + s2_ * ed[2] + s3 * ed[3]
+                      - (ld / l) * (j + x) * (d0 * e[0] + d1 * e[1] + d2 * e[2] + d3 * e[3]))
+                ke += 0.5 * m * _G4W[gp] * vm * vm
             dl = e[2] - e[0]
             s2 += (36.0 * dl * dl - 6.0 * dl * (e[1] + e[3]) + 4.0 * (e[1] * e[1] + e[3] * e[3])
                    - 2.0 * e[1] * e[3]) / 30.0
-            kt = (12.0 * dl * dl - 12.0 * dl * (e[1] + e[3]) + 4.0 * (e[1] * e[1] + e[3] * e[3])
-                  + 4.0 * e[1] * e[3])
-            ub += 0.5 * ei / (l * l * l) * kt
+            if not curv:
+                kt = (12.0 * dl * dl - 12.0 * dl * (e[1] + e[3])
+                      + 4.0 * (e[1] * e[1] + e[3] * e[3]) + 4.0 * e[1] * e[3])
+                ub += 0.5 * ei / (l * l * l) * kt
             if c == nd - 1:
                 ug += mw * g * (0.5 * e[0] + e[1] / 12.0 + 0.5 * e[2] - e[3] / 12.0)
+        if curv:
+            ub += _curvature_energy(q[i0 + 2, 0] - q[i0, 0], q[i0 + 2, 1] - q[i0, 1],
+                                    l * q[i0 + 1, 0], l * q[i0 + 1, 1], l * q[i0 + 3, 0],
+                                    l * q[i0 + 3, 1], l, ei)
         stretch = np.sqrt(s2) - l
         if stretch > 0.0 or I[I_SLACK] == 0:             # a slack line stores nothing shortened
             ua += 0.5 * ea / l * stretch ** 2
@@ -1595,8 +1774,8 @@ def _energy(t, q, v, P, I, sch_t, sch_la, sch_alpha, W, out):
 # steppers (every medium, the VFE and ALE terms, the junction, the prescribed rows).  Newton's
 # matrix is J̃ = M̃⁻¹ (M̃ + β' K + γ' C), so a correction solves (M̃ + β' K + γ' C) Δ = M̃ g:
 # M̃ the consistent mass (across the water line the split mass of the last right-hand side),
-# K the analytic tangent of the axial (mean length) and bending forces (without the negative
-# geometric stiffness of a compressed element), C a lumped drag damping; the VFE/ALE terms (of
+# K the analytic tangent of the axial (mean length) and bending forces (linear, or the exact
+# Hessian of the curvature's energy, _curvature_tangent; without the negative geometric stiffness of a compressed element), C a lumped drag damping; the VFE/ALE terms (of
 # order l̇/l) and the buoyancy that moves with the crossing are left out of J̃, which changes
 # how fast Newton converges, not what it converges to.
 # In interleaved unknowns d = 2 × row + direction the matrix is banded, half-bandwidth 7
@@ -1656,6 +1835,7 @@ def _ga_matrix(q, v, P, I, W, work, mass, bp, gp, band):
             band[i, j] = 0.0
     ea = P[P_EA]
     ei = P[P_EI]
+    curv = I[I_BENDING] == BENDING_CURVATURE
     water = I[I_WATER] == WATER_BODY_B
     split = I[I_WATER] == WATER_SPLIT
     for k in range(ne):
@@ -1681,7 +1861,9 @@ def _ga_matrix(q, v, P, I, W, work, mass, bp, gp, band):
         rank = ea / (s * s * s)                    # (EA/l)(l/s³)
         if I[I_SLACK] and s <= l:
             rank = 0.0                             # a slack element has no axial stiffness
-        cb = ei / (l * l * l)
+        cb = 0.0 if curv else ei / (l * l * l)
+        if curv:
+            _curvature_tangent(band, k, l, ei, bp, ex, ez)
         # lumped drag damping: ρ C_dn D l |v| shared by the two nodes' positions
         wet = 1.0 if (water and k >= na) else 0.0
         if I[I_WATER] == WATER_SPLIT:

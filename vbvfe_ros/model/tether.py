@@ -18,6 +18,9 @@ from . import element
 ND = 2  # directions of the planar model: x, z
 
 AXIAL_FORMS = {"mean-length": K.AXIAL_MEAN_LENGTH, "paper": K.AXIAL_PAPER}
+#: bending energy: ½ EI ∫ |r''|² dx (linear in the coordinates) or ½ EI ∫ κ² dx on the material
+#: curvature κ = (r' × r'')/|r'|² (Exudyn's ObjectANCFCable2D), over the unstretched length
+BENDING_FORMS = {"linear": K.BENDING_LINEAR, "curvature": K.BENDING_CURVATURE}
 BOTTOMS = {"free": K.BOTTOM_FREE, "pinned": K.BOTTOM_PINNED, "payload": K.BOTTOM_PAYLOAD}
 STEPS = {"fixed": K.STEP_FIXED, "reanchored": K.STEP_REANCHORED, "global": K.STEP_GLOBAL,
          "courant": K.STEP_COURANT}
@@ -70,6 +73,7 @@ class TetherParams:
     length_a: float | None = None
     alpha: object = 0.0
     axial: str = "mean-length"
+    bending: str = "linear"           # "curvature": on the material curvature (BENDING_FORMS)
     top: object = (0.0, 0.0)
     bottom: str = "free"
     bottom_point: tuple | None = None
@@ -238,6 +242,9 @@ class Tether:
         P[K.P_PCD] = p.payload_drag_coefficient
         I[K.I_NA], I[K.I_NB] = na, nb
         I[K.I_AXIAL] = AXIAL_FORMS[p.axial]
+        if p.bending not in BENDING_FORMS:
+            raise ValueError(f"bending must be one of {sorted(BENDING_FORMS)}, got {p.bending!r}")
+        I[K.I_BENDING] = BENDING_FORMS[p.bending]
         I[K.I_BOTTOM] = BOTTOMS[p.bottom]
         I[K.I_STEP] = STEPS[p.step]
         I[K.I_INTEGRATOR] = INTEGRATORS[p.integrator]
@@ -586,7 +593,10 @@ class Tether:
         return safety * STABILITY[self.params.integrator] / self.highest_frequency()
 
     def energy(self):
-        """[kinetic, axial strain, bending, gravity potential] in J."""
+        """[kinetic, axial strain, bending, gravity potential] in J of the material in the
+        domain at the state: the kinetic energy with the material velocity (a VFE node slides
+        along the material at α ≠ 0; its own velocity is not the material's), the strain
+        energies of the axial and bending forms in use, gravity (K._energy)."""
         out = np.zeros(4)
         K._energy(self.t, self.q, self.v, self.P, self.I, self.sch_t, self.sch_la,
                   self.sch_alpha, np.zeros(64), out)
