@@ -9,7 +9,7 @@ gravity as ``LoadMassProportional`` on every element (a distributed mass load), 
 ``CoordinateConstraint`` on the top node's position, its explicit RK44 at a fixed step, default
 (full) integration order: axial Gauss order 9 (5 points), bending order 5 (3 points).
 
-The tip (x, z) at t = 0.2, 0.4, 0.6, 0.8, 1.0 s is printed for every (N, Δt) of the ladder and
+The tip (x, z) at t = 0.1, 0.2, …, 1.0 s is printed for every (N, Δt) of the ladder and
 the differences between rungs, so that the reference is seen to stop moving in N and Δt.
 Exudyn is this script's own requirement (``pip install exudyn==1.13.6``); it is not run in CI.
 
@@ -22,7 +22,7 @@ import time
 import numpy as np
 
 L, D, RHO, E, G = 1.2, 0.05, 5540.0, 0.7e6, 9.81
-TIMES = (0.2, 0.4, 0.6, 0.8, 1.0)
+TIMES = tuple(0.1 * k for k in range(1, 11))
 
 
 def tip_history(n, dt, duration=1.0, solver="GA"):

@@ -33,6 +33,7 @@ __all__ = [
 
 FORMULATIONS = ("vb-vfe", "ancf")
 AXIAL_FORMS = ("mean-length", "paper")
+BENDING_FORMS = ("linear", "curvature")
 TIME_MAPS = ("reanchored", "global")
 INTEGRATORS = ("rk4", "verlet", "generalized-alpha")
 BOTTOM_TYPES = ("free", "pinned", "payload")
@@ -99,6 +100,7 @@ class TetherSpec:
     compression: bool = False                     # True: the paper's beam, which pushes
     damping_ratio: Optional[float] = None         # of the first axial mode; None: the default
     damping_coefficient: Optional[float] = None   # N s, instead of damping_ratio
+    bending: str = "linear"                       # linear | curvature (TetherParams.bending)
 
     def to_dict(self) -> dict:
         return _drop_none(dataclasses.asdict(self))
@@ -461,7 +463,8 @@ _TOP_LEVEL_KEYS = ("duration", "gravity", "tether", "top", "bottom", "initial", 
 def _parse_tether(root: Mapping) -> TetherSpec:
     path = "tether"
     node = _section(root, path, "", ("length", "diameter", "density", "youngs_modulus",
-                                     "compression", "damping_ratio", "damping_coefficient"),
+                                     "compression", "damping_ratio", "damping_coefficient",
+                                     "bending"),
                     required=True)
     material = (_float(node, k, path, gt=0.0)
                 for k in ("length", "diameter", "density", "youngs_modulus"))
@@ -471,7 +474,8 @@ def _parse_tether(root: Mapping) -> TetherSpec:
     return TetherSpec(*material, compression=_bool(node, "compression", path, False),
                       damping_ratio=_float(node, "damping_ratio", path, None, ge=0.0, lt=1.0),
                       damping_coefficient=_float(node, "damping_coefficient", path, None,
-                                                 ge=0.0))
+                                                 ge=0.0),
+                      bending=_choice(node, "bending", path, BENDING_FORMS, default="linear"))
 
 
 def _parse_top(root: Mapping) -> TopSpec:

@@ -85,7 +85,8 @@ def tether_params(scenario) -> TetherParams:
         axial=m.axial, top=top, bottom=scenario.bottom.type,
         bottom_point=_xz(scenario.bottom.point) if scenario.bottom.point is not None else None,
         payload_mass=scenario.bottom.mass or 0.0, step=step,
-        compression=tether.compression, damping=_damping(scenario), **_media(scenario))
+        compression=tether.compression, bending=tether.bending, damping=_damping(scenario),
+        **_media(scenario))
 
 
 def _media(scenario):

@@ -10,6 +10,7 @@ tether:
   density: 5540.0
   youngs_modulus: 0.7e6
   compression: true          # the paper's elastic beam pushes when compressed
+  bending: linear            # the paper's bending, ½ EI ∫ |r''|² dx (curvature: the material curvature)
 top:
   fixed: [0.0, 0.0, 0.0]      # pivot at the origin
 bottom:

@@ -9,6 +9,7 @@ tether:                       # fluorocarbon line
   density: 1780.0
   youngs_modulus: 1.3e9
   compression: true          # the paper's elastic beam pushes when compressed
+  bending: linear            # the paper's bending, ½ EI ∫ |r''|² dx (curvature: the material curvature)
 top:
   fixed: [0.0, 0.0, 0.0]      # pivot at the origin
 bottom:
