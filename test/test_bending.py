@@ -17,9 +17,19 @@ from vbvfe_ros.scenario import ScenarioError, parse_scenario
 #: model 0 (L = 1.2 m, D = 0.05 m, ρ = 5540 kg/m³, E = 0.7 MPa, pivoted at the origin, released
 #: horizontal at rest): the tip (x, z) in m at t = 0.1, 0.2, …, 1.0 s from Exudyn 1.13.6,
 #: ObjectANCFCable2D (material curvature, pointwise axial strain), N = 160, its generalized-α
-#: at Δt = 5e-5 (rebuilt by bench/exudyn_model0.py; N = 80 -> 160 and the halved step move it
-#: by EXUDYN_SPREAD at most)
-EXUDYN_MODEL0 = np.array([[1.2000000, -0.0490407], [1.1864672, -0.1967923], [1.0858665, -0.4433291], [0.8555686, -0.7593849], [0.3789009, -1.3022455], [-0.3045667, -1.3075078], [-0.6807458, -1.0980552], [-0.8972533, -0.8281062], [-1.0661151, -0.5914953], [-1.2203366, -0.2415190]])
+#: at Δt = 5e-5 (rebuilt by bench/exudyn_model0.py: N = 80 -> 160 moves it by 1.0e-4 % of L,
+#: halving the step by 1.1e-4 % of L)
+EXUDYN_MODEL0 = np.array(
+    [[1.2000000, -0.0490408],
+     [1.1864672, -0.1967920],
+     [1.0858665, -0.4433287],
+     [0.8555684, -0.7593846],
+     [0.3789006, -1.3022456],
+     [-0.3045663, -1.3075081],
+     [-0.6807452, -1.0980551],
+     [-0.8972532, -0.8281064],
+     [-1.0661138, -0.5914956],
+     [-1.2203371, -0.2415190]])
 EXUDYN_TIMES = 0.1 * np.arange(1, 11)
 MODEL0 = dict(length=1.2, diameter=0.05, density=5540.0, youngs_modulus=0.7e6, compression=True)
 
@@ -41,7 +51,6 @@ def test_model0_with_the_material_curvature_is_exudyns_answer():
     assert _model0_tip_error((20,), "linear", 2e-5) > 0.3
 
 
-@pytest.mark.slow
 def test_model0_curvature_vbvfe_unequal_bodies_is_exudyns_answer():
     """VB-VFE with two bodies of different element lengths (α = 0: no VFE error), N = 40."""
     assert _model0_tip_error((16, 24), "curvature", 1e-5, length_a=0.4) < 0.3
