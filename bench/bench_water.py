@@ -15,6 +15,7 @@ moving between the bodies, and without moving them), the conventional ANCF at eq
 smaller N, all against the conventional ANCF with 2N elements.
 """
 import argparse
+import datetime
 import os
 import platform
 import sys
@@ -78,11 +79,15 @@ def run(tether, duration, rate, track):
 DRONE = os.path.join(HERE, "..", "config", "scenarios", "drone_lowering.yaml")
 
 
-def drone_run(elements=None, topology=None):
-    """The drone scene through a Simulation: VB-VFE as shipped (elements=None), or the
-    conventional ANCF with `elements`; topology: AirWaterTether options.  Returns the samples,
-    RTF (stepping), steps, the simulation."""
+def drone_run(elements=None, topology=None, vb_scale=1):
+    """The drone scene through a Simulation: VB-VFE as shipped (elements=None; vb_scale
+    multiplies its element counts), or the conventional ANCF with `elements`; topology:
+    AirWaterTether options.  Returns the samples, RTF (stepping), steps, the simulation."""
     scenario = load_scenario(DRONE)
+    if elements is None and vb_scale != 1:
+        method = dataclasses.replace(scenario.method, elements=tuple(
+            vb_scale * e for e in scenario.method.elements))
+        scenario = dataclasses.replace(scenario, method=method)
     if elements is not None:
         method = dataclasses.replace(scenario.method, formulation="ancf", elements=(elements,),
                                      initial_length_a=None, alpha=0.0, alpha_max=None,
@@ -98,31 +103,54 @@ def drone_run(elements=None, topology=None):
     return out, sim.t / wall, sim.steps_taken, sim
 
 
+ADDED_MASS_NOTE = (
+    "The tip: VB-VFE's ε* is the same at every N (60, 120, 240) because the two methods are "
+    "two models in one term. VB-VFE's body B holds the added mass in its kinetic energy over "
+    "a domain that grows as line enters the water, so its equations carry the added mass's "
+    "momentum across the moving water line (of the order of C_a ρ_w A u v_n, u the speed of "
+    "line entering, v_n its normal velocity: 1e-4 N here); the conventional ANCF solves "
+    "M(t) q̈ = F without it. It moves the payload 0.15 mm sideways by t = 15 s. With "
+    "C_a = 0 the tips agree to within 5e-8 m and both converge to one answer at rate 2.5 in N "
+    "(test/test_water_convergence.py); see docs/accuracy.md.")
+
+
+def _force_error(out, ref):
+    return (np.linalg.norm(out.top_force - ref.top_force, axis=1)
+            / np.linalg.norm(ref.top_force, axis=1))
+
+
 def drone_section():
     scenario = load_scenario(DRONE)
     n = sum(scenario.method.elements)
-    ref, ref_rtf, ref_steps, _ = drone_run(elements=2 * n)
-    # the reference re-run at the VB-VFE material points is not needed for the tip and force
+    # the neutral reference: both methods refined to 4N, their agreement stated
+    ref, ref_rtf, ref_steps, _ = drone_run(elements=4 * n)
+    check, check_rtf, _, _ = drone_run(vb_scale=4)
+    agree = _force_error(check, ref)
+    agree_tip = 100 * np.linalg.norm(check.positions[:, -1] - ref.positions[:, -1], axis=1) / 10
+    print(f"reference: ANCF {4 * n} against VB-VFE {4 * n}: top force {100 * agree.max():.4f} %"
+          f", tip {agree_tip.max():.2e} % of L", flush=True)
     z = ref.positions[:, -1, 1]
     wet = z < scenario.water.level_at(0.0)
     touch = ref.t[np.argmax(wet)]
     leave = ref.t[len(wet) - np.argmax(wet[::-1])]
     transient = ((ref.t >= touch) & (ref.t <= touch + 2.0)) | (np.abs(ref.t - leave) <= 1.0)
     rows = []
-    cases = [(f"VB-VFE {n}, tracking, elements move (ratio 1.5)", None, None),
-             (f"VB-VFE {n}, tracking, no element moves", None, {"ratio": 1e9}),
-             (f"conventional ANCF {n}", n, None),
-             (f"conventional ANCF {n * 2 // 3}", n * 2 // 3, None),
-             (f"conventional ANCF {n // 2}", n // 2, None)]
-    for name, elements, topo in cases:
-        out, rtf, steps, sim = drone_run(elements, topo)
+    cases = [(f"VB-VFE {2 * n}, tracking, elements move", None, None, 2),
+             (f"conventional ANCF {2 * n}", 2 * n, None, 1),
+             (f"VB-VFE {n}, tracking, elements move (ratio 1.5)", None, None, 1),
+             (f"VB-VFE {n}, tracking, no element moves", None, {"ratio": 1e9}, 1),
+             (f"conventional ANCF {n}", n, None, 1),
+             (f"conventional ANCF {n * 2 // 3}", n * 2 // 3, None, 1),
+             (f"conventional ANCF {n // 2}", n // 2, None, 1)]
+    for name, elements, topo, scale in cases:
+        out, rtf, steps, sim = drone_run(elements, topo, scale)
         eps = 100 * np.linalg.norm(out.positions[:, -1] - ref.positions[:, -1], axis=1) / 10.0
-        err = (np.linalg.norm(out.top_force - ref.top_force, axis=1)
-               / np.linalg.norm(ref.top_force, axis=1))
+        err = _force_error(out, ref)
         changes = len(sim.events)
         born = [e[3][1] for e in sim.events if e[1] == "birth"]
         rows.append((name, rtf, steps, eps.max(), 100 * err[~transient].max(),
-                     100 * err[transient].max(), changes, born[0] if born else 0))
+                     100 * err[transient].max(), 100 * err.max(), changes,
+                     born[0] if born else 0))
         print(f"{name:44s} RTF {rtf:6.2f} steps {steps:7d} eps* {eps.max():.2e} % force "
               f"{100 * err[~transient].max():.3f} % / {100 * err[transient].max():.3f} % "
               f"changes {changes}", flush=True)
@@ -132,38 +160,43 @@ def drone_section():
         "",
         f"`config/scenarios/drone_lowering.yaml`, {scenario.duration:g} s simulated, through "
         "the Simulation (runner/node path), dt: auto (0.8 × the RK4 limit at the start; VB-VFE "
-        "then keeps that Courant number on its shortest element). Reference: conventional ANCF "
-        f"with {2 * n} elements (RTF {ref_rtf:.2f}, {ref_steps} steps). Tip ε* (Eq. 25) max; "
-        "top force error max outside / inside the transients (entry: 2 s from the payload's "
-        f"touching the water at {touch:.2f} s; exit: ±1 s around its leaving at {leave:.2f} s); "
-        "changes of topology (births, moves, absorptions).",
+        "then keeps that Courant number on its shortest element), the line's default damping "
+        "(ζ = 0.02). **Reference: neutral**, both methods refined to 4N: the conventional ANCF "
+        f"with {4 * n} elements (RTF {ref_rtf:.2f}, {ref_steps} steps) and VB-VFE "
+        f"{'+'.join(str(4 * e) for e in scenario.method.elements)} (RTF {check_rtf:.2f}) agree "
+        f"to {100 * agree.max():.4f} % in the top force and {agree_tip.max():.1e} % of L at the "
+        "tip over the whole run; every error below is against the conventional one of the two. "
+        "Tip ε* (Eq. 25) max; top force error max outside / inside the transients (entry: 2 s "
+        f"from the payload's touching the water at {touch:.2f} s; exit: ±1 s around its leaving "
+        f"at {leave:.2f} s) and over the whole run; changes of topology (births, moves, "
+        "absorptions).",
         "",
-        "| model | RTF | steps | tip ε* max (% of L) | top force error max (%), outside | inside transients | changes |",
-        "|---|---|---|---|---|---|---|",
+        "| model | RTF | steps | tip ε* max (% of L) | top force error max (%), outside | inside transients | whole run | changes |",
+        "|---|---|---|---|---|---|---|---|",
     ]
-    lines += [f"| {a} | {b:.2f} | {c} | {d:.2e} | {e:.3f} | {f:.3f} | {g} |"
-              for a, b, c, d, e, f, g, _ in rows]
-    vb, fixed, conv = rows[0], rows[1], rows[2]
-    us = [41.0 / r[1] / r[2] * 1e6 for r in rows]
-    why = ("the VFE/ALE inertia terms cost more than the split element's refactorisation of "
-           "the banded mass matrix that they avoid" if us[0] > us[2] else
-           "the split element's refactorisation of the banded mass matrix, which VB-VFE "
-           "avoids, costs more than its VFE/ALE inertia terms")
+    lines += [f"| {a} | {b:.2f} | {c} | {d:.2e} | {e:.3f} | {f:.3f} | {g:.3f} | {h} |"
+              for a, b, c, d, e, f, g, h, _ in rows]
+    vb2, conv2, vb, fixed, conv = rows[:5]
+    us = [scenario.duration / r[1] / r[2] * 1e6 for r in rows]
     lines += [
         "",
-        f"At equal N = {n}: VB-VFE runs {vb[1] / conv[1]:.2f}× the conventional ANCF's speed "
-        f"({vb[2] / conv[2]:.2f}× its steps, {us[0]:.1f} against {us[2]:.1f} µs a step: "
-        f"{why}). The conventional ANCF at N/2 is more accurate than VB-VFE at N against "
-        "this (conventional) reference.",
+        f"At equal N = {n}: VB-VFE's top force error is {vb[6]:.3f} % against the conventional "
+        f"ANCF's {conv[6]:.3f} % over the whole run ({vb[4]:.3f} % against {conv[4]:.3f} % "
+        f"outside the transients); it runs {vb[1] / conv[1]:.2f}× the conventional ANCF's "
+        f"speed ({vb[2] / conv[2]:.2f}× its steps, {us[2]:.1f} against {us[4]:.1f} µs a step). "
+        f"At N = {2 * n}: {vb2[6]:.3f} % against {conv2[6]:.3f} %, "
+        f"{vb2[1] / conv2[1]:.2f}× the speed.",
         "",
-        f"Moving elements: without it, body B keeps the {fixed[7]} elements it was born with "
+        f"Moving elements: without it, body B keeps the {fixed[8]} elements it was born with "
         "while it grows to 6 m and body A's elements shrink with L_A, so the step shrinks: "
-        f"{fixed[2] / vb[2]:.2f}× the steps, at {us[1]:.1f} µs a step (the drag on B is "
-        f"evaluated per element, so a short B costs less a step): {fixed[1] / vb[1]:.2f}× the "
-        f"speed, with a force error of {fixed[4]:.2f} % against {vb[4]:.2f} %. (Step times "
-        "vary by ±20 % from run to run on this machine.) The step bound is what the "
-        "moves buy: it matters when a body gets short (here L_A only goes down to 4 m, "
-        "l_A to 0.07 m without moves).",
+        f"{fixed[2] / vb[2]:.2f}× the steps, {fixed[1] / vb[1]:.2f}× the speed, with a force "
+        f"error of {fixed[6]:.3f} % against {vb[6]:.3f} % (whole run). A move re-meshes both "
+        "bodies; each new element is put at the old line's strain (remesh.restretch), without "
+        "which a move jolted the pull by 0.03–0.2 % and VB-VFE 60 was 0.21 % off over the run. "
+        "(Step times vary by ±20 % from run to run on this machine; the speeds are ratios of "
+        "runs made side by side.)",
+        "",
+        ADDED_MASS_NOTE,
         "",
     ]
     return lines
@@ -181,9 +214,17 @@ def main():
         return
     duration = 2.0 if args.quick else 8.0
     rate, dt = 50, 1e-5
-    ref_tether = conventional(80, dt)
+    ref_tether = conventional(160, dt)
     sc = crossing_arclength(ref_tether, 0.0)
     ref, ref_rtf = run(ref_tether, duration, rate, False)
+    na_ref = round(160 * sc / LINE["length"])
+    check, _ = run(vbvfe(na_ref, 160 - na_ref, dt, sc), duration, rate, True)
+    agree = 100 * np.max(np.abs(check.top_force[:, 1] - ref.top_force[:, 1])
+                         / np.abs(ref.top_force[:, 1]))
+    agree_tip = 100 * np.max(np.linalg.norm(check.positions[:, -1] - ref.positions[:, -1],
+                                            axis=1)) / 10
+    print(f"scene 1 reference: ANCF 160 against VB-VFE {na_ref}+{160 - na_ref}: "
+          f"top force {agree:.4f} %, tip {agree_tip:.2e} % of L", flush=True)
     rows = []
     for n in (20, 40):
         na = max(1, round(n * sc / LINE["length"]))
@@ -199,11 +240,14 @@ def main():
     lines = [
         "# Air–water scene benchmark",
         "",
-        f"`python bench/bench_water.py{' --quick' if args.quick else ''}` on "
+        f"`python bench/bench_water.py{' --quick' if args.quick else ''}`, "
+        f"{datetime.date.today().isoformat()}, on "
         f"{platform.machine()}, Python {platform.python_version()}, one core, "
         f"{duration:g} s simulated, Δt = 1e-5 s (RK4; the VB-VFE step follows the short "
-        "body). Error against the conventional ANCF with N = 80 "
-        f"(RTF {ref_rtf:.3f}): tip ε* (Eq. 25, % of L) and top force, max over the run.",
+        "body). **Reference: neutral**, the conventional ANCF with N = 160 "
+        f"(RTF {ref_rtf:.3f}), which VB-VFE {na_ref}+{160 - na_ref} meets to {agree:.4f} % in "
+        f"the top force and {agree_tip:.1e} % of L at the tip; errors against the conventional "
+        "one: tip ε* (Eq. 25, % of L) and top force, max over the whole run.",
         "",
         "| model | N | RTF | tip ε* max (% of L) | top force error max (%) |",
         "|---|---|---|---|---|",

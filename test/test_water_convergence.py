@@ -6,10 +6,11 @@ conventional ANCF at 240.
 The scene is run without the line's added mass (C_a = 0).  With it, the two methods are two
 models: VB-VFE's body B carries the added mass in its kinetic energy over a domain that
 grows as line enters the water, so its equations carry the added mass's momentum across the
-moving water line (a force C_a ρ_w A u v_n there, u the speed of line entering, v_n its
-normal velocity); the conventional ANCF has M(t) q̈ = F, without it.  That moves the payload
-0.15 mm sideways by t = 15 s at every N (60, 120, 240: 1.8e-3 % of L), and to 5e-9 m with
-C_a = 0 — the one term in which they differ (see docs/accuracy.md)."""
+moving water line (of the order of C_a ρ_w A u v_n, u the speed of line entering, v_n its
+normal velocity: 1e-4 N here); the conventional ANCF has M(t) q̈ = F, without it.  That
+moves the payload 0.15 mm sideways by t = 15 s at every N (60, 120, 240: 1.8e-3 % of L);
+with C_a = 0 the tips agree to within 5e-8 m: the one term in which they differ (see
+docs/accuracy.md)."""
 import dataclasses
 
 import numpy as np
