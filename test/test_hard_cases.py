@@ -97,16 +97,13 @@ def snap_reference():
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("integrator", [
-    "rk4",
-    pytest.param("verlet", marks=pytest.mark.xfail(
-        strict=True, reason="Verlet diverges at the snap at 0.8 and 0.6 x its stability limit "
-        "(it holds at 0.3 x); the guard stops it with the strain or speed it found")),
-    "generalized-alpha"])
+@pytest.mark.parametrize("integrator", ["rk4", "verlet", "generalized-alpha"])
 def test_the_snap_peak_pull_is_within_5_percent_of_the_fine_step_run(snap_reference,
                                                                        integrator):
     """The peak pull (50 ms mean) after slack and snap, each integrator at dt: auto, against
-    RK4 at Δt = 1e-5; a slack line never pushes (tension ≥ 0 at every sample)."""
+    RK4 at Δt = 1e-5; a slack line never pushes (tension ≥ 0 at every sample).  Verlet
+    diverged at the snap's onset (t = 1.87 s) before the automatic step took the snap margin
+    (Tether._slack_margin): its highest frequency is 1.23 × the hanging line's."""
     sim, out = _run(_scene(SNAP, 3.0, integrator=integrator, ancf=True))
     assert sim.status == "ok", sim.tether.failure
     ref = _peak_mean(_pull(snap_reference), 1000)

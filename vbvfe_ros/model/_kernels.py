@@ -66,6 +66,10 @@ P_GA_ERR = 61
 # the explicit integrator's stability limit of the line taut (s; 0: not known yet), the step
 # the damping's limit is taken at (_damping_limit), so that it is the same at every step size
 P_HSTAB = 62
+# 0 until an explicit run of a line (I_SLACK) meets a slack element; the kernel then sets 1
+# and hands control back (STATUS_YIELD), and the caller takes the snap margin and sets 2
+# (Tether._slack_margin)
+P_SLACK_SEEN = 63
 NP_FLOAT = 64
 # int parameter slots
 I_NA, I_NB, I_AXIAL, I_BOTTOM, I_STEP, I_JA, I_WATER, I_INTEGRATOR, I_VFE = range(9)
@@ -1633,6 +1637,11 @@ def _advance(t, q, v, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work,
                 check = nsteps + 64
                 if _unphysical(q, v, P, I, W, tension, limit) != GUARD_NONE:
                     return STATUS_DIVERGED, t, s, nsteps
+                if P[P_SLACK_SEEN] == 0.0 and I[I_SLACK] == 1 and not galpha:
+                    for k in range(ne):
+                        if tension[k] <= 0.0:               # a slack element: a snap to come
+                            P[P_SLACK_SEEN] = 1.0
+                            return STATUS_YIELD, t, s, nsteps
                 if budget > 0 and nsteps >= budget:
                     return STATUS_YIELD, t, s, nsteps      # the caller calls again
             if table:

@@ -46,6 +46,8 @@ STEP_BUDGET = 200_000
 #: an explicit integrator checks its step against the stability limit of the state it steps
 #: (power iteration, about 60 right-hand sides) every this many simulated seconds
 STEP_CHECK = 1.0
+#: the automatic step after the line first goes slack, × the step before (Tether._slack_margin)
+SNAP_MARGIN = 0.75
 
 
 @dataclass(frozen=True)
@@ -459,6 +461,8 @@ class Tether:
             self.t = t
             done += k
             self.steps_taken += nsteps
+            if self.P[K.P_SLACK_SEEN] == 1.0:
+                self._slack_margin()
         if implicit:
             self._mark_ga_state()
         self.status = STATUS[status]
@@ -492,6 +496,19 @@ class Tether:
         if step > safety * limit:
             self.scale_step(safety * limit / step)
         return True
+
+    def _slack_margin(self):
+        """The line has gone slack (the kernel found an element without tension): a snap is
+        to come, and its highest frequency is above the taut line's that the automatic step
+        was set against.  As the line snaps taut its elements are curved, and a curved
+        element's mean-length stiffness is up to λ_max(K̄)/2 = 1.21 × a straight one's;
+        measured on the slack-then-snap flight (power iteration on the state), ω_max is
+        1.23 × the hanging line's at the snap's onset, which put RK4 at 0.99 of its limit
+        and Verlet beyond it.  An automatic step shrinks by SNAP_MARGIN from here on (once;
+        it carries over every change of topology); a given step is the user's."""
+        self.P[K.P_SLACK_SEEN] = 2.0
+        if self.params.auto_step is not None and not self.implicit:
+            self.scale_step(SNAP_MARGIN)
 
     def scale_step(self, factor):
         """Every step rule's step (fixed, dimensionless, Courant) times factor from now on."""

@@ -58,6 +58,7 @@ def rebuilt(old, elements, length_a=None, alpha=0.0):
     new.tr_t, new.tr_c = old.tr_t, old.tr_c
     new.lv_t, new.lv_z = old.lv_t, old.lv_z
     new.P[K.P_HW] = old.P[K.P_HW]
+    new.P[K.P_SLACK_SEEN] = old.P[K.P_SLACK_SEEN]
     new.courant_dt, new.courant_length = old.courant_dt, old.courant_length
     new.steps_taken = old.steps_taken
     if two:
