@@ -43,6 +43,7 @@
     record: ""    # rosbag2 directory to record every stream into (must not exist); empty: no recording
     frame_id: "world"    # frame of every output and of the inputs
     sigma_warn: 0.38    # sigma* above which /diagnostics warns
+    attach_offset: [0.0, 0.0, 0.0]    # where the tether is attached in the drone's body frame [x, y, z] (m): rotated by the pose's orientation and added to its position, it gives the top end
     lockstep: false    # advance only as /drone/pose arrives, to its stamp (deterministic replay)
     input.max_speed: 20.0    # a drone pose implying a faster jump than this is rejected (m/s)
     input.timeout: 1.0    # no pose for this long (simulated s): hold the last one and warn

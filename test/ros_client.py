@@ -126,6 +126,7 @@ class Client:
         self.pose_pub = self.node.create_publisher(PoseStamped, "/drone/pose", 100)
         self.water_pub = self.node.create_publisher(Float64, "/water_level", 100)
         self._pose_cls, self._float_cls = PoseStamped, Float64
+        self._service_clients = {}
 
     def listen(self, namespace, topic):
         """Subscribe an output (a key of OUTPUTS, its name at the root) of the node in
@@ -202,15 +203,17 @@ class Client:
         c = self.received["/clock"][0]
         return c.clock.sec + 1e-9 * c.clock.nanosec
 
-    def pose(self, x, z, stamp=None, y=0.0, w=1.0, frame_id="world", pub=None):
-        """A pose on /drone/pose (or on `pub`, a publisher())."""
+    def pose(self, x, z, stamp=None, y=0.0, w=1.0, frame_id="world", pub=None, q=None):
+        """A pose on /drone/pose (or on `pub`, a publisher()); q: its orientation (x, y, z, w),
+        else (0, 0, 0, w)."""
         msg = self._pose_cls()
         msg.header.frame_id = frame_id
         if stamp is not None:
             sec = int(stamp // 1)
             msg.header.stamp.sec, msg.header.stamp.nanosec = sec, int(round((stamp - sec) * 1e9))
         msg.pose.position.x, msg.pose.position.y, msg.pose.position.z = float(x), float(y), float(z)
-        msg.pose.orientation.w = float(w)
+        o = msg.pose.orientation
+        o.x, o.y, o.z, o.w = (float(c) for c in (q if q is not None else (0.0, 0.0, 0.0, w)))
         (pub or self.pose_pub).publish(msg)
 
     def water(self, level, pub=None):
@@ -227,6 +230,46 @@ class Client:
         out["_level"] = status.level[0] if isinstance(status.level, bytes) else status.level
         out["_message"] = status.message
         return out
+
+    # --- the node's parameter services and its own services ------------------------------
+    def call(self, srv_type, name, request, timeout=30.0):
+        """Call service `name` (e.g. "/sim_node/set_parameters") once; its response, or None
+        when the service did not answer in time."""
+        client = self._service_clients.get(name)
+        if client is None:
+            client = self._service_clients[name] = self.node.create_client(srv_type, name)
+        if not self.spin_until(client.service_is_ready, timeout):
+            return None
+        future = client.call_async(request)
+        self.spin_until(future.done, timeout)
+        return future.result() if future.done() else None
+
+    def set_parameters(self, values, node="/sim_node"):
+        """rcl_interfaces/srv/SetParameters with {name: value}: [SetParametersResult]."""
+        from rcl_interfaces.srv import SetParameters
+        from rclpy.parameter import Parameter
+        request = SetParameters.Request(parameters=[
+            Parameter(name, value=value).to_parameter_msg() for name, value in values.items()])
+        response = self.call(SetParameters, f"{node}/set_parameters", request)
+        assert response is not None, f"{node}/set_parameters did not answer"
+        return list(response.results)
+
+    def get_parameters(self, names, node="/sim_node"):
+        """{name: value} from rcl_interfaces/srv/GetParameters."""
+        from rcl_interfaces.srv import GetParameters
+        from rclpy.parameter import parameter_value_to_python
+        response = self.call(GetParameters, f"{node}/get_parameters",
+                             GetParameters.Request(names=list(names)))
+        assert response is not None, f"{node}/get_parameters did not answer"
+        return {n: parameter_value_to_python(v) for n, v in zip(names, response.values)}
+
+    def describe_parameters(self, names, node="/sim_node"):
+        """{name: ParameterDescriptor} from rcl_interfaces/srv/DescribeParameters."""
+        from rcl_interfaces.srv import DescribeParameters
+        response = self.call(DescribeParameters, f"{node}/describe_parameters",
+                             DescribeParameters.Request(names=list(names)))
+        assert response is not None, f"{node}/describe_parameters did not answer"
+        return {d.name: d for d in response.descriptors}
 
     def close(self):
         self.executor.shutdown()

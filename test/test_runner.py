@@ -26,7 +26,7 @@ TOPICS = {"/tether/nodes": "geometry_msgs/msg/PoseArray",
           "/tether/top_force": "geometry_msgs/msg/WrenchStamped",
           "/tether/boundary": "std_msgs/msg/Float64MultiArray",
           "/tether/bodies": "std_msgs/msg/Float64MultiArray",
-          "/drone/pose": "geometry_msgs/msg/PoseStamped"}
+          "/tether/top_pose": "geometry_msgs/msg/PoseStamped"}      # the top as applied
 
 
 @pytest.fixture(scope="module")

@@ -6,6 +6,9 @@ from .io import cdr
 from .model import Samples
 
 FRAME_ID = "world"
+#: the top end as the model applies it (the runner's trajectory, the node's filtered drone
+#: pose); /drone/pose is the node's input, the pose as received
+TOP_POSE = "/tether/top_pose"
 
 #: topic -> ROS 2 type, in the order they are written for one sample
 TOPICS = {
@@ -14,7 +17,7 @@ TOPICS = {
     "/tether/top_force": "geometry_msgs/msg/WrenchStamped",
     "/tether/boundary": "std_msgs/msg/Float64MultiArray",
     "/tether/bodies": "std_msgs/msg/Float64MultiArray",
-    "/drone/pose": "geometry_msgs/msg/PoseStamped",
+    TOP_POSE: "geometry_msgs/msg/PoseStamped",
 }
 
 
@@ -53,6 +56,6 @@ def sample_messages(samples: Samples, i: int, top_position, frame_id=FRAME_ID):
          cdr.float64_multiarray(samples.boundary[i], label=list(Samples.BOUNDARY_LABELS))),
         ("/tether/bodies", TOPICS["/tether/bodies"],
          cdr.float64_multiarray(samples.bodies[i], label=["N_A", "N_B"])),
-        ("/drone/pose", TOPICS["/drone/pose"],
+        (TOP_POSE, TOPICS[TOP_POSE],
          cdr.pose_stamped(stamp, frame_id, to_3d(top_position))),
     ]

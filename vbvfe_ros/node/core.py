@@ -2,21 +2,41 @@
 
 ``SimCore`` owns the Simulation, the top filter and the input gates.  The node hands it decoded
 inputs and the time to step to; it calls ``emit(topic, type, cdr_bytes, t)`` for every output
-message of every sample (the node publishes and records them).
+message of every sample (the node publishes and records them).  Between samples it takes the
+live parameters (``set_publish_rate``, ``set_input_limits``, ``set_media``).
 """
+import dataclasses
 import math
 
 import numpy as np
 
-from ..outputs import sample_messages
+from ..model import _kernels as K
+from ..model.tether import _mass_structures
+from ..outputs import TOP_POSE, sample_messages
 from ..simulation import Simulation
 from .inputs import POSE_REASONS, WATER_REASONS, PoseGate, TopFilter, WaterGate
 from .messages import clock_cdr
 
-#: the applied top motion (the filtered drone pose) is published under this name: /drone/pose
-#: is the node's input
-TOP_POSE = "/tether/top_pose"
 CLOCK = ("/clock", "rosgraph_msgs/msg/Clock")
+
+#: the media parameters the model takes mid-run: node parameter -> TetherParams field
+#: (air.drag_normal acts while air.density > 0)
+MEDIA = {
+    "water.density": "water_density",
+    "water.drag_normal": "water_drag_normal",
+    "water.drag_tangential": "water_drag_tangential",
+    "water.added_mass": "added_mass",
+    "air.density": "air_density",
+    "air.drag_normal": "air_drag_normal",
+}
+
+
+def quaternion_rotate(q, v):
+    """v (3,) rotated by the unit quaternion q = (x, y, z, w): v + 2w (u × v) + 2u × (u × v)."""
+    u, w = np.asarray(q[:3], dtype=float), float(q[3])
+    v = np.asarray(v, dtype=float)
+    c = np.cross(u, v)
+    return v + 2.0 * w * c + 2.0 * np.cross(u, c)
 
 
 class SimCore:
@@ -33,9 +53,12 @@ class SimCore:
         # the first pose must not jump away from the configured top faster than max_speed
         self.pose_gate.last_t, self.pose_gate.last_p = 0.0, np.array(top, dtype=float)
         self.water_gate = WaterGate(config["water.level"], config["water.max_rate"])
+        self.attach_offset = np.array(config["attach_offset"], dtype=float)
         self.period = 1.0 / config["publish_rate"]
         self.frame_id = config["frame_id"]
         self.k = 0                                   # samples stepped
+        # sample k is at t_base + (k - k_base) * period: a new publish_rate starts a new base
+        self._t_base, self._k_base = 0.0, 0
         self.counts = {f"pose.{r}": 0 for r in POSE_REASONS}
         self.counts.update({f"water_level.{r}": 0 for r in WATER_REASONS})
         self.counts.update({"pose.silent": 0, "pose.accepted": 0, "water_level.accepted": 0})
@@ -54,17 +77,41 @@ class SimCore:
                              f"{' (' + detail + ')' if detail else ''} "
                              "(further ones are counted in /diagnostics, not logged)")
 
+    def attach_point(self, position, orientation):
+        """The tether's top (x, z) for a drone pose: attach_offset (in the drone's body frame)
+        rotated by the orientation (x, y, z, w; normalised) and added to the position.  The
+        model is planar: the point's y is dropped, as the pose's own y is.  None for an
+        orientation of norm 0 while the offset is not zero."""
+        p = np.asarray(position, dtype=float)
+        if not self.attach_offset.any():
+            return float(p[0]), float(p[2])
+        q = np.asarray(orientation, dtype=float)
+        norm = float(np.linalg.norm(q))
+        if not norm > 1e-9:
+            return None
+        top = p + quaternion_rotate(q / norm, self.attach_offset)
+        return float(top[0]), float(top[2])
+
     def on_pose(self, stamp, position, orientation, frame_id=""):
         """A received pose; stamp in s or None (a zero stamp), frame_id its header's.
         Returns the rejection reason or None."""
-        reason = self.pose_gate.check(stamp, position, orientation, self.sim.t, frame_id)
+        top = None
+        if (self.attach_offset.any() and all(math.isfinite(v) for v in orientation)
+                and not np.linalg.norm(orientation) > 1e-9):
+            reason = "bad_orientation"           # no rotation to take the offset with
+        else:
+            reason = self.pose_gate.check(stamp, position, orientation, self.sim.t, frame_id)
+        if reason is None:
+            top = self.attach_point(position, orientation)
         if reason is not None:
             detail = (f"frame '{frame_id}', not frame_id '{self.frame_id}' or empty"
-                      if reason == "wrong_frame" else "")
+                      if reason == "wrong_frame" else
+                      f"orientation of norm 0 with attach_offset {list(self.attach_offset)}"
+                      if reason == "bad_orientation" else "")
             self.reject("pose", reason, detail)
             return reason
         t = self.sim.t if stamp is None else stamp
-        self.filter.set_target((position[0], position[2]), t)
+        self.filter.set_target(top, t)
         self.counts["pose.accepted"] += 1
         if self._silent:
             self._silent = False
@@ -81,9 +128,47 @@ class SimCore:
         self.counts["water_level.accepted"] += 1
         return reason
 
+    # --- live parameters (taken between samples) -----------------------------------------
+    def set_publish_rate(self, rate):
+        """Samples every 1/rate s from the last sample on."""
+        self._t_base = float(self.last.t[0])
+        self._k_base = self.k
+        self.period = 1.0 / float(rate)
+
+    def set_input_limits(self, max_speed, max_future, timeout, smoothing_time, water_max_rate):
+        """The gates' and the top filter's settings from now on (the filter's state stays: the
+        top motion stays smooth)."""
+        self.pose_gate.max_speed = float(max_speed)
+        self.pose_gate.max_future = float(max_future)
+        self.filter.hold_after = float(timeout)
+        self.filter.tau = float(smoothing_time)
+        self.water_gate.max_rate = float(water_max_rate)
+
+    def set_media(self, values):
+        """The water and air properties of MEDIA (node parameter -> value) from the next step on,
+        in the tether now and in the parameters every later tether is built from (a change of
+        topology builds a new one).  The added mass per length C_a rho_w A is in the mass
+        factors of two bodies: they are rebuilt, as a new tether with these values would have
+        them, and the explicit step is checked against the new stability limit at once."""
+        tether = self.sim.tether
+        tether.params = dataclasses.replace(
+            tether.params, **{field: float(values[name]) for name, field in MEDIA.items()})
+        p, P = tether.params, tether.P
+        water = tether.I[K.I_WATER] != K.WATER_NONE
+        P[K.P_RHOW] = p.water_density if water else 0.0
+        P[K.P_WCDN], P[K.P_WCDT] = p.water_drag_normal, p.water_drag_tangential
+        P[K.P_AIR_RHO] = p.air_density
+        P[K.P_ACDN] = p.air_drag_normal
+        rhoa_b = p.mass_per_length + (p.added_mass * p.water_density * p.area if water else 0.0)
+        if rhoa_b != P[K.P_RHOA_B]:
+            P[K.P_RHOA_B] = rhoa_b
+            tether.mass = _mass_structures(tether)
+            tether._next_check = tether.t        # the explicit step against the new limit
+            tether._ga_t = None                  # generalized-alpha: q'' afresh from the new mass
+
     # --- stepping -----------------------------------------------------------------------
     def next_time(self):
-        return (self.k + 1) * self.period
+        return self._t_base + (self.k + 1 - self._k_base) * self.period
 
     def step_sample(self):
         """Step to the next sample time and emit its messages.  False if the model stopped."""
@@ -129,7 +214,7 @@ class SimCore:
         t = float(samples.t[0])
         top, _, _ = self.sim.top_motion(t)
         for topic, type_name, data in sample_messages(samples, 0, top, self.frame_id):
-            self.emit(TOP_POSE if topic == "/drone/pose" else topic, type_name, data, t)
+            self.emit(topic, type_name, data, t)
         self.emit(*CLOCK, clock_cdr(t), t)
 
     # --- what /diagnostics says ---------------------------------------------------------

@@ -12,7 +12,7 @@ import numpy as np
 
 #: reasons an input is rejected (the keys of the counters in /diagnostics)
 POSE_REASONS = ("wrong_frame", "non_finite", "absurd", "out_of_order", "from_future",
-                "too_fast")
+                "too_fast", "bad_orientation")
 WATER_REASONS = ("non_finite", "absurd", "jump")   # a jump is slewed, not dropped
 #: coordinates beyond this (m) are absurd for a tethered drone
 ABSURD = 1.0e5

@@ -1,4 +1,5 @@
 """The node's own messages (markers, diagnostics, clock) as rclpy objects or CDR bytes."""
+import importlib
 import struct
 
 import numpy as np
@@ -10,6 +11,63 @@ def clock_cdr(t):
     """CDR bytes of a rosgraph_msgs/msg/Clock at t (s)."""
     sec, nsec = cdr.split_stamp(int(round(t * 1e9)))
     return cdr.ENCAPSULATION_HEADER + struct.pack("<iI", sec, nsec)
+
+
+#: rosidl basic types: struct format (little endian), size
+_BASIC = {"boolean": "?", "octet": "B", "char": "B", "uint8": "B", "int8": "b", "uint16": "H",
+          "int16": "h", "uint32": "I", "int32": "i", "uint64": "Q", "int64": "q", "float": "f",
+          "double": "d"}
+
+
+def serialize(msg):
+    """CDR bytes (XCDR1, little endian) of an rclpy message, what serialize_message gives but
+    with every padding byte zero: Fast CDR leaves them uninitialised, so the same message would
+    record as different bytes from run to run.  For the node's markers and diagnostics (a
+    few a second): pure Python over the message's rosidl types."""
+    from rosidl_parser import definition as d
+    out = bytearray(cdr.ENCAPSULATION_HEADER)
+
+    def pad(size):
+        out.extend(bytes(-(len(out) - 4) % size))
+
+    def basic(kind, value):
+        fmt = _BASIC[kind]
+        if isinstance(value, (bytes, bytearray)):
+            value = value[0]
+        pad(struct.calcsize(fmt))
+        out.extend(struct.pack("<" + fmt, value))
+
+    def string(value):
+        data = value.encode("utf-8") + b"\0"
+        pad(4)
+        out.extend(struct.pack("<I", len(data)))
+        out.extend(data)
+
+    def write(kind, value):
+        if isinstance(kind, d.BasicType):
+            basic(kind.typename, value)
+        elif isinstance(kind, d.AbstractString):
+            string(value)
+        elif isinstance(kind, d.NamespacedType):
+            struct_(value)
+        elif isinstance(kind, d.AbstractNestedType):
+            items = list(value)
+            if isinstance(kind, d.AbstractSequence):
+                pad(4)
+                out.extend(struct.pack("<I", len(items)))
+                if isinstance(kind.value_type, d.BasicType):   # aligned even when empty
+                    pad(struct.calcsize(_BASIC[kind.value_type.typename]))
+            for item in items:
+                write(kind.value_type, item)
+        else:
+            raise TypeError(f"cannot serialize a field of type {kind!r}")
+
+    def struct_(m):
+        for name, kind in zip(m.get_fields_and_field_types(), m.SLOT_TYPES):
+            write(kind, getattr(m, name))
+
+    struct_(msg)
+    return bytes(out)
 
 
 def message_class(type_name):

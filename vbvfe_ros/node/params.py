@@ -4,7 +4,9 @@ Scene parameters carry the scenario file's keys with dots (``tether.length``, ``
 ``method.elements``, …), so a parameter file and a scenario file say the same thing in the same
 words; the scenario layer validates them (an error names the key, which is the parameter's
 name).  The node's own parameters (``real_time_factor``, ``publish_rate``, …) are checked here.
-No ROS in this module: the node declares what :data:`PARAMETERS` lists.
+No ROS in this module: the node declares what :data:`PARAMETERS` lists.  The parameters marked
+``live`` may change while the node runs (``ros2 param set``); the others are read-only, since
+the model is built from them (its mass matrices, its mesh, its step) or they name the run.
 """
 from dataclasses import dataclass
 import math
@@ -25,6 +27,7 @@ class Param:
     high: float | None = None
     choices: tuple = ()
     scene: bool = True              # a scenario key (validated by the scenario layer)
+    live: bool = False              # may change while the node runs (ros2 param set)
 
 
 _P = Param
@@ -49,12 +52,12 @@ PARAMETERS = (
     _P("bottom.drag_coefficient", 1.0, "payload drag coefficient", "float", 0.0, 100.0),
     _P("water.level", 0.0, "initial z of the still water surface (m); /water_level moves it",
        "float", -1e5, 1e5),
-    _P("water.density", 1025.0, "water density (kg/m^3)", "float", 1e-3, 1e5),
-    _P("water.drag_normal", 1.2, "Morison normal drag coefficient of the line", "float", 0.0, 100.0),
-    _P("water.drag_tangential", 0.008, "tangential drag coefficient of the line", "float", 0.0, 100.0),
-    _P("water.added_mass", 1.0, "added-mass coefficient of the line in water", "float", 0.0, 100.0),
-    _P("air.density", 0.0, "air density for air drag (kg/m^3); 0: no air drag", "float", 0.0, 100.0),
-    _P("air.drag_normal", 1.2, "normal drag coefficient of the line in air", "float", 0.0, 100.0),
+    _P("water.density", 1025.0, "water density (kg/m^3)", "float", 1e-3, 1e5, live=True),
+    _P("water.drag_normal", 1.2, "Morison normal drag coefficient of the line", "float", 0.0, 100.0, live=True),
+    _P("water.drag_tangential", 0.008, "tangential drag coefficient of the line", "float", 0.0, 100.0, live=True),
+    _P("water.added_mass", 1.0, "added-mass coefficient of the line in water", "float", 0.0, 100.0, live=True),
+    _P("air.density", 0.0, "air density for air drag (kg/m^3); 0: no air drag", "float", 0.0, 100.0, live=True),
+    _P("air.drag_normal", 1.2, "normal drag coefficient of the line in air", "float", 0.0, 100.0, live=True),
     _P("method.formulation", "vb-vfe", "vb-vfe | ancf", "str", choices=("vb-vfe", "ancf")),
     _P("method.elements", [20, 20], "[N_A, N_B] for vb-vfe, [N] for ancf", "ints", 1, 10000),
     _P("method.initial_length_a", 0.0,
@@ -78,32 +81,38 @@ PARAMETERS = (
     _P("method.dimensionless", True, "integrate the dimensionless equations", "bool"),
     # the node itself
     _P("real_time_factor", 1.0, "simulated seconds per wall second; 0: as fast as possible",
-       "float", 0.0, 1e4, scene=False),
+       "float", 0.0, 1e4, scene=False, live=True),
     _P("publish_rate", 100.0, "output samples per simulated second (Hz)", "float", 0.1, 10000.0,
-       scene=False),
+       scene=False, live=True),
     _P("markers_rate", 10.0, "/tether/markers per simulated second (Hz); 0: none", "float",
-       0.0, 10000.0, scene=False),
+       0.0, 10000.0, scene=False, live=True),
     _P("diagnostics_rate", 2.0, "/diagnostics per wall second (Hz)", "float", 0.01, 1000.0,
-       scene=False),
+       scene=False, live=True),
     _P("record", "", "rosbag2 directory to record every stream into (must not exist); "
        "empty: no recording", "str", scene=False),
     _P("frame_id", "world", "frame of every output and of the inputs", "str", scene=False),
     _P("sigma_warn", 0.38, "sigma* above which /diagnostics warns", "float", 0.0, 1e3,
-       scene=False),
+       scene=False, live=True),
+    _P("attach_offset", [0.0, 0.0, 0.0], "where the tether is attached in the drone's body "
+       "frame [x, y, z] (m): rotated by the pose's orientation and added to its position, it "
+       "gives the top end", "floats", -100.0, 100.0, scene=False),
     _P("lockstep", False, "advance only as /drone/pose arrives, to its stamp (deterministic "
        "replay)", "bool", scene=False),
     _P("input.max_speed", 20.0, "a drone pose implying a faster jump than this is rejected (m/s)",
-       "float", 1e-6, 1e6, scene=False),
+       "float", 1e-6, 1e6, scene=False, live=True),
     _P("input.timeout", 1.0, "no pose for this long (simulated s): hold the last one and warn",
-       "float", 1e-3, 1e6, scene=False),
+       "float", 1e-3, 1e6, scene=False, live=True),
     _P("input.max_future", 0.5, "a pose stamped later than now + this is rejected (s)", "float",
-       0.0, 1e6, scene=False),
+       0.0, 1e6, scene=False, live=True),
     _P("input.smoothing_time", 0.1, "time constant of the filter that turns poses into a smooth "
-       "top motion (s)", "float", 1e-3, 100.0, scene=False),
+       "top motion (s)", "float", 1e-3, 100.0, scene=False, live=True),
     _P("water.max_rate", 2.0, "a water level that jumps faster than this is moved there at this rate (m/s)",
-       "float", 1e-9, 1e6, scene=False),
+       "float", 1e-9, 1e6, scene=False, live=True),
 )
 BY_NAME = {p.name: p for p in PARAMETERS}
+
+
+LIVE = tuple(p.name for p in PARAMETERS if p.live)
 
 
 class ParameterError(ValueError):
@@ -232,8 +241,9 @@ def configure(raw):
     values = {}
     for p in PARAMETERS:
         values[p.name] = check(p.name, raw.get(p.name, p.default))
-    if len(values["top.fixed"]) != 3:
-        raise ParameterError("top.fixed", f"must be [x, y, z], got {values['top.fixed']!r}")
+    for name in ("top.fixed", "attach_offset"):
+        if len(values[name]) != 3:
+            raise ParameterError(name, f"must be [x, y, z], got {values[name]!r}")
     try:
         scenario = parse_scenario(scenario_mapping(values), source="parameters")
     except ScenarioError as err:

@@ -5,10 +5,13 @@ publishes tether/nodes, tether/tension, tether/top_force, tether/boundary, tethe
 tether/top_pose, tether/markers, /clock and /diagnostics.  The names are relative, so that
 `-r __ns:=/uav1` (or a launch file's namespace) moves them; /clock and /diagnostics stay
 absolute, as ROS expects them.  Records every stream (the inputs as the bytes received) to a
-rosbag2 directory when `record` is set.  See docs/node.md.
+rosbag2 directory when `record` is set.  The parameters marked live in params.py take `ros2
+param set`; ~/reset (std_srvs/Trigger) and ~/pause (std_srvs/SetBool) control the run.  See
+docs/node.md.
 """
 import gc
 import json
+import math
 import signal
 import sys
 import time
@@ -18,9 +21,10 @@ from .. import __version__
 from ..outputs import to_3d
 from .compile_watch import CompileWatch
 from .core import SimCore
-from .messages import clock_cdr, diagnostic_array, marker_array, message_class
+from .messages import clock_cdr, diagnostic_array, marker_array, message_class, serialize
 from ..scenario import ScenarioError
-from .params import PARAMETERS, ParameterError, configure
+from .params import BY_NAME, LIVE, PARAMETERS, ParameterError, check, configure
+from .core import MEDIA
 
 NAME = "sim_node"
 #: the wall time one stepping callback may take before it hands the executor back (s)
@@ -60,19 +64,36 @@ def ros_name(topic):
     return topic if topic in ABSOLUTE else topic.lstrip("/")
 
 
+def descriptor(p):
+    """The ParameterDescriptor of a Param: its description, its range (of a number, or of each
+    entry of a list), its choices in words, and read_only unless it is live.  Typing is
+    dynamic, so that an integer is taken where a number is expected (`ros2 param set` sends
+    50 as an integer); the node's own check refuses anything else, naming the parameter."""
+    from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
+    extra = ""
+    desc = ParameterDescriptor(description=p.description, dynamic_typing=True,
+                               read_only=not p.live)
+    if p.low is not None:
+        extra = f"range [{p.low:g}, {p.high:g}]" + (" (each entry)" if p.kind.endswith("s")
+                                                     else "")
+        if p.kind == "ints":
+            desc.integer_range = [IntegerRange(from_value=int(p.low), to_value=int(p.high),
+                                               step=1)]
+        else:
+            desc.floating_point_range = [FloatingPointRange(from_value=float(p.low),
+                                                            to_value=float(p.high), step=0.0)]
+    elif p.choices:
+        extra = "one of " + ", ".join(p.choices)
+    desc.additional_constraints = extra + ("" if p.live else
+                                           ("; " if extra else "") + "read-only while running")
+    return desc
+
+
 def declare_parameters(node):
-    """Declare every parameter (with its description and range); return {name: value}."""
-    from rcl_interfaces.msg import ParameterDescriptor
+    """Declare every parameter (with its descriptor); return {name: value}."""
     raw = {}
     for p in PARAMETERS:
-        extra = ""
-        if p.low is not None:
-            extra = f"range [{p.low:g}, {p.high:g}]"
-        elif p.choices:
-            extra = "one of " + ", ".join(p.choices)
-        desc = ParameterDescriptor(description=p.description, additional_constraints=extra,
-                                   dynamic_typing=True, read_only=True)
-        raw[p.name] = node.declare_parameter(p.name, p.default, desc).value
+        raw[p.name] = node.declare_parameter(p.name, p.default, descriptor(p)).value
     return raw
 
 
@@ -128,8 +149,7 @@ class SimNode:
                                                 "namespace": node.get_namespace()})
         self.pubs = {topic: node.create_publisher(message_class(t), ros_name(topic), 10)
                      for topic, t in OUTPUT_TYPES.items()}
-        self._markers_every = (0 if config["markers_rate"] <= 0
-                               else max(1, round(config["publish_rate"] / config["markers_rate"])))
+        self._set_markers_every()
         self.log = node.get_logger()
         self.core = None                             # SimCore emits its first sample at once
         # the first start compiles the kernels (numba's on-disk cache is cold): say so before
@@ -154,10 +174,8 @@ class SimNode:
         node.create_subscription(PoseStamped, ros_name("/drone/pose"), self._on_pose,
                                  INPUT_DEPTH, raw=True)
         self.steady = Clock(clock_type=ClockType.STEADY_TIME)
-        period = 0.001 if self.rtf == 0 else min(max(self.core.period / self.rtf, 0.001), 0.1)
-        if not self.lockstep:
-            node.create_timer(period, self._tick, clock=self.steady)
-        node.create_timer(1.0 / config["diagnostics_rate"], self._diagnose, clock=self.steady)
+        self._tick_timer = self._diag_timer = None
+        self._start_timers()
         self._wall0 = None                           # real time starts with the first tick
         self._sim0 = self.core.sim.t
         self._fell_behind = 0                        # times it skipped ahead, in all
@@ -166,10 +184,46 @@ class SimNode:
         self._rtf_achieved = 0.0
         self._last_meta = time.monotonic()
         self._idle_since = time.monotonic()
+        self._diag_due = 0.0                         # lockstep: simulated time of the next one
+        self._last_diag = None                       # its bytes (repeated while waiting)
+        self.paused = False
+        self._lockstep_target = None                 # lockstep: the stamp to step to
+        self._pending = {}                           # live parameters set, not yet applied
+        node.add_on_set_parameters_callback(self._on_set_parameters)
+        self._offer_services()
         self.log.info(f"{NAME} {__version__}: {config.scenario.method.formulation} "
                       f"{list(config.scenario.method.elements)}, publish {config['publish_rate']:g} Hz, "
                       f"real_time_factor {self.rtf:g}{', lockstep' if self.lockstep else ''}"
                       f"{', recording to ' + config['record'] if self.recorder else ''}")
+
+    def _start_timers(self):
+        """The stepping timer (not in lockstep) at the period that real_time_factor and
+        publish_rate ask for, and the /diagnostics timer; replaced when those change."""
+        for timer in (self._tick_timer, self._diag_timer):
+            if timer is not None:
+                self.node.destroy_timer(timer)
+        self._tick_timer = None
+        if not self.lockstep:
+            period = (0.001 if self.rtf == 0 else
+                      min(max(self.core.period / self.rtf, 0.001), 0.1))
+            self._tick_timer = self.node.create_timer(period, self._tick, clock=self.steady)
+        # in lockstep /diagnostics follow simulated time (_emit); this timer then only repeats
+        # /clock and the last /diagnostics while the node waits for input
+        rate = self.config["diagnostics_rate"]
+        self._diag_timer = self.node.create_timer(1.0 / rate if not self.lockstep
+                                                  else min(1.0 / rate, 0.5),
+                                                  self._diagnose, clock=self.steady)
+
+    def _offer_services(self):
+        """~/reset and ~/pause (std_srvs); without std_srvs the node runs without them."""
+        try:
+            from std_srvs.srv import SetBool, Trigger
+        except ImportError:
+            self.log.warning("std_srvs is not installed: ~/reset and ~/pause are not offered "
+                             "(pip install ros-jazzy-std-srvs)")
+            return
+        self.node.create_service(Trigger, "~/reset", self._on_reset)
+        self.node.create_service(SetBool, "~/pause", self._on_pause)
 
     # --- plumbing -----------------------------------------------------------------------
     def _log(self, level, text):
@@ -189,16 +243,26 @@ class SimNode:
             core = self.core
             if core is not None and self._markers_every and core.k % self._markers_every == 0:
                 self._publish_markers(t)
+            if core is not None and self.lockstep and t >= self._diag_due - 1e-9:
+                # on the simulated clock: a lockstep recording depends on its inputs alone
+                rate = self.config["diagnostics_rate"]
+                self._diag_due = (math.floor(t * rate + 1e-9) + 1) / rate
+                self._publish_diagnostics()
+
+    def _set_markers_every(self):
+        rate = self.config["markers_rate"]
+        self._markers_every = (0 if rate <= 0 else
+                               max(1, round(self.config["publish_rate"] / rate)))
 
     def _record(self, topic, type_name, data, t):
         if self.recorder is not None and not self.recorder.closed:
             self.recorder.write(topic, type_name, data, int(round(t * 1e9)))
 
     def _publish_serialized(self, topic, msg, t):
-        from rclpy.serialization import serialize_message
-        data = serialize_message(msg)
+        data = serialize(msg)               # (padding zeroed: the same message, the same bytes)
         self.pubs[topic].publish(data)
         self._record(topic, OUTPUT_TYPES[topic], data, t)
+        return data
 
     def _publish_markers(self, t):
         core = self.core
@@ -217,6 +281,7 @@ class SimNode:
     @_guarded
     def _on_pose(self, data):
         from rclpy.serialization import deserialize_message
+        self._apply_pending()
         now = self.core.sim.t
         self._record("/drone/pose", "geometry_msgs/msg/PoseStamped", data, now)
         try:
@@ -232,11 +297,14 @@ class SimNode:
                                    msg.header.frame_id)
         if self.lockstep and reason is None:
             target = now + self.core.period if stamp is None else stamp
-            self.core.run_until(target)
+            self._lockstep_target = max(target, self._lockstep_target or target)
+            if not self.paused:
+                self.core.run_until(self._lockstep_target)
 
     @_guarded
     def _on_water(self, data):
         from rclpy.serialization import deserialize_message
+        self._apply_pending()
         self._record("/water_level", "std_msgs/msg/Float64", data, self.core.sim.t)
         msg = deserialize_message(data, self._float_cls)
         self.core.on_water_level(float(msg.data))
@@ -244,8 +312,11 @@ class SimNode:
     # --- stepping -----------------------------------------------------------------------
     @_guarded
     def _tick(self):
+        self._apply_pending()
         core = self.core
         wall = time.monotonic()
+        if self.paused:
+            return
         deadline = wall + BUDGET
         if self.rtf == 0:
             core.run_until(float("inf"), deadline=deadline, clock=time.monotonic)
@@ -264,40 +335,164 @@ class SimNode:
             target = core.sim.t + core.period
         core.run_until(target, deadline=deadline, clock=time.monotonic)
 
+    def _publish_diagnostics(self):
+        """/diagnostics of the state now.  In lockstep it carries only what the inputs decide
+        (no achieved real-time factor, which is a wall-clock measurement)."""
+        core = self.core
+        values, sigma, silent = core.status_values()
+        if not self.lockstep:
+            values["real_time_factor"] = f"{self._rtf_achieved:.4g}"
+            values["real_time_factor_target"] = f"{self.rtf:g}"
+            values["fell_behind"] = str(self._fell_behind)
+        values["paused"] = "true" if self.paused else "false"
+        values["internal_errors"] = str(sum(self.errors.values()))
+        behind_now, self._behind_seen = self._fell_behind > self._behind_seen, self._fell_behind
+        level, notes = 0, []
+        warn = self.config["sigma_warn"]
+        if sigma > warn:
+            level, notes = 1, notes + [f"sigma* {sigma:.3g} above {warn:g}"]
+        if silent:
+            level, notes = 1, notes + ["no drone pose: holding the last one"]
+        if behind_now:
+            level, notes = 1, notes + ["could not keep up with real_time_factor"]
+        if self.paused:
+            notes = notes + ["paused"]
+        if core.stopped:
+            level, notes = 2, [f"model stopped: {core.stopped}"]
+        message = "; ".join(notes) or "ok"
+        msg = diagnostic_array(core.sim.t, f"{self.qualified_name}: tether simulation",
+                               level, message, values)
+        self._last_diag = self._publish_serialized("/diagnostics", msg, core.sim.t)
+
     @_guarded
     def _diagnose(self):
+        self._apply_pending()
         core = self.core
         wall = time.monotonic()
         w0, s0 = self._window
         if wall > w0:
             self._rtf_achieved = (core.sim.t - s0) / (wall - w0)
         self._window = (wall, core.sim.t)
-        values, sigma, silent = core.status_values()
-        values["real_time_factor"] = f"{self._rtf_achieved:.4g}"
-        values["real_time_factor_target"] = f"{self.rtf:g}"
-        values["fell_behind"] = str(self._fell_behind)
-        values["internal_errors"] = str(sum(self.errors.values()))
-        behind_now, self._behind_seen = self._fell_behind > self._behind_seen, self._fell_behind
-        level, notes = 0, []
-        if sigma > self.config["sigma_warn"]:
-            level, notes = 1, notes + [f"sigma* {sigma:.3g} above {self.config['sigma_warn']:g}"]
-        if silent:
-            level, notes = 1, notes + ["no drone pose: holding the last one"]
-        if behind_now:
-            level, notes = 1, notes + ["could not keep up with real_time_factor"]
-        if core.stopped:
-            level, notes = 2, [f"model stopped: {core.stopped}"]
-        message = "; ".join(notes) or "ok"
-        self._publish_serialized("/diagnostics",
-                                 diagnostic_array(core.sim.t,
-                                                  f"{self.qualified_name}: tether simulation",
-                                                  level, message, values), core.sim.t)
-        if self.lockstep and wall - self._idle_since > 0.5:
-            # heartbeat: who waits for /clock sees it
+        if not self.lockstep:
+            self._publish_diagnostics()
+        waiting = self.paused or wall - self._idle_since > 0.5
+        if waiting and (self.lockstep or self.paused):
+            # heartbeat, not recorded: who waits for /clock (or watches /diagnostics) sees it
             self.pubs["/clock"].publish(clock_cdr(core.sim.t))
+            if self.lockstep and self._last_diag is not None:
+                self.pubs["/diagnostics"].publish(self._last_diag)
         if self.recorder is not None and wall - self._last_meta > METADATA_EVERY:
             self.recorder.refresh()
             self._last_meta = wall
+
+    # --- live parameters ----------------------------------------------------------------
+    def _on_set_parameters(self, params):
+        """rclpy's check of a set-parameters request (the descriptor has refused read-only
+        parameters and floating-point values out of range already): every value through the
+        node's own check, all or none; the accepted ones are applied at the next tick."""
+        from rcl_interfaces.msg import SetParametersResult
+        staged = {}
+        for param in params:
+            p = BY_NAME.get(param.name)
+            if p is None:
+                continue                             # rclpy's own (use_sim_time, ...)
+            if not p.live:
+                return SetParametersResult(successful=False,
+                                           reason=f"parameter '{p.name}' is read-only while "
+                                                  "the node runs")
+            try:
+                staged[p.name] = check(p.name, param.value)
+            except ParameterError as exc:
+                return SetParametersResult(successful=False, reason=str(exc))
+        self._pending.update(staged)
+        return SetParametersResult(successful=True)
+
+    def _apply_pending(self):
+        """The live parameters set since the last tick, taken between two samples and
+        logged once."""
+        if not self._pending:
+            return
+        pending, self._pending = self._pending, {}
+        values, core = self.config.values, self.core
+        changed = {k: v for k, v in pending.items() if v != values[k]}
+        if not changed:
+            return
+        old = {k: values[k] for k in changed}
+        values.update(changed)
+        if "publish_rate" in changed:
+            core.set_publish_rate(values["publish_rate"])
+        if "real_time_factor" in changed:
+            self.rtf = values["real_time_factor"]
+        if {"publish_rate", "markers_rate"} & set(changed):
+            self._set_markers_every()
+        if {"publish_rate", "real_time_factor", "diagnostics_rate"} & set(changed):
+            self._wall0 = None                       # real time from here on
+            self._sim0 = core.sim.t
+            self._start_timers()
+        if {"input.max_speed", "input.max_future", "input.timeout", "input.smoothing_time",
+                "water.max_rate"} & set(changed):
+            core.set_input_limits(values["input.max_speed"], values["input.max_future"],
+                                  values["input.timeout"], values["input.smoothing_time"],
+                                  values["water.max_rate"])
+        if set(MEDIA) & set(changed):
+            core.set_media(values)
+        words = ", ".join(f"{k} {old[k]!r} -> {v!r}" for k, v in changed.items())
+        self.log.info(f"parameters set at t = {core.sim.t:.6g} s: {words}")
+        if self.recorder is not None and not self.recorder.closed:
+            self.recorder.add_metadata("parameters_set", {"t": repr(core.sim.t),
+                                                          **{k: json.dumps(v)
+                                                             for k, v in changed.items()}})
+
+    # --- services -----------------------------------------------------------------------
+    @_guarded
+    def _on_reset(self, request, response):
+        """Back to the start state: the tether in its static equilibrium at top.fixed, time 0,
+        the tracker, the top filter, the input gates and every counter of the run, with the
+        parameters in effect now (the live ones as last set).  Refused while recording: the
+        recording's time would run back."""
+        self._apply_pending()
+        if self.recorder is not None:
+            response.success = False
+            response.message = ("refused: recording to " + self.recorder.path + "; a reset "
+                                "would set its time back (record without reset, or restart)")
+            return response
+        old, self.core = self.core, None     # the new core's first sample: no markers, no status
+        try:
+            self.core = SimCore(configure(self.config.values), self._emit, self._log)
+        except (ParameterError, ScenarioError) as exc:   # the live values as a new start
+            self.core = old
+            response.success = False
+            response.message = f"refused: {exc}"
+            return response
+        self.config = self.core.config
+        self._wall0, self._sim0 = None, 0.0
+        self._fell_behind = self._behind_seen = 0
+        self._window = (time.monotonic(), 0.0)
+        self._diag_due = 0.0
+        self._lockstep_target = None
+        response.success = True
+        response.message = "reset to t = 0"
+        self.log.info("reset: back to the start state, t = 0")
+        return response
+
+    @_guarded
+    def _on_pause(self, request, response):
+        """data true: stepping stops (simulated time stands, /clock repeats it, /diagnostics
+        go on and say paused); false: it resumes from there (not catching up)."""
+        self._apply_pending()
+        was, self.paused = self.paused, bool(request.data)
+        if was and not self.paused:
+            self._wall0, self._sim0 = None, self.core.sim.t
+            if self.lockstep and self._lockstep_target is not None:
+                self.core.run_until(self._lockstep_target)
+        response.success = True
+        response.message = (f"{'paused' if self.paused else 'running'} at "
+                            f"t = {self.core.sim.t:.6g} s")
+        if was != self.paused:
+            self.log.info(response.message)
+            if self.lockstep:
+                self._publish_diagnostics()      # (the timer only repeats the last one)
+        return response
 
     def close(self):
         if self.recorder is not None:

@@ -1,0 +1,278 @@
+"""sim_node while it runs, over real DDS: live parameters through the node's own
+~/set_parameters service, ~/reset and ~/pause, the attachment offset, and lockstep recordings
+that depend on their inputs alone.  Each test has its own ROS_DOMAIN_ID; discovery is
+localhost only."""
+import math
+
+import numpy as np
+import pytest
+
+rclpy = pytest.importorskip("rclpy")
+
+from analytical import hover_top_force  # noqa: E402
+from ros_client import Client, new_domain, start_node, stop  # noqa: E402
+from vbvfe_ros.node.params import configure  # noqa: E402
+
+#: the drone 4 m above still water: two bodies, the payload under water
+HOVER = {"top.fixed": [0.0, 0.0, 4.0]}
+
+
+@pytest.fixture
+def session(tmp_path):
+    """(client, start): start(params) runs sim_node and waits for it; stopped after."""
+    domain = new_domain()
+    client = Client(domain)
+    procs = []
+
+    def start(params, **kw):
+        proc = start_node(domain, {**HOVER, **params}, log=str(tmp_path / "node.log"), **kw)
+        procs.append(proc)
+        assert client.wait_for_node(90.0), (tmp_path / "node.log").read_text()
+        return proc
+
+    yield client, start
+    for p in procs:
+        stop(p)
+    client.close()
+
+
+def _t(stamp):
+    return stamp.sec + 1e-9 * stamp.nanosec
+
+
+def _clock_times(client, since=0):
+    return np.array([_t(m.clock) for m in client.received["/clock"][since:]])
+
+
+def _mean_pull(client, t0, t1):
+    """Mean upward pull of the tether on the drone over simulated [t0, t1] (N)."""
+    msgs = client.received["/tether/top_force"]
+    t = np.array([_t(m.header.stamp) for m in msgs])
+    f = np.array([-m.wrench.force.z for m in msgs])
+    inside = (t >= t0) & (t <= t1)
+    assert inside.sum() > 10, (t0, t1, t[:1], t[-1:])
+    return f[inside].mean()
+
+
+# --- parameters ----------------------------------------------------------------------------
+def test_every_parameter_is_described_with_its_range_and_only_the_live_ones_can_change(session):
+    client, start = session
+    start({})
+    d = client.describe_parameters(["publish_rate", "water.density", "tether.length",
+                                    "method.elements", "lockstep", "attach_offset"])
+    assert not d["publish_rate"].read_only and not d["water.density"].read_only
+    assert d["tether.length"].read_only and d["lockstep"].read_only
+    assert d["attach_offset"].read_only
+    r = d["publish_rate"].floating_point_range[0]
+    assert (r.from_value, r.to_value) == (0.1, 10000.0)
+    assert "unstretched tether length" in d["tether.length"].description
+    e = d["method.elements"].integer_range[0]
+    assert (e.from_value, e.to_value) == (1, 10000)
+
+
+def test_a_refused_change_keeps_the_old_value_and_an_accepted_publish_rate_changes_the_rate(
+        session):
+    """Out of range, of the wrong type, or read-only: refused, with a reason that names the
+    parameter, and the node goes on at 100 samples per simulated second.  publish_rate 25
+    (an integer, as `ros2 param set` sends it): 25 samples per simulated second from then on,
+    counted on /clock against the node's own simulated time."""
+    client, start = session
+    start({"real_time_factor": 2.0})
+    t0 = client.sim_time()
+    assert client.spin_until(lambda: client.sim_time() > t0 + 1.0, 60)
+    for values, name in (({"publish_rate": 1e6}, "publish_rate"),
+                         ({"publish_rate": "fast"}, "publish_rate"),
+                         ({"publish_rate": 0.01}, "publish_rate"),
+                         ({"sigma_warn": -1.0}, "sigma_warn"),
+                         ({"tether.length": 12.0}, "tether.length"),
+                         ({"method.elements": [10, 10]}, "method.elements")):
+        (result,) = client.set_parameters(values)
+        assert not result.successful, values
+        assert name in result.reason, (values, result.reason)
+    assert client.get_parameters(["publish_rate", "tether.length"]) == {
+        "publish_rate": 100.0, "tether.length": 10.0}
+    n = len(client.received["/clock"])
+    t_refused = client.sim_time()
+    assert client.spin_until(lambda: client.sim_time() > t_refused + 1.2, 60)
+    t = _clock_times(client, n)
+    window = (t > t_refused + 0.1) & (t <= t_refused + 1.1)
+    assert window.sum() == 100, window.sum()                    # still 100 Hz
+
+    (result,) = client.set_parameters({"publish_rate": 25})
+    assert result.successful, result.reason
+    t_set = client.sim_time()
+    assert client.get_parameters(["publish_rate"]) == {"publish_rate": 25}
+    assert client.spin_until(lambda: client.sim_time() > t_set + 3.0, 60)
+    t = _clock_times(client)
+    after = t[(t > t_set + 0.5) & (t <= t_set + 2.5)]
+    assert len(after) == 50, len(after)                         # 2 s at 25 Hz
+    assert np.allclose(np.diff(after), 0.04, atol=1e-9)
+    diag = client.diagnostics()
+    assert diag["internal_errors"] == "0" and diag["model"] == "ok"
+
+
+def test_a_live_water_density_changes_the_hover_pull_by_the_buoyancy_of_the_closed_form(
+        session):
+    """Hovering 4 m above the water (6 m of line and the payload under water): water.density
+    1025 -> 1500 kg/m^3 lowers the pull by g (1500 - 1025) (A L_B + V), the extra buoyancy of
+    the submerged line and payload (test/analytical.hover_top_force)."""
+    client, start = session
+    start({"real_time_factor": 3.0, "publish_rate": 50.0})
+    t0 = client.sim_time()                     # (the node may have run for a while)
+    assert client.spin_until(lambda: client.sim_time() > t0 + 3.0, 60)
+    before = _mean_pull(client, t0 + 0.5, t0 + 3.0)
+    (result,) = client.set_parameters({"water.density": 1500.0})
+    assert result.successful, result.reason
+    t_set = client.sim_time()
+    assert client.spin_until(lambda: client.sim_time() > t_set + 8.0, 90)
+    after = _mean_pull(client, t_set + 4.0, t_set + 8.0)
+    old = hover_top_force(configure(HOVER).values, 4.0)
+    new = hover_top_force(configure({**HOVER, "water.density": 1500.0}).values, 4.0)
+    print(f"hover pull: {before:.5f} N (closed form {old:.5f}), after {after:.5f} N "
+          f"(closed form {new:.5f}); change {before - after:.5f} N (closed form {old - new:.5f})")
+    assert abs(before / old - 1) < 0.01, (before, old)
+    assert abs(after / new - 1) < 0.01, (after, new)
+    assert abs((before - after) / (old - new) - 1) < 0.01, (before - after, old - new)
+    assert client.diagnostics()["model"] == "ok"
+
+
+# --- services ------------------------------------------------------------------------------
+def _nodes_at(client, t, since=0):
+    """The first /tether/nodes message stamped t (s) from index `since` on, or None."""
+    for m in client.received["/tether/nodes"][since:]:
+        if abs(_t(m.header.stamp) - t) < 1e-9:
+            return m
+    return None
+
+
+def _xz(msg):
+    return np.array([[p.position.x, p.position.z] for p in msg.poses])
+
+
+def test_reset_returns_to_the_start_state_and_pause_stops_simulated_time(session):
+    """~/reset: time 0, the tether at rest in its static equilibrium (what a fresh model of
+    these parameters starts from), the input counters at 0, after the drone moved and the
+    water rose.  ~/pause true: simulated time stands while /clock goes on repeating it; false:
+    it runs on from there."""
+    srv = pytest.importorskip("std_srvs.srv")
+    from vbvfe_ros.simulation import Simulation
+    client, start = session
+    start({"real_time_factor": 2.0, "diagnostics_rate": 10.0})
+    t0 = client.sim_time()
+    assert client.spin_until(lambda: client.sim_time() > t0 + 0.5, 60)
+    assert client.deliver(lambda: client.pose(0.2, 4.3),
+                          lambda: abs(client.received["/tether/top_pose"][-1].pose.position.x
+                                      - 0.2) < 1e-3, 60)
+    client.water(0.1)
+    assert client.spin_until(lambda: int(client.diagnostics()["input.water_level.accepted"]) >= 1, 30)
+
+    starts = []
+    for _ in range(2):
+        n = len(client.received["/tether/nodes"])
+        reply = client.call(srv.Trigger, "/sim_node/reset", srv.Trigger.Request())
+        assert reply is not None and reply.success, reply
+        assert client.spin_until(lambda: _nodes_at(client, 0.0, n) is not None, 30)
+        starts.append(_nodes_at(client, 0.0, n))
+        m = len(client.received["/diagnostics"])
+        assert client.spin_until(lambda: len(client.received["/diagnostics"]) > m + 1, 30)
+        diag = client.diagnostics()
+        assert diag["input.pose.accepted"] == "0" and diag["input.water_level.accepted"] == "0"
+        assert float(diag["t"]) < 2.0                            # counted from 0 again
+        # and the run goes on from there; the second reset comes after another move
+        assert client.deliver(lambda: client.pose(-0.2, 4.1),
+                              lambda: abs(client.received["/tether/top_pose"][-1].pose.position.x
+                                          + 0.2) < 1e-3, 60)
+    fresh = Simulation(configure(HOVER).scenario).sample_now()
+    for msg in starts:
+        assert np.allclose(_xz(msg), fresh.positions[0], rtol=0, atol=1e-9)
+    assert np.array_equal(_xz(starts[0]), _xz(starts[1]))
+    assert not np.allclose(_xz(client.received["/tether/nodes"][-1]), fresh.positions[0],
+                           atol=1e-3)                           # it had moved
+
+    reply = client.call(srv.SetBool, "/sim_node/pause", srv.SetBool.Request(data=True))
+    assert reply is not None and reply.success, reply
+    client.spin(0.5)                                            # what was on its way
+    n = len(client.received["/clock"])
+    t_paused = client.sim_time()
+    client.spin(2.0)
+    held = _clock_times(client, n)
+    assert len(held) >= 2 and np.all(held == t_paused), (t_paused, held)
+    assert client.diagnostics()["paused"] == "true"
+    reply = client.call(srv.SetBool, "/sim_node/pause", srv.SetBool.Request(data=False))
+    assert reply is not None and reply.success, reply
+    assert client.spin_until(lambda: client.sim_time() > t_paused + 0.5, 30)
+    assert client.diagnostics()["internal_errors"] == "0"
+
+
+# --- the attachment point ------------------------------------------------------------------
+@pytest.mark.parametrize("axis, expected", [
+    # attach_offset (0.3, 0, 0.2) under the drone at (0, 0, 4):
+    (None, (0.3, 4.2)),                       # level: the offset as it is
+    ("z", (0.0, 4.2)),                        # yawed 90°: x goes to y, which the plane drops
+    ("y", (0.2, 3.7)),                        # pitched 90° about y: x -> -z, z -> x
+])
+def test_the_top_is_the_pose_plus_the_attach_offset_rotated_by_its_orientation(session, axis,
+                                                                               expected):
+    client, start = session
+    start({"attach_offset": [0.3, 0.0, 0.2]})
+    s = math.sin(math.pi / 4)
+    q = {None: (0.0, 0.0, 0.0, 1.0), "z": (0.0, 0.0, s, s), "y": (0.0, s, 0.0, s)}[axis]
+
+    def top():
+        p = client.received["/tether/top_pose"][-1].pose.position
+        return p.x, p.z
+    assert client.deliver(lambda: client.pose(0.0, 4.0, q=q),
+                          lambda: np.allclose(top(), expected, atol=1e-4), 60), top()
+
+
+# --- lockstep recordings -------------------------------------------------------------------
+def _per_topic(bag):
+    """{topic: [(log_time, publish_time, bytes)]} of a rosbag2 directory, read with the mcap
+    package's own reader, as a user would."""
+    from mcap.reader import make_reader
+    (path,) = bag.glob("*.mcap")
+    out = {}
+    with open(path, "rb") as f:
+        for _, channel, message in make_reader(f).iter_messages(log_time_order=False):
+            out.setdefault(channel.topic, []).append(
+                (message.log_time, message.publish_time, bytes(message.data)))
+    return out
+
+
+def test_two_lockstep_runs_with_the_same_inputs_record_the_same_bytes_on_every_topic(tmp_path):
+    """The same water level and 150 stamped poses, each sent once the node's clock reached the
+    one before, to two fresh lockstep nodes: every topic of the two recordings holds the same
+    messages, byte for byte, at the same log times -- /clock and /diagnostics (timed by
+    simulated time in lockstep) included.  The applied top is /tether/top_pose, the poses as
+    received /drone/pose."""
+    recordings = []
+    n_poses = 150
+    for name in ("a", "b"):
+        domain = new_domain()
+        client = Client(domain)
+        bag = tmp_path / name
+        proc = start_node(domain, {**HOVER, "lockstep": True, "record": str(bag),
+                                   "diagnostics_rate": 5.0, "markers_rate": 10.0},
+                          log=str(tmp_path / f"{name}.log"))
+        try:
+            assert client.wait_for_node(90.0), (tmp_path / f"{name}.log").read_text()
+            client.water(0.0)
+            for k in range(1, n_poses + 1):
+                t = 0.02 * k
+                client.pose(0.1 * math.sin(math.pi * t), 4.0 + 0.1 * (1 - math.cos(math.pi * t)),
+                            stamp=t)
+                assert client.spin_until(lambda: client.sim_time() >= t - 1e-9, 30.0), k
+        finally:
+            assert stop(proc) == 0
+            client.close()
+        recordings.append(_per_topic(bag))
+    a, b = recordings
+    assert set(a) == set(b)
+    assert {"/tether/top_pose", "/drone/pose", "/water_level", "/clock", "/diagnostics",
+            "/tether/markers", "/tether/nodes"} <= set(a), sorted(a)
+    assert len(a["/drone/pose"]) == n_poses and len(a["/water_level"]) == 1
+    assert len(a["/clock"]) == 2 * n_poses + 1                   # t = 0, then every 10 ms
+    assert len(a["/diagnostics"]) >= 14                         # 3 s of simulated time at 5 Hz
+    for topic in a:
+        assert len(a[topic]) == len(b[topic]), topic
+        assert a[topic] == b[topic], topic
