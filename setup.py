@@ -47,6 +47,7 @@ setup(
             "ros-jazzy-visualization-msgs",
             "ros-jazzy-builtin-interfaces",
             "ros-jazzy-rcl-interfaces",
+            "ros-jazzy-std-srvs",           # ~/reset and ~/pause of sim_node
             "ros-jazzy-ament-index-python",
         ],
         "test": [
