@@ -191,10 +191,18 @@ class SimNode:
         self._pending = {}                           # live parameters set, not yet applied
         node.add_on_set_parameters_callback(self._on_set_parameters)
         self._offer_services()
+        self._first_status()
         self.log.info(f"{NAME} {__version__}: {config.scenario.method.formulation} "
                       f"{list(config.scenario.method.elements)}, publish {config['publish_rate']:g} Hz, "
                       f"real_time_factor {self.rtf:g}{', lockstep' if self.lockstep else ''}"
                       f"{', recording to ' + config['record'] if self.recorder else ''}")
+
+    def _first_status(self):
+        """Lockstep: the status at t = 0, at once (recorded; it is the same in every run), so
+        that a replay that waits for /diagnostics can start; then one every 1/rate."""
+        if self.lockstep:
+            self._publish_diagnostics()
+            self._diag_due = 1.0 / self.config["diagnostics_rate"]
 
     def _start_timers(self):
         """The stepping timer (not in lockstep) at the period that real_time_factor and
@@ -470,6 +478,7 @@ class SimNode:
         self._window = (time.monotonic(), 0.0)
         self._diag_due = 0.0
         self._lockstep_target = None
+        self._first_status()
         response.success = True
         response.message = "reset to t = 0"
         self.log.info("reset: back to the start state, t = 0")
