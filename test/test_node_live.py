@@ -54,6 +54,85 @@ def _mean_pull(client, t0, t1):
     return f[inside].mean()
 
 
+# --- without DDS: what the node hands the model, and the bytes it writes -------------------
+def _hover_core(**over):
+    from vbvfe_ros.node.core import SimCore
+    config = configure({**HOVER, "publish_rate": 50.0, **over})
+    return SimCore(config, lambda *args: None), config
+
+
+@pytest.mark.parametrize("integrator", ["rk4", "generalized-alpha"])
+def test_a_live_water_density_in_the_core_gives_the_closed_form_hover_pull(integrator):
+    """SimCore.set_media mid-run (what the node does at a tick): 1025 -> 1500 kg/m^3 while
+    hovering; the pull settles to the closed form of the new density (generalized-alpha
+    restarts its acceleration from the new mass)."""
+    core, config = _hover_core(**{"method.integrator": integrator})
+    core.run_until(1.0)
+    values = {**config.values, "water.density": 1500.0}
+    core.set_media(values)
+    pulls = []
+    while core.sim.t < 16.0 - 1e-9:
+        assert core.step_sample()
+        pulls.append(-core.last.top_force[0, 1])
+    late = np.array(pulls)[-400:]           # the last 8 s: the payload still bounces on the line
+    expected = hover_top_force(values, 4.0)
+    assert abs(late.mean() / expected - 1) < 1e-3, (late.mean(), expected)     # 1.8e-4
+
+
+def test_a_live_added_mass_rebuilds_the_mass_factors_a_new_model_would_have():
+    """water.density and water.added_mass are in the mass factors of the two bodies
+    (C_a rho_w A): after set_media they equal those of a tether built with the new values."""
+    import dataclasses
+
+    from vbvfe_ros.model import _kernels as K
+    from vbvfe_ros.model.tether import Tether
+    core, config = _hover_core()
+    core.run_until(0.2)
+    tether = core.sim.tether
+    before = tether.mass.copy()
+    core.set_media({**config.values, "water.added_mass": 0.4, "water.density": 1100.0})
+    fresh = Tether(dataclasses.replace(tether.params))
+    assert (fresh.n_a, fresh.n_b) == (tether.n_a, tether.n_b)
+    assert fresh.params.added_mass == 0.4 and fresh.params.water_density == 1100.0
+    assert not np.array_equal(before, tether.mass)
+    assert np.array_equal(fresh.mass, tether.mass)
+    for lo, hi in ((K.P_J, K.P_J + 13), (K.P_JB, K.P_JB + 8), (K.P_RHOA_B, K.P_RHOA_B + 1),
+                   (K.P_RHOW, K.P_RHOW + 1)):
+        assert np.array_equal(fresh.P[lo:hi], tether.P[lo:hi]), (lo, hi)
+
+
+def test_markers_and_diagnostics_serialize_to_what_rclpy_decodes_with_zero_padding():
+    """messages.serialize against rclpy's own serializer and deserializer: the same length,
+    the same decoded message, and where the bytes differ (padding) ours are zero."""
+    from rclpy.serialization import deserialize_message, serialize_message
+    from vbvfe_ros.node.messages import diagnostic_array, marker_array, serialize
+    points = np.array([[0.0, 0.0, 4.0], [0.0, 0.0, 1.0], [0.05, 0.0, -1.0], [0.1, 0.0, -6.0]])
+    for msg in (marker_array(1.23, "world", points, 0.0, points[2], points[-1], 0.01),
+                diagnostic_array(1.5, "sim_node: tether simulation", 1, "sigma* high",
+                                 {"t": "1.5", "sigma_star": "0.4", "paused": "false"})):
+        ours, theirs = serialize(msg), serialize_message(msg)
+        assert len(ours) == len(theirs)
+        assert deserialize_message(ours, type(msg)) == deserialize_message(theirs, type(msg))
+        assert all(a == 0 for a, b in zip(ours, theirs) if a != b)
+
+
+def test_the_attach_point_is_the_offset_rotated_by_the_pose_quaternion():
+    """Against rotation matrices: a 90 degree yaw (about z) and a 30 degree pitch (about y),
+    an unnormalised quaternion taken as its unit one."""
+    core, _ = _hover_core(attach_offset=[0.3, 0.1, 0.2])
+    offset = np.array([0.3, 0.1, 0.2])
+    for axis, angle, scale in (("z", math.pi / 2, 1.0), ("y", math.pi / 6, 2.5)):
+        c, s = math.cos(angle), math.sin(angle)
+        rot = {"z": np.array([[c, -s, 0], [s, c, 0], [0, 0, 1]]),
+               "y": np.array([[c, 0, s], [0, 1, 0], [-s, 0, c]])}[axis]
+        half = {"z": (0, 0, math.sin(angle / 2)), "y": (0, math.sin(angle / 2), 0)}[axis]
+        q = scale * np.array([*half, math.cos(angle / 2)])
+        top = np.array([1.0, -2.0, 4.0]) + rot @ offset
+        assert np.allclose(core.attach_point((1.0, -2.0, 4.0), q), (top[0], top[2]),
+                           atol=1e-12)
+    assert core.on_pose(None, (0.0, 0.0, 4.0), (0.0, 0.0, 0.0, 0.0)) == "bad_orientation"
+
+
 # --- parameters ----------------------------------------------------------------------------
 def test_every_parameter_is_described_with_its_range_and_only_the_live_ones_can_change(session):
     client, start = session
