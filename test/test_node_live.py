@@ -173,8 +173,9 @@ def test_a_refused_change_keeps_the_old_value_and_an_accepted_publish_rate_chang
     n = len(client.received["/clock"])
     t_refused = client.sim_time()
     assert client.spin_until(lambda: client.sim_time() > t_refused + 1.2, 60)
-    t = _clock_times(client, n)
-    window = (t > t_refused + 0.1) & (t <= t_refused + 1.1)
+    # windows of 1 s and 2 s whose ends lie half a sample period off the samples' times
+    t = np.unique(_clock_times(client, n))
+    window = (t > t_refused + 0.105) & (t <= t_refused + 1.105)
     assert window.sum() == 100, window.sum()                    # still 100 Hz
 
     (result,) = client.set_parameters({"publish_rate": 25})
@@ -182,8 +183,8 @@ def test_a_refused_change_keeps_the_old_value_and_an_accepted_publish_rate_chang
     t_set = client.sim_time()
     assert client.get_parameters(["publish_rate"]) == {"publish_rate": 25}
     assert client.spin_until(lambda: client.sim_time() > t_set + 3.0, 60)
-    t = _clock_times(client)
-    after = t[(t > t_set + 0.5) & (t <= t_set + 2.5)]
+    t = np.unique(_clock_times(client))
+    after = t[(t > t_set + 0.505) & (t <= t_set + 2.505)]
     assert len(after) == 50, len(after)                         # 2 s at 25 Hz
     assert np.allclose(np.diff(after), 0.04, atol=1e-9)
     diag = client.diagnostics()

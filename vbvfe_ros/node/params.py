@@ -112,9 +112,6 @@ PARAMETERS = (
 BY_NAME = {p.name: p for p in PARAMETERS}
 
 
-LIVE = tuple(p.name for p in PARAMETERS if p.live)
-
-
 class ParameterError(ValueError):
     """A parameter value the node refuses; ``name`` is the parameter."""
 

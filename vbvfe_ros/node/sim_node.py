@@ -20,11 +20,10 @@ import traceback
 from .. import __version__
 from ..outputs import to_3d
 from .compile_watch import CompileWatch
-from .core import SimCore
+from .core import MEDIA, SimCore
 from .messages import clock_cdr, diagnostic_array, marker_array, message_class, serialize
 from ..scenario import ScenarioError
-from .params import BY_NAME, LIVE, PARAMETERS, ParameterError, check, configure
-from .core import MEDIA
+from .params import BY_NAME, PARAMETERS, ParameterError, check, configure
 
 NAME = "sim_node"
 #: the wall time one stepping callback may take before it hands the executor back (s)
