@@ -321,10 +321,12 @@ def _per_topic(bag):
 
 def test_two_lockstep_runs_with_the_same_inputs_record_the_same_bytes_on_every_topic(tmp_path):
     """The same water level and 150 stamped poses, each sent once the node's clock reached the
-    one before, to two fresh lockstep nodes: every topic of the two recordings holds the same
-    messages, byte for byte, at the same log times -- /clock and /diagnostics (timed by
-    simulated time in lockstep) included.  The applied top is /tether/top_pose, the poses as
-    received /drone/pose."""
+    one before, and a live water.density set at 1.5 s, to two fresh lockstep nodes: every
+    topic of the two recordings holds the same messages, byte for byte, at the same log times
+    -- /clock and /diagnostics (timed by simulated time in lockstep) included.  The applied
+    top is /tether/top_pose, the poses as received /drone/pose; the change is in the
+    recording's metadata."""
+    from vbvfe_ros.io.reader import read_metadata
     recordings = []
     n_poses = 150
     for name in ("a", "b"):
@@ -342,6 +344,9 @@ def test_two_lockstep_runs_with_the_same_inputs_record_the_same_bytes_on_every_t
                 client.pose(0.1 * math.sin(math.pi * t), 4.0 + 0.1 * (1 - math.cos(math.pi * t)),
                             stamp=t)
                 assert client.spin_until(lambda: client.sim_time() >= t - 1e-9, 30.0), k
+                if k == 75:                    # taken before the next pose is stepped
+                    (result,) = client.set_parameters({"water.density": 1100.0})
+                    assert result.successful, result.reason
         finally:
             assert stop(proc) == 0
             client.close()
@@ -356,3 +361,25 @@ def test_two_lockstep_runs_with_the_same_inputs_record_the_same_bytes_on_every_t
     for topic in a:
         assert len(a[topic]) == len(b[topic]), topic
         assert a[topic] == b[topic], topic
+    changed = read_metadata(next((tmp_path / "a").glob("*.mcap")))["parameters_set"]
+    assert changed == {"t": "1.5", "water.density": "1100.0"}, changed
+
+
+def test_in_lockstep_a_pause_holds_the_poses_and_the_node_steps_to_them_when_resumed(session):
+    srv = pytest.importorskip("std_srvs.srv")
+    client, start = session
+    start({"lockstep": True})
+    client.water(0.0)
+    assert client.deliver(lambda: client.pose(0.0, 4.0, stamp=0.1),
+                          lambda: client.sim_time() >= 0.1 - 1e-9, 30)
+    reply = client.call(srv.SetBool, "/sim_node/pause", srv.SetBool.Request(data=True))
+    assert reply is not None and reply.success, reply
+    n = len(client.received["/clock"])
+    client.pose(0.0, 4.0, stamp=0.3)
+    client.spin(2.0)                                # the heartbeat /clock comes twice a second
+    held = np.unique(_clock_times(client, n))
+    assert len(client.received["/clock"]) > n and np.all(held <= 0.1 + 1e-9), held
+    reply = client.call(srv.SetBool, "/sim_node/pause", srv.SetBool.Request(data=False))
+    assert reply is not None and reply.success, reply
+    assert client.spin_until(lambda: client.sim_time() >= 0.3 - 1e-9, 30)
+    assert client.diagnostics()["input.pose.accepted"] == "2"
