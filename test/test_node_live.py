@@ -18,7 +18,7 @@ HOVER = {"top.fixed": [0.0, 0.0, 4.0]}
 
 
 @pytest.fixture
-def session(tmp_path):
+def live_node(tmp_path):
     """(client, start): start(params) runs sim_node and waits for it; stopped after."""
     domain = new_domain()
     client = Client(domain)
@@ -134,8 +134,8 @@ def test_the_attach_point_is_the_offset_rotated_by_the_pose_quaternion():
 
 
 # --- parameters ----------------------------------------------------------------------------
-def test_every_parameter_is_described_with_its_range_and_only_the_live_ones_can_change(session):
-    client, start = session
+def test_every_parameter_is_described_with_its_range_and_only_the_live_ones_can_change(live_node):
+    client, start = live_node
     start({})
     d = client.describe_parameters(["publish_rate", "water.density", "tether.length",
                                     "method.elements", "lockstep", "attach_offset"])
@@ -150,12 +150,12 @@ def test_every_parameter_is_described_with_its_range_and_only_the_live_ones_can_
 
 
 def test_a_refused_change_keeps_the_old_value_and_an_accepted_publish_rate_changes_the_rate(
-        session):
+        live_node):
     """Out of range, of the wrong type, or read-only: refused, with a reason that names the
     parameter, and the node goes on at 100 samples per simulated second.  publish_rate 25
     (an integer, as `ros2 param set` sends it): 25 samples per simulated second from then on,
     counted on /clock against the node's own simulated time."""
-    client, start = session
+    client, start = live_node
     start({"real_time_factor": 2.0})
     t0 = client.sim_time()
     assert client.spin_until(lambda: client.sim_time() > t0 + 1.0, 60)
@@ -192,11 +192,11 @@ def test_a_refused_change_keeps_the_old_value_and_an_accepted_publish_rate_chang
 
 
 def test_a_live_water_density_changes_the_hover_pull_by_the_buoyancy_of_the_closed_form(
-        session):
+        live_node):
     """Hovering 4 m above the water (6 m of line and the payload under water): water.density
     1025 -> 1500 kg/m^3 lowers the pull by g (1500 - 1025) (A L_B + V), the extra buoyancy of
     the submerged line and payload (test/analytical.hover_top_force)."""
-    client, start = session
+    client, start = live_node
     start({"real_time_factor": 3.0, "publish_rate": 50.0})
     t0 = client.sim_time()                     # (the node may have run for a while)
     assert client.spin_until(lambda: client.sim_time() > t0 + 3.0, 60)
@@ -229,14 +229,14 @@ def _xz(msg):
     return np.array([[p.position.x, p.position.z] for p in msg.poses])
 
 
-def test_reset_returns_to_the_start_state_and_pause_stops_simulated_time(session):
+def test_reset_returns_to_the_start_state_and_pause_stops_simulated_time(live_node):
     """~/reset: time 0, the tether at rest in its static equilibrium (what a fresh model of
     these parameters starts from), the input counters at 0, after the drone moved and the
     water rose.  ~/pause true: simulated time stands while /clock goes on repeating it; false:
     it runs on from there."""
     srv = pytest.importorskip("std_srvs.srv")
     from vbvfe_ros.simulation import Simulation
-    client, start = session
+    client, start = live_node
     start({"real_time_factor": 2.0, "diagnostics_rate": 10.0})
     t0 = client.sim_time()
     assert client.spin_until(lambda: client.sim_time() > t0 + 0.5, 60)
@@ -291,9 +291,9 @@ def test_reset_returns_to_the_start_state_and_pause_stops_simulated_time(session
     ("z", (0.0, 4.2)),                        # yawed 90°: x goes to y, which the plane drops
     ("y", (0.2, 3.7)),                        # pitched 90° about y: x -> -z, z -> x
 ])
-def test_the_top_is_the_pose_plus_the_attach_offset_rotated_by_its_orientation(session, axis,
+def test_the_top_is_the_pose_plus_the_attach_offset_rotated_by_its_orientation(live_node, axis,
                                                                                expected):
-    client, start = session
+    client, start = live_node
     start({"attach_offset": [0.3, 0.0, 0.2]})
     s = math.sin(math.pi / 4)
     q = {None: (0.0, 0.0, 0.0, 1.0), "z": (0.0, 0.0, s, s), "y": (0.0, s, 0.0, s)}[axis]
@@ -365,9 +365,9 @@ def test_two_lockstep_runs_with_the_same_inputs_record_the_same_bytes_on_every_t
     assert changed == {"t": "1.5", "water.density": "1100.0"}, changed
 
 
-def test_in_lockstep_a_pause_holds_the_poses_and_the_node_steps_to_them_when_resumed(session):
+def test_in_lockstep_a_pause_holds_the_poses_and_the_node_steps_to_them_when_resumed(live_node):
     srv = pytest.importorskip("std_srvs.srv")
-    client, start = session
+    client, start = live_node
     start({"lockstep": True})
     client.water(0.0)
     assert client.deliver(lambda: client.pose(0.0, 4.0, stamp=0.1),
