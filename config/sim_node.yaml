@@ -10,7 +10,7 @@
     tether.youngs_modulus: 1300000000.0    # Young's modulus E (Pa)
     tether.compression: false    # false: a line (no axial force when shorter than its rest length, it never pushes); true: the paper's elastic beam
     tether.damping_ratio: 0.02    # material damping: the damping ratio of the line's first axial mode (the payload bouncing on it)
-    top.fixed: [0.0, 0.0, 12.0]    # drone (top end) position [x, y, z] in frame_id (m), held until /drone/pose arrives; the model is planar (x-z), y must be 0
+    top.fixed: [0.0, 0.0, 12.0]    # top end (the attachment point) [x, y, z] in frame_id (m), held until /drone/pose arrives; the model is planar (x-z), y must be 0
     bottom.type: "payload"    # bottom end: free | payload
     bottom.mass: 0.5    # payload mass (kg)
     bottom.volume: 0.0002    # payload displaced volume (m^3)

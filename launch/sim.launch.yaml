@@ -3,6 +3,7 @@
 #   ros2 launch vbvfe_ros sim.launch.yaml namespace:=uav1 mission:=true
 # The topics are relative (namespace uav1: /uav1/tether/top_force, /uav1/drone/pose, ...);
 # /clock and /diagnostics stay absolute. sim.launch.py beside this file does the same.
+# While it runs: ros2 param set /sim_node real_time_factor 2.0 (docs/node.md, live parameters).
 launch:
   - let:
       name: share

@@ -244,7 +244,8 @@ def test_reset_returns_to_the_start_state_and_pause_stops_simulated_time(live_no
                           lambda: abs(client.received["/tether/top_pose"][-1].pose.position.x
                                       - 0.2) < 1e-3, 60)
     client.water(0.1)
-    assert client.spin_until(lambda: int(client.diagnostics()["input.water_level.accepted"]) >= 1, 30)
+    assert client.spin_until(
+        lambda: int(client.diagnostics()["input.water_level.accepted"]) >= 1, 30)
 
     starts = []
     for _ in range(2):

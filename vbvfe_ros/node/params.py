@@ -43,8 +43,8 @@ PARAMETERS = (
     _P("tether.damping_ratio", 0.02, "material damping: the damping ratio of the line's first "
        "axial mode (the payload bouncing on it)", "float", 0.0, 0.99),
     _P("top.fixed", [0.0, 0.0, 12.0],
-       "drone (top end) position [x, y, z] in frame_id (m), held until /drone/pose arrives; "
-       "the model is planar (x-z), y must be 0", "floats", -1e5, 1e5),
+       "top end (the attachment point) [x, y, z] in frame_id (m), held until /drone/pose "
+       "arrives; the model is planar (x-z), y must be 0", "floats", -1e5, 1e5),
     _P("bottom.type", "payload", "bottom end: free | payload", "str", choices=("free", "payload")),
     _P("bottom.mass", 0.5, "payload mass (kg)", "float", 1e-9, 1e6),
     _P("bottom.volume", 2.0e-4, "payload displaced volume (m^3)", "float", 0.0, 1e3),
@@ -53,11 +53,16 @@ PARAMETERS = (
     _P("water.level", 0.0, "initial z of the still water surface (m); /water_level moves it",
        "float", -1e5, 1e5),
     _P("water.density", 1025.0, "water density (kg/m^3)", "float", 1e-3, 1e5, live=True),
-    _P("water.drag_normal", 1.2, "Morison normal drag coefficient of the line", "float", 0.0, 100.0, live=True),
-    _P("water.drag_tangential", 0.008, "tangential drag coefficient of the line", "float", 0.0, 100.0, live=True),
-    _P("water.added_mass", 1.0, "added-mass coefficient of the line in water", "float", 0.0, 100.0, live=True),
-    _P("air.density", 0.0, "air density for air drag (kg/m^3); 0: no air drag", "float", 0.0, 100.0, live=True),
-    _P("air.drag_normal", 1.2, "normal drag coefficient of the line in air", "float", 0.0, 100.0, live=True),
+    _P("water.drag_normal", 1.2, "Morison normal drag coefficient of the line",
+       "float", 0.0, 100.0, live=True),
+    _P("water.drag_tangential", 0.008, "tangential drag coefficient of the line",
+       "float", 0.0, 100.0, live=True),
+    _P("water.added_mass", 1.0, "added-mass coefficient of the line in water",
+       "float", 0.0, 100.0, live=True),
+    _P("air.density", 0.0, "air density for air drag (kg/m^3); 0: no air drag",
+       "float", 0.0, 100.0, live=True),
+    _P("air.drag_normal", 1.2, "normal drag coefficient of the line in air",
+       "float", 0.0, 100.0, live=True),
     _P("method.formulation", "vb-vfe", "vb-vfe | ancf", "str", choices=("vb-vfe", "ancf")),
     _P("method.elements", [20, 20], "[N_A, N_B] for vb-vfe, [N] for ancf", "ints", 1, 10000),
     _P("method.initial_length_a", 0.0,
@@ -106,8 +111,8 @@ PARAMETERS = (
        0.0, 1e6, scene=False, live=True),
     _P("input.smoothing_time", 0.1, "time constant of the filter that turns poses into a smooth "
        "top motion (s)", "float", 1e-3, 100.0, scene=False, live=True),
-    _P("water.max_rate", 2.0, "a water level that jumps faster than this is moved there at this rate (m/s)",
-       "float", 1e-9, 1e6, scene=False, live=True),
+    _P("water.max_rate", 2.0, "a water level that jumps faster than this is moved there at "
+       "this rate (m/s)", "float", 1e-9, 1e6, scene=False, live=True),
 )
 BY_NAME = {p.name: p for p in PARAMETERS}
 
