@@ -10,7 +10,7 @@
     tether.youngs_modulus: 1300000000.0    # Young's modulus E (Pa)
     tether.compression: false    # false: a line (no axial force when shorter than its rest length, it never pushes); true: the paper's elastic beam
     tether.damping_ratio: 0.02    # material damping: the damping ratio of the line's first axial mode (the payload bouncing on it)
-    top.fixed: [0.0, 0.0, 12.0]    # drone (top end) position [x, y, z] in frame_id (m), held until /drone/pose arrives; the model is planar (x-z), y must be 0
+    top.fixed: [0.0, 0.0, 12.0]    # top end (the attachment point) [x, y, z] in frame_id (m), held until /drone/pose arrives; the model is planar (x-z), y must be 0
     bottom.type: "payload"    # bottom end: free | payload
     bottom.mass: 0.5    # payload mass (kg)
     bottom.volume: 0.0002    # payload displaced volume (m^3)
@@ -43,6 +43,7 @@
     record: ""    # rosbag2 directory to record every stream into (must not exist); empty: no recording
     frame_id: "world"    # frame of every output and of the inputs
     sigma_warn: 0.38    # sigma* above which /diagnostics warns
+    attach_offset: [0.0, 0.0, 0.0]    # where the tether is attached in the drone's body frame [x, y, z] (m): rotated by the pose's orientation and added to its position, it gives the top end
     lockstep: false    # advance only as /drone/pose arrives, to its stamp (deterministic replay)
     input.max_speed: 20.0    # a drone pose implying a faster jump than this is rejected (m/s)
     input.timeout: 1.0    # no pose for this long (simulated s): hold the last one and warn
