@@ -234,7 +234,7 @@ def test_reset_returns_to_the_start_state_and_pause_stops_simulated_time(live_no
     these parameters starts from), the input counters at 0, after the drone moved and the
     water rose.  ~/pause true: simulated time stands while /clock goes on repeating it; false:
     it runs on from there."""
-    srv = pytest.importorskip("std_srvs.srv")
+    import std_srvs.srv as srv          # a dependency (setup.py, package.xml): not skipped
     from vbvfe_ros.simulation import Simulation
     client, start = live_node
     start({"real_time_factor": 2.0, "diagnostics_rate": 10.0})
@@ -367,7 +367,7 @@ def test_two_lockstep_runs_with_the_same_inputs_record_the_same_bytes_on_every_t
 
 
 def test_in_lockstep_a_pause_holds_the_poses_and_the_node_steps_to_them_when_resumed(live_node):
-    srv = pytest.importorskip("std_srvs.srv")
+    import std_srvs.srv as srv          # a dependency (setup.py, package.xml): not skipped
     client, start = live_node
     start({"lockstep": True})
     client.water(0.0)
