@@ -68,13 +68,14 @@ def test_smooth_blend_of_the_payload_buoyancy():
     assert np.all(np.diff(phi) >= 0) and np.max(np.abs(np.diff(phi))) < 0.02
 
 
-def descent(elements=(6, 24), integrator="rk4", dt=2e-5, run=2.0, rate=500, **kw):
+def descent(elements=(6, 24), integrator="rk4", dt=2e-5, run=2.0, rate=500, la0=3.0, **kw):
     """Line and payload in water, the top driven straight down at v = 1 m/s after a start
-    at g (the line goes slack and snaps taut), the line damped as the scenarios' default
-    (ζ = 0.02); VB-VFE with α = −v keeps the junction at the water line, the conventional
-    ANCF (one element count) splits its elements there."""
-    v, tau, la0 = 1.0, 0.1, 3.0
-    times = np.arange(0.0, 3.0001, 0.02)
+    at g (the line goes slack and snaps taut), la0 m above the water at the start and on
+    for run + 1 s, the line damped as the scenarios' default (ζ = 0.02); VB-VFE with α = −v
+    keeps the junction at the water line, the conventional ANCF (one element count) splits
+    its elements there."""
+    v, tau = 1.0, 0.1
+    times = np.arange(0.0, run + 1.0001, 0.02)
     z = la0 - v * (times - tau * (1 - np.exp(-times / tau)))       # smooth start, then v
     top = np.c_[times, np.zeros_like(times), z]
     vb = len(elements) == 2
@@ -92,26 +93,42 @@ def descent(elements=(6, 24), integrator="rk4", dt=2e-5, run=2.0, rate=500, **kw
     return t, out
 
 
-def test_descending_at_constant_speed_the_pull_follows_the_conventional_reference():
-    """The descent: VB-VFE 6+24, its boundary moving at −v through the material, against the
-    conventional ANCF 40 (fixed mesh, the water line split by quadrature) over the last
-    half second, within 1 % on the mean pull (the ringing that is left is not in phase), the drag
-    terms (the line's own drag on the material's velocity is 5 % of the pull) resolved.  Both stand 2 % below
-    the closed form weight − buoyancy − ½ρπD C_dt v² L_B − ½ρ C_d A v² (an open finding:
-    it does not close at steady descent in either method)."""
-    t, out = descent()
-    ref_t, ref = descent(elements=(40,))
-    window = out.t >= 1.5
+@pytest.mark.slow
+def test_descending_at_constant_speed_the_pull_is_the_closed_form():
+    """The descent from 6 m: VB-VFE 12+18, its boundary moving at −v through the material,
+    and the conventional ANCF 40 (fixed mesh, the water line split by quadrature), over the
+    last second of 5.5 s: the mean pull within 0.5 % of the closed form weight − buoyancy
+    − ½ρπD C_dt v² L_B − ½ρ C_d A v², L_B the unstretched wet length, and of each other
+    within 0.5 %.  The line's own drag on the material's velocity is 5 % of the pull.
+    The start at g makes the line go slack and snap taut, and the payload then rings on it
+    (ζ = 0.02 decays in 1/(ζω₁) = 3.5 s): over 1.5–2 s the ringing is ±0.36 N, and a mean
+    over that half second stood 2.6 % below the closed form in both methods."""
+    p_run = 5.5
+    t, out = descent(elements=(12, 18), run=p_run, la0=6.0)
+    ref_t, ref = descent(elements=(40,), run=p_run, la0=6.0)
+    window = out.t >= p_run - 1.0
     p = t.params
-    pull = -out.top_force[window, 1]
-    ref_pull = -ref.top_force[window, 1]
-    assert abs(pull.mean() / ref_pull.mean() - 1) < 0.01, (pull.mean(), ref_pull.mean())
-    line_drag = (0.5 * p.water_density * math.pi * p.diameter * p.water_drag_tangential
-                 * out.boundary[window, 1])
-    assert line_drag.mean() > 0.04 * pull.mean()
+    v = 1.0
+    pull = -out.top_force[window, 1].mean()
+    ref_pull = -ref.top_force[window, 1].mean()
+    # the unstretched wet length, from the conventional mesh's nodes (material points) where
+    # the line crosses z = 0 (the junction of VB-VFE lags the water by v × the start's 0.1 s:
+    # the loads follow the water line, not the junction)
+    s_nodes = np.linspace(0.0, p.length, 41)
+    wet = np.mean([p.length - np.interp(0.0, z[::-1], s_nodes[::-1])
+                   for z in ref.positions[window, :, 1]])
+    weight = (p.mass_per_length * p.length + p.payload_mass) * p.gravity
+    buoyancy = p.water_density * p.gravity * (p.area * wet + p.payload_volume)
+    line_drag = 0.5 * p.water_density * math.pi * p.diameter * p.water_drag_tangential * v**2 * wet
+    payload_drag = 0.5 * p.water_density * p.payload_drag_coefficient * p.payload_drag_area * v**2
+    closed = weight - buoyancy - line_drag - payload_drag
+    assert line_drag > 0.04 * closed
+    assert abs(pull / closed - 1) < 5e-3, (pull, closed)
+    assert abs(ref_pull / closed - 1) < 5e-3, (ref_pull, closed)
+    assert abs(pull / ref_pull - 1) < 5e-3, (pull, ref_pull)
     # and the whole line moves down at v
     vz = np.gradient(out.positions[window, -1, 1], out.t[window])
-    assert abs(vz.mean() + 1.0) < 0.01
+    assert abs(vz.mean() + v) < 0.002
 
 
 def test_conventional_reference_splits_the_straddling_element_at_the_crossing():
