@@ -113,34 +113,86 @@ def test_the_snap_peak_pull_is_within_5_percent_of_the_fine_step_run(snap_refere
     assert out.tension.min() >= 0.0
 
 
-def _snap_impulse(t, force):
-    """∫ pull dt over the snap (1.7 s to 2.5 s): the momentum the line takes out of the
-    falling payload, what a coarse step can be asked to get right."""
-    window = (t >= 1.7) & (t <= 2.5)
-    return np.trapezoid(force[window], t[window])
+def _momentum_z(tether):
+    """The vertical momentum of the line and payload: ρA ∫ ṙ_z ds + m_p v_p (one body, the
+    conventional ANCF: nodes are material points)."""
+    from vbvfe_ros.model import element
+    p = tether.params
+    n = tether.n_elements
+    l = p.length / n
+    v = tether.v[:, 1]
+    e_dot = np.stack([v[0:-2:2], l * v[1:-2:2], v[2::2], l * v[3::2]], axis=1)
+    return p.mass_per_length * l * float(np.sum(e_dot @ element.LOAD)) \
+        + p.payload_mass * v[-2]
+
+
+SNAP_WINDOW = (1.7, 2.5)
+#: s: where the payload's velocity is compared through the snap (on every sample grid)
+SNAP_TIMES = (1.8, 1.9, 2.0, 2.1, 2.2, 2.3)
+
+
+def _snap_run(integrator, dt, rate):
+    """The snap (conventional ANCF 40), sampled at `rate`: (simulation, impulse, the
+    payload's vertical velocity at SNAP_TIMES, samples).  The impulse is ∫ pull_z dt over
+    SNAP_WINDOW, the momentum the line takes out of the falling payload, by the momentum
+    balance of line and payload: ΔP_z + W Δt from the states at the window's ends (W their
+    weight).  Not from the samples: a trapezoid over 40 Hz samples of a 0.1 s snap swings by
+    ±6 % with where they fall and the run's round-off (the fine RK4 run's own: 14.80 and
+    15.48 N s against 14.60 at 1 kHz), which is what the generalized-α test at 25 ms
+    measured before."""
+    from vbvfe_ros.model import Samples
+    sim = Simulation(parse_scenario(_scene(SNAP, 3.0, integrator=integrator, dt=dt,
+                                           rate=rate, ancf=True)))
+    stops = sorted(set(SNAP_WINDOW) | set(SNAP_TIMES) | {3.0})
+    parts, momentum, velocity, k0 = [], {}, {}, 0
+    for t in stops:
+        k1 = int(round(t * rate))
+        parts.append(sim.advance(np.arange(k0 + 1, k1 + 1) / rate))
+        k0 = k1
+        momentum[t] = _momentum_z(sim.tether)
+        velocity[t] = sim.tether.v[-2, 1]
+    p = sim.tether.params
+    weight = (p.mass_per_length * p.length + p.payload_mass) * p.gravity
+    a, b = SNAP_WINDOW
+    impulse = momentum[b] - momentum[a] + weight * (b - a)
+    return (sim, impulse, np.array([velocity[t] for t in SNAP_TIMES]),
+            Samples.concat(parts))
+
+
+@pytest.fixture(scope="module")
+def snap_reference_state():
+    """Impulse and payload velocities of RK4 at Δt = 1e-5 (0.66 % from 5e-6 in the peak)."""
+    sim, impulse, velocity, _ = _snap_run("rk4", 1e-5, 1000)
+    assert sim.status == "ok", sim.tether.failure
+    return impulse, velocity
 
 
 @pytest.mark.slow
 @pytest.mark.parametrize("step", [0.025, 0.01, 0.005, 0.002])
-def test_generalized_alpha_at_any_step_is_within_5_percent_or_stops(snap_reference, step):
+def test_generalized_alpha_at_any_step_is_within_5_percent_or_stops(snap_reference,
+                                                                     snap_reference_state,
+                                                                     step):
     """Sampled at one step a sample (so the samples do not cut the step), generalized-α's
-    error control halves the steps that do not resolve the snap: its impulse, and where
-    the samples resolve 50 ms (ten or more) its peak pull, within 5 % of the fine RK4 run,
-    or the run stops saying why.  (A 50 ms mean of two or five samples of a 0.1 s snap
-    swings by ±15 % with where the samples fall; the impulse does not.)"""
+    error control halves the steps that do not resolve the snap, or the run stops saying
+    why.  Against the fine RK4 run: the impulse within 5 % (measured 0.05–0.4 %); the
+    payload's velocity through the snap within 2 % of its swing (measured 0.3–0.5 %; without
+    the error control 3.6–4.1 % at 10 and 25 ms); where the samples resolve 50 ms (ten or
+    more), the peak pull within 5 %.  (A 50 ms mean of two or five samples of a 0.1 s snap
+    swings by ±15 % with where the samples fall.)"""
     rate = 1.0 / step
-    sim, out = _run(_scene(SNAP, 3.0, integrator="generalized-alpha", dt=step, rate=rate,
-                           ancf=True))
+    sim, impulse, velocity, out = _snap_run("generalized-alpha", step, rate)
     if sim.status != "ok":
         assert sim.tether.failure
         return
-    ref_force = _pull(snap_reference)
-    impulse = _snap_impulse(out.t, _pull(out))
-    ref_impulse = _snap_impulse(snap_reference.t, ref_force)
+    ref_impulse, ref_velocity = snap_reference_state
+    assert ref_impulse > 10.0               # the snap happened: 2 × the hanging line's W Δt
     assert abs(impulse / ref_impulse - 1) < 0.05, (impulse, ref_impulse)
+    swing = np.ptp(ref_velocity)
+    assert swing > 20.0                     # the payload falls at 13 m/s and rebounds at 12
+    assert np.abs(velocity - ref_velocity).max() < 0.02 * swing, (velocity, ref_velocity)
     if step <= 0.005:
         peak = _peak_mean(_pull(out), rate)
-        ref = _peak_mean(ref_force, 1000)
+        ref = _peak_mean(_pull(snap_reference), 1000)
         assert abs(peak / ref - 1) < 0.05, (peak, ref)
 
 

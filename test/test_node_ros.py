@@ -303,15 +303,38 @@ def test_colcon_build_and_the_ament_index_find_sim_node_and_it_runs(colcon_insta
     # the installed script runs from the installed package (not from the source tree)
     env["PYTHONPATH"] = os.pathsep.join(
         str(p) for p in (colcon_install / "vbvfe_ros" / "lib").glob("python3*/site-packages"))
-    proc = subprocess.Popen([exe, "--ros-args", "--params-file", str(share),
-                             "-p", "top.fixed:=[0.0,0.0,4.0]"], env=env, cwd=str(tmp_path),
-                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    log = tmp_path / "sim_node.log"                  # a file: a pipe nobody reads can fill
+    with open(log, "w") as out:
+        proc = subprocess.Popen([exe, "--ros-args", "--params-file", str(share),
+                                 "-p", "top.fixed:=[0.0,0.0,4.0]"], env=env, cwd=str(tmp_path),
+                                stdout=out, stderr=subprocess.STDOUT, text=True)
     try:
-        assert client.wait_for_node(90.0)
-        assert client.spin_until(lambda: len(client.received["/tether/top_force"]) > 20, 30)
+        # the installed copy has its own (empty) numba cache: a first start compiles the
+        # kernels, a minute on a quiet machine and several on a loaded one, so wait on the
+        # node, while its process lives, up to a ceiling that only a hung node reaches
+        assert _while_alive(proc, client.wait_for_node, CEILING), log.read_text()[-4000:]
+        assert _while_alive(proc, lambda t: client.spin_until(
+            lambda: len(client.received["/tether/top_force"]) > 20, t), CEILING), \
+            log.read_text()[-4000:]
     finally:
         stop(proc)
         client.close()
+
+
+#: s: how long a test waits on a process that is still running before it calls it hung
+CEILING = 900.0
+
+
+def _while_alive(proc, wait, ceiling):
+    """wait(timeout) in 5 s slices until it holds (True), the process exits or the ceiling
+    passes (False)."""
+    deadline = time.monotonic() + ceiling
+    while time.monotonic() < deadline:
+        if wait(5.0):
+            return True
+        if proc.poll() is not None:
+            return wait(1.0)
+    return False
 
 
 @pytest.mark.parametrize("body, words", [
