@@ -2,10 +2,11 @@
 scipy's solve_ivp (DOP853, Radau) on a plain numpy right-hand side, which is what a user would
 write instead, and Exudyn (``ObjectANCFCable2D``) with its explicit solvers (RK44, velocity
 Verlet, adaptive DOPRI5) and its implicit generalized-α solver, against this package's RK4,
-Verlet and generalized-α.  Model I, ANCF N = 40, 0.5 s, same initial state (straight at 30° from the downward
-vertical, at rest, the top position pinned at the origin, its slope free), output at 200 Hz;
-error = tip ε* (% of L, max over the run) against this package's RK4 at Δt = 2.5e-6.  Every run
-is timed three times, interleaved round by round, and the median is reported.  The numpy
+Verlet and generalized-α.  Model I, ANCF N = 40, 5 s, same initial state (straight at 30° from
+the downward vertical, at rest, the top position pinned at the origin, its slope free), output
+at 200 Hz; error = tip ε* (% of L, max over the whole run) against the refined reference
+bench/reference_model1.json (N = 320, rebuilt by bench/reference_model1.py).  Every run is
+timed up to three times, interleaved round by round, and the median is reported.  The numpy
 right-hand side is written here from the element matrices alone (mean-length axial force,
 bending, gravity, consistent mass), so the run is also an independent check of the model's
 equations.
@@ -26,7 +27,6 @@ from scipy.integrate import solve_ivp
 
 try:
     import exudyn as exu
-    from exudyn import itemInterface as exi
 except ImportError:                                   # the bench's own requirement; optional
     exu = None
 
@@ -34,11 +34,13 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(HERE, ".."))
 sys.path.insert(0, HERE)
 
+import exudyn_model1  # noqa: E402
+import reference_model1  # noqa: E402
 from common import write_report  # noqa: E402
 from vbvfe_ros.model import Tether, TetherParams, element, straight  # noqa: E402
 
 L, D, RHO, E, G, N = 10.0, 1e-3, 1780.0, 1.3e9, 9.81, 40
-DURATION, RATE = 0.5, 200
+DURATION, RATE = 5.0, 200
 
 
 class NumpyAncf:
@@ -89,6 +91,7 @@ def ours(dt, integrator, **kw):
 
 TIMES = np.arange(0, int(round(DURATION * RATE)) + 1) / RATE
 ROUNDS = 3
+LONG = 20.0        # s wall: a run this long in the first round is not repeated
 
 
 def run_ours(dt, integ, **kw):
@@ -106,71 +109,10 @@ def run_scipy(model, y0, method, span, opts):
     return span, wall, sol.y[2 * (model.n - 2):2 * (model.n - 2) + 2].T    # the bottom position row
 
 
-def exudyn_system(reduced=0):
-    """Model I in Exudyn: N ObjectANCFCable2D on NodePoint2DSlope1 nodes (position, slope),
-    straight at 30° and at rest (the reference configuration, stress-free: strain and curvature
-    relative to a straight line), gravity as a mass-proportional load on every element, the top
-    node's two position coordinates fixed to ground (its slope free), the tip position sampled
-    by a sensor."""
-    a = math.pi * D**2 / 4
-    sc = exu.SystemContainer()
-    mbs = sc.AddSystem()
-    th = math.radians(30.0)
-    d = np.array([math.sin(th), -math.cos(th)])
-    le = L / N
-    nodes = [mbs.AddNode(exi.NodePoint2DSlope1(referenceCoordinates=[*(k * le * d), *d]))
-             for k in range(N + 1)]
-    for k in range(N):
-        b = mbs.AddObject(exi.ObjectANCFCable2D(
-            length=le, massPerLength=RHO * a, axialStiffness=E * a,
-            bendingStiffness=E * math.pi * D**4 / 64, nodeNumbers=[nodes[k], nodes[k + 1]],
-            useReducedOrderIntegration=reduced, visualization=exi.VObjectANCFCable2D(show=False)))
-        m = mbs.AddMarker(exi.MarkerBodyMass(bodyNumber=b))
-        mbs.AddLoad(exi.LoadMassProportional(markerNumber=m, loadVector=[0.0, -G, 0.0]))
-    gnd = mbs.AddNode(exi.NodePointGround(referenceCoordinates=[0.0, 0.0, 0.0]))
-    mg = mbs.AddMarker(exi.MarkerNodeCoordinate(nodeNumber=gnd, coordinate=0))
-    for c in (0, 1):
-        mc = mbs.AddMarker(exi.MarkerNodeCoordinate(nodeNumber=nodes[0], coordinate=c))
-        mbs.AddObject(exi.CoordinateConstraint(markerNumbers=[mg, mc]))
-    sensor = mbs.AddSensor(exi.SensorNode(nodeNumber=nodes[-1], storeInternal=True,
-                                          writeToFile=False,
-                                          outputVariableType=exu.OutputVariableType.Position))
-    mbs.Assemble()
-    return sc, mbs, sensor
-
-
-EXU_SOLVERS = {"GA": "GeneralizedAlpha", "RK44": "RK44", "VV": "VelocityVerlet", "DOPRI5": "DOPRI5"}
-
-
-def run_exudyn(solver, dt=None, tol=None, reduced=0):
-    """One Exudyn run; only SolveDynamic is timed. dt: fixed step; tol: adaptive (DOPRI5)."""
-    _sc, mbs, sensor = exudyn_system(reduced)
-    s = exu.SimulationSettings()
-    ti = s.timeIntegration
-    ti.endTime = DURATION
-    ti.verboseMode = 0
-    if tol is None:
-        ti.numberOfSteps = int(round(DURATION / dt))
-        ti.automaticStepSize = False
-    else:
-        ti.numberOfSteps = int(round(DURATION * RATE))     # maximum step: the output period
-        ti.automaticStepSize = True
-        ti.relativeTolerance, ti.absoluteTolerance = tol
-    s.solution.file.write = False
-    s.solution.sensors.writePeriod = 1.0 / RATE
-    s.parallel.numberOfThreads = 1
-    w0 = time.perf_counter()
-    try:
-        ok = exu.SolveDynamic(mbs, s, solverType=getattr(exu.DynamicSolverType, EXU_SOLVERS[solver]),
-                              showHints=False, storeSolver=False)
-    except Exception:                                   # noqa: BLE001 - a failed solve is "unstable"
-        ok = False
-    wall = time.perf_counter() - w0
-    data = np.asarray(mbs.GetSensorStoredData(sensor))
-    if not ok or len(data) < 2 or not np.all(np.isfinite(data[:, 1:3])):
-        return DURATION, wall, None
-    # the sensor writes at the first step past each output time: interpolate onto the grid
-    tip = np.stack([np.interp(TIMES, data[:, 0], data[:, 1 + c]) for c in (0, 1)], axis=1)
+def run_exudyn(solver, dt=None, tol=None):
+    """One Exudyn run (bench/exudyn_model1.py's model I at N), the sensor at the output
+    period as a user would set it; only SolveDynamic is timed."""
+    wall, tip = exudyn_model1.run(N, solver, DURATION, TIMES, dt=dt, tol=tol, every_step=False)
     return DURATION, wall, tip
 
 
@@ -180,13 +122,14 @@ def error(tip, ref):
 
 
 def main():
+    import datetime
     ap = argparse.ArgumentParser()
     ap.add_argument("--out", default=os.path.join(HERE, "results_peers.md"))
-    ap.add_argument("--quick", action="store_true", help="fewer runs (a few minutes)")
+    ap.add_argument("--quick", action="store_true", help="fewer step sizes (same duration)")
     args = ap.parse_args()
     ours(1e-5, "rk4").run(1e-3, 1000)                           # compile outside the timing
     ours(1e-3, "generalized-alpha").run(1e-2, 1000)
-    ref = ours(2.5e-6, "rk4").run(DURATION, RATE).positions[:, -1]
+    _times, ref, meta = reference_model1.load()
     assert len(ref) == len(TIMES)
     notes = []
 
@@ -196,7 +139,9 @@ def main():
                             ("vbvfe_ros Verlet", 1.28e-4, "verlet")):
         runs.append((f"{name}, Δt = {dt:g}", "ours", lambda dt=dt, integ=integ: run_ours(dt, integ)))
     # generalized-α: at 200 Hz output the step is at most 5 ms
-    for dt, rho in ((5e-3, 0.8), (5e-3, 0.5), (2.5e-3, 0.8), (1e-3, 0.8)):
+    ga = ((5e-3, 0.8), (5e-3, 0.5), (1e-3, 0.8)) if args.quick else \
+        ((5e-3, 0.8), (5e-3, 0.5), (2.5e-3, 0.8), (1e-3, 0.8), (2e-4, 0.8))
+    for dt, rho in ga:
         runs.append((f"vbvfe_ros generalized-α (ρ∞ = {rho:g}), Δt = {dt:g}", "ours",
                      lambda dt=dt, rho=rho: run_ours(dt, "generalized-alpha", rho_inf=rho)))
     model = NumpyAncf()
@@ -210,159 +155,118 @@ def main():
         runs.append((f"scipy {method} (numpy RHS), {opts}" + (f", {span:g} s only" if span < DURATION else ""),
                      "peer", lambda m=method, s=span, o=opts: run_scipy(model, y0, m, s, o)))
 
-    single = []          # (name, RTF, error, stable, error against Exudyn converged), run once
-    exu_conv = exu_conv_ga = None
+    single = []          # (name, RTF, error, stable), run once
     if exu is None:
         notes.append("Exudyn is not installed (`pip install -r bench/requirements.txt`): its rows "
                       "are skipped.")
         print("note: exudyn not installed; skipping the Exudyn peers", file=sys.stderr)
     else:
-        # Exudyn's own converged solution: RK44 at a small step (and half of it, to show it is)
-        conv_steps = (1e-5,) if args.quick else (1e-5, 5e-6)
-        conv = {}
-        for dt in conv_steps:
-            span, wall, tip = run_exudyn("RK44", dt)
-            conv[dt] = tip
-            single.append((f"Exudyn RK44, Δt = {dt:g} (its converged solution)", span / wall,
-                           error(tip, ref), True, None))
-        exu_conv = conv[conv_steps[-1]]
-        # generalized-α converges to a solution of its own (see the notes): its converged run
-        ga_dt = 1e-4 if args.quick else 5e-5
-        span, wall, exu_conv_ga = run_exudyn("GA", ga_dt)
-        single.append((f"Exudyn generalized-α, Δt = {ga_dt:g} (its converged solution; ² here: "
-                       "against its RK44 one)",
-                       span / wall, error(exu_conv_ga, ref), True, error(exu_conv_ga, exu_conv)))
-        if not args.quick:      # the other integration orders of its element: the same model?
-            for red in (1, 2):
-                span, wall, tip = run_exudyn("RK44", 1e-5, reduced=red)
-                single.append((f"Exudyn RK44, Δt = 1e-05, useReducedOrderIntegration = {red} "
-                               "(converged)", span / wall, error(tip, ref), True,
-                               error(tip, exu_conv)))
-        if len(conv_steps) > 1:
-            notes.append(f"Exudyn RK44 at Δt = 1e-5 against 5e-6: "
-                         f"{error(conv[1e-5], exu_conv):.1e} % of L (converged).")
-        # explicit solvers: the largest stable fixed step of the form 1/(200 k)
-        scans = {"RK44": (50, 55, 58, 60, 65, 70), "VV": (70, 75, 80, 85, 90, 100, 110, 125)}
+        # explicit solvers: the largest fixed step of the form 1/(200 k) stable over the 5 s
+        scans = {"RK44": (55, 58, 60, 65, 70), "VV": (80, 85, 90, 100, 110, 125)}
         for solver, ks in scans.items():
             for k in ks:
                 dt = 1.0 / (RATE * k)
                 span, wall, tip = run_exudyn(solver, dt)
-                label = f"Exudyn {EXU_SOLVERS[solver]}, Δt = {dt:.3g}"
+                label = f"Exudyn {exudyn_model1.SOLVERS[solver]}, Δt = {dt:.3g}"
                 if tip is None or error(tip, ref) > 10.0:
-                    single.append((label + " (unstable)", span / wall, np.nan, False, None))
+                    single.append((label + " (unstable)", span / wall, np.nan, False))
                     continue
                 runs.append((label + " (largest stable step found)", "peer",
                              lambda s=solver, dt=dt: run_exudyn(s, dt)))
                 break
-        for tol in ((1e-4, 1e-6),) if args.quick else ((1e-4, 1e-6), (1e-7, 1e-9)):
-            runs.append((f"Exudyn DOPRI5 adaptive, rtol = {tol[0]:g}, atol = {tol[1]:g}", "peer",
-                         lambda tol=tol: run_exudyn("DOPRI5", tol=tol)))
-        ga_steps = (1e-3, 5e-4, 2e-4) if args.quick else (5e-3, 2e-3, 1e-3, 5e-4, 2e-4, 1e-4)
+        runs.append(("Exudyn VelocityVerlet, Δt = 1e-05", "peer", lambda: run_exudyn("VV", 1e-5)))
+        runs.append(("Exudyn DOPRI5 adaptive, rtol = 0.0001, atol = 1e-06", "peer",
+                     lambda: run_exudyn("DOPRI5", tol=(1e-4, 1e-6))))
+        ga_steps = (5e-3, 1e-3) if args.quick else (5e-3, 1e-3, 2e-4)
         for dt in ga_steps:
             runs.append((f"Exudyn generalized-α (ρ∞ = 0.9), Δt = {dt:g}", "peer",
                          lambda dt=dt: run_exudyn("GA", dt)))
 
-    # three rounds, each run once per round, interleaved: medians of runs that shared the noise
+    # up to three rounds, each run once per round, interleaved: medians of runs that shared
+    # the noise; a run longer than LONG s in the first round is not repeated
     walls = {name: [] for name, _, _ in runs}
     tips, spans = {}, {}
     for rnd in range(ROUNDS):
         for name, _group, thunk in runs:
+            if rnd and walls[name][0] > LONG:
+                continue
             span, wall, tip = thunk()
             walls[name].append(wall)
             tips[name], spans[name] = tip, span
+            print(f"{name}: {wall:.1f} s wall", file=sys.stderr, flush=True)
         print(f"round {rnd + 1}/{ROUNDS} done", file=sys.stderr)
 
-    rows = []            # (name, group, RTF, error, stable, error against Exudyn converged)
+    rows = []            # (name, group, RTF, error, stable, repeats)
     for name, group, _ in runs:
         tip = tips[name]
         rtf = spans[name] / float(np.median(walls[name]))
         if tip is None:
-            rows.append((name, group, rtf, np.nan, False, None))
+            rows.append((name, group, rtf, np.nan, False, len(walls[name])))
             continue
         e = error(tip, ref)
-        own = None
-        if name.startswith("Exudyn"):
-            own = error(tip, exu_conv_ga if "generalized" in name else exu_conv)
-        rows.append((name, group, rtf, e, bool(np.isfinite(e) and e < 10.0), own))
-    for name, rtf, e, stable, own in single:
-        rows.append((name, "single", rtf, e, stable, own))
+        rows.append((name, group, rtf, e, bool(np.isfinite(e) and e < 10.0), len(walls[name])))
+    for name, rtf, e, stable in single:
+        rows.append((name, "single", rtf, e, stable, 1))
 
     def ours_at(e):
         """Our fastest RTF at equal or better error (None if none)."""
-        mine = [r for _n, g, r, eo, st, _o in rows if g == "ours" and st and eo <= e]
+        mine = [r for _n, g, r, eo, st, _k in rows if g == "ours" and st and eo <= e]
         return max(mine) if mine else None
 
-    lines = ["# Peers: model I, ANCF N = 40", "",
-             f"`python bench/bench_peers.py{' --quick' if args.quick else ''}`, one core, "
-             f"{DURATION:g} s simulated (unless noted), output at {RATE} Hz, tip ε* against "
-             "vbvfe_ros RK4 at Δt = 2.5e-6. RTF = simulated s per wall s, the median of "
-             f"{ROUNDS} runs interleaved with all the others (rows marked ¹: one run). "
-             "Ratio = our fastest run at equal or better error, divided by this run's RTF. "
-             "² Exudyn runs only: against its converged solution of the same kind (explicit "
-             "rows: its RK44 at the smallest step; generalized-α rows: its generalized-α at the "
-             "smallest step), i.e. its integration error alone.", "",
-             "| run | RTF | tip ε* max (% of L) | stable | ε* against Exudyn's own converged (% of L)² "
-             "| ratio: ours / this |", "|---|---|---|---|---|---|"]
-    for n, g, r, e, st, own in rows:
+    lines = ["# Peers: model I, ANCF N = 40, 5 s", "",
+             f"`python bench/bench_peers.py{' --quick' if args.quick else ''}`, "
+             f"{datetime.date.today().isoformat()}, one core of a shared 2-core machine, "
+             f"{DURATION:g} s simulated (unless noted: the whole swing out and back, through the "
+             "whip at the bottom at t ≈ 1.5–1.8 s), output at 200 Hz. **Error: tip ε* (% of L), "
+             "the largest over the whole run, against the refined reference "
+             "`bench/reference_model1.json`** (the conventional ANCF at N = 320, RK4 at "
+             "0.2 × its limit; N = 160 → 320 moves its tip by 4.3e-3 % of L, so the reference "
+             "is good to about 5e-4 %; `python bench/reference_model1.py`). Every row has "
+             f"N = {N}, so an error is this N's discretisation error plus the integrator's. "
+             "RTF = simulated s per wall s, the median of "
+             f"{ROUNDS} runs interleaved with all the others (rows marked ¹: one run; a run "
+             f"over {LONG:g} s wall in the first round is not repeated); speeds are ratios of "
+             "runs made side by side in this one run, not absolute figures. "
+             "Ratio = our fastest run at equal or better error, divided by this run's RTF.", "",
+             "| run | RTF | tip ε* max (% of L) | stable | runs | ratio: ours / this |",
+             "|---|---|---|---|---|---|"]
+    for n, g, r, e, st, k in rows:
         mine = ours_at(e) if (g != "ours" and st) else None
-        lines.append(f"| {n}{'¹' if g == 'single' else ''} | {r:.3g} | "
-                     f"{'diverged' if not st else f'{e:.2e}'} | {'yes' if st else 'no'} | "
-                     f"{'' if own is None else f'{own:.2e}'} | "
+        lines.append(f"| {n}{'¹' if k == 1 else ''} | {r:.3g} | "
+                     f"{'diverged' if not st else f'{e:.2e}'} | {'yes' if st else 'no'} | {k} | "
                      f"{'' if mine is None else f'{mine / r:.0f}×'} |")
-    best_ours = max(r for _n, g, r, _e, st, _o in rows if g == "ours" and st)
-    peers = [(n, r, e) for n, g, r, e, st, _o in rows if g == "peer" and st and "only" not in n]
+    best_ours = max(r for _n, g, r, _e, st, _k in rows if g == "ours" and st)
+    peers = [(n, r, e) for n, g, r, e, st, _k in rows if g == "peer" and st and "only" not in n]
     fast_name, fast_rtf, fast_err = max(peers, key=lambda p: p[1])
-    lines += ["", f"Fastest of ours against the fastest peer: {best_ours / fast_rtf:.0f}×."]
-    mine = ours_at(fast_err)
-    if mine is not None:
-        lines.append(f"**At equal or better error, our fastest against the fastest peer "
-                     f"({fast_name}: RTF {fast_rtf:.3g}, {fast_err:.1e} % of L): "
-                     f"{mine / fast_rtf:.0f}×** (issue target: at least 30×).")
-    exu_rows = [(n, r, own) for n, g, r, _e, st, own in rows
-                if g == "peer" and st and own is not None]
-    if exu_rows:
-        en, er, eo = max(exu_rows, key=lambda p: p[1])
-        m = ours_at(eo)
-        if m is not None:
-            lines.append(f"Counting only integration error (each Exudyn run against its own "
-                         f"converged solution, ours against ours), against the fastest Exudyn run "
-                         f"({en}: {eo:.1e} % of L): {m / er:.0f}×.")
+    lines += ["", f"Fastest of ours against the fastest peer ({fast_name}, RTF {fast_rtf:.3g}, "
+              f"{fast_err:.2e} % of L): {best_ours / fast_rtf:.0f}×."]
     for n, r, e in peers:
         m = ours_at(e)
-        if m is not None:
-            lines.append(f"At the error of {n} ({e:.1e} %): ours is {m / r:.0f}× faster.")
+        lines.append(f"At the error of {n} ({e:.2e} %): "
+                     + (f"ours is {m / r:.0f}× faster." if m is not None else
+                        "none of our rows is as accurate."))
     if exu is not None:
         lines += ["", "Notes on the Exudyn rows:", "",
-                  f"- Exudyn {exu.__version__}: {N} `ObjectANCFCable2D` elements on `NodePoint2DSlope1` "
-                  "nodes with the same EA, EI and ρA, gravity as `LoadMassProportional`, the top "
-                  "node's two position coordinates fixed by `CoordinateConstraint`s to ground "
-                  "(eliminated by the explicit solvers, Lagrange multipliers in generalized-α), its "
-                  "slope free; its default Gauss integration (order 9 axial, 5 bending); one thread; "
-                  "otherwise its default settings (modified Newton, adaptive step reduction only on "
-                  "Newton failure). Only `SolveDynamic` is timed. The tip sensor writes at the first "
-                  "step at or past each output time; its samples are interpolated onto the output grid.",
-                  "- Model difference. Exudyn's axial strain is the pointwise ε = |r′| − 1, its axial "
-                  "force EA ε integrated along the element, and its bending the material curvature "
-                  "(nonlinear in r′). Ours uses one axial force per element from the mean length "
-                  "s = √(eᵀK̄_l e), tension EA (s − l_e)/l_e, and bending linear in r″ (see README). "
-                  "Both are engineering strain and agree for a straight, uniformly stretched element, "
-                  "but they are different discrete models; Exudyn offers no mean-length option "
-                  "(a user axial-force function still acts on the pointwise strain). The part of the "
-                  "error that is model difference, not integration error, is Exudyn's converged "
-                  f"solution against our reference: **{error(exu_conv, ref):.2e} % of L** (its "
-                  f"explicit solvers, RK44 at Δt = {conv_steps[-1]:g}) and "
-                  f"**{error(exu_conv_ga, ref):.2e} % of L** (its generalized-α at Δt = {ga_dt:g}). "
-                  "Exudyn's own two converged solutions differ by "
-                  f"{error(exu_conv_ga, exu_conv):.1e} % of L: its generalized-α does not converge to "
-                  "its explicit solution (checked separately: unchanged with ρ∞ = 1, full Newton at tolerance 1e-12, "
-                  "Newmark with index-2 constraints); the cause was not found. Gauss orders "
-                  "(`useReducedOrderIntegration` 1, 2) change the converged solution by less than "
-                  "5e-4 % of L (rows above, full mode).",
-                  "- Generalized-α steps are kept at or below the output period (5e-3 s, full mode); "
-                  "every generalized-α run here was stable.",
+                  f"- Exudyn {exu.__version__}: {N} `ObjectANCFCable2D` elements on "
+                  "`NodePoint2DSlope1` nodes with the same EA, EI and ρA, gravity as "
+                  "`LoadMassProportional`, the top node's two position coordinates fixed by "
+                  "`CoordinateConstraint`s to ground, its slope free (bench/exudyn_model1.py); its "
+                  "default Gauss integration; one thread; otherwise its default settings. Only "
+                  "`SolveDynamic` is timed. The tip sensor writes at the output period; its "
+                  "samples are interpolated onto the output grid.",
+                  "- Exudyn's element has the pointwise axial strain and the material curvature; "
+                  "ours at its default the element's mean-length axial force and bending linear in "
+                  "r″. At model I's small strain both converge to one continuum: the reference's "
+                  "own curvature run (N = 320) is 1.1e-4 % of L from the linear one. The Exudyn "
+                  "runs at N = 40 are 0.2–0.4 % of L from the reference, about twice our N = 40, "
+                  "and over 5 s they do not converge in Δt at N = 40: velocity Verlet at "
+                  "Δt 2e-5 → 1e-5 moves the tip by 0.09 % of L, and the runs part at the whip "
+                  "(t ≈ 1.5–1.8 s), while our RK4 at N = 40 moves by 3e-8 % for the same halving "
+                  "(see docs/accuracy.md). Exudyn is therefore not the reference here.",
                   "- Explicit steps are scanned over Δt = 1/(200 k) so that the steps hit the output "
-                  "times; \"largest stable step found\" is the largest stable one in that scan, the "
-                  "unstable rows are the larger steps tried (NaN or the tip off by more than 10 % of L)."]
+                  "times; \"largest stable step found\" is the largest stable one over the 5 s in "
+                  "that scan, the unstable rows are the larger steps tried (NaN or the tip off by "
+                  "more than 10 % of L)."]
     if exu is None:
         lines.append("")
     lines += [f"- {n}" for n in notes]
