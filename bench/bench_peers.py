@@ -36,7 +36,7 @@ sys.path.insert(0, HERE)
 
 import exudyn_model1  # noqa: E402
 import reference_model1  # noqa: E402
-from common import write_report  # noqa: E402
+from common import MODEL_ONE_LINE, write_report  # noqa: E402
 from vbvfe_ros.model import Tether, TetherParams, element, straight  # noqa: E402
 
 L, D, RHO, E, G, N = 10.0, 1e-3, 1780.0, 1.3e9, 9.81, 40
@@ -83,8 +83,7 @@ class NumpyAncf:
 
 
 def ours(dt, integrator, **kw):
-    t = Tether(TetherParams(length=L, diameter=D, density=RHO, youngs_modulus=E,
-                            elements=(N,), dt=dt, integrator=integrator, **kw))
+    t = Tether(TetherParams(**MODEL_ONE_LINE, elements=(N,), dt=dt, integrator=integrator, **kw))
     straight(t, 30.0)
     return t
 
@@ -174,7 +173,6 @@ def main():
                 runs.append((label + " (largest stable step found)", "peer",
                              lambda s=solver, dt=dt: run_exudyn(s, dt)))
                 break
-        runs.append(("Exudyn VelocityVerlet, Δt = 1e-05", "peer", lambda: run_exudyn("VV", 1e-5)))
         runs.append(("Exudyn DOPRI5 adaptive, rtol = 0.0001, atol = 1e-06", "peer",
                      lambda: run_exudyn("DOPRI5", tol=(1e-4, 1e-6))))
         ga_steps = (5e-3, 1e-3) if args.quick else (5e-3, 1e-3, 2e-4)
@@ -262,7 +260,7 @@ def main():
                   "and over 5 s they do not converge in Δt at N = 40: velocity Verlet at "
                   "Δt 2e-5 → 1e-5 moves the tip by 0.09 % of L, and the runs part at the whip "
                   "(t ≈ 1.5–1.8 s), while our RK4 at N = 40 moves by 3e-8 % for the same halving "
-                  "(see docs/accuracy.md). Exudyn is therefore not the reference here.",
+                  "(bench/exudyn_model1.py). Exudyn is therefore not the reference here.",
                   "- Explicit steps are scanned over Δt = 1/(200 k) so that the steps hit the output "
                   "times; \"largest stable step found\" is the largest stable one over the 5 s in "
                   "that scan, the unstable rows are the larger steps tried (NaN or the tip off by "

@@ -1,5 +1,5 @@
-"""Model I in Exudyn, and the rebuild of the independent 5 s reference of model I
-(bench/reference_model1.json, read by bench/bench_peers.py and bench/speed_vs_error.py).
+"""Model I in Exudyn: the peer system of bench/bench_peers.py, and a refinement ladder over 5 s
+to compare with the reference of bench/reference_model1.py.
 
 Model I: the paper's fluorocarbon pendulum, L = 10 m, D = 1 mm, ρ = 1780 kg/m³, E = 1.3 GPa
 (EA = E πD²/4, EI = E πD⁴/64), g = 9.81 m/s², the top position pinned at the origin (its slope
@@ -13,7 +13,12 @@ interpolated onto the output grid (200 Hz).
 The reference ladder runs Exudyn's explicit velocity Verlet (no numerical damping) at
 N = 40, 80, 160, 320, the step halved at each N; its RK44 and its generalized-α (ρ∞ = 0.9, its
 default) at N = 40 are the checks of the solver.  It prints how far the tip moves over 0–5 s
-from rung to rung (% of L) and writes the finest run.  Exudyn is this script's own requirement
+from rung to rung (% of L); with --out it writes the finest run, with --save-runs every run (the
+.npz that bench/reference_model1.py --exudyn compares).  Measured (Exudyn 1.13.6, N = 40): over
+5 s Exudyn does not converge in Δt — velocity Verlet Δt 2e-5 -> 1e-5 moves the tip by 0.09 % of
+L, RK44 Δt 2e-5 -> 1e-5 by 0.019 % over the first 2 s, the runs parting at the whip at
+t ≈ 1.5–1.6 s — where this package's RK4 at N = 40 moves by 3e-8 % for the same halving; so the
+reference of model I is the refined run of bench/reference_model1.py, not this one.  Exudyn is this script's own requirement
 (``pip install exudyn==1.13.6``); it is not run in CI.
 
     python bench/exudyn_model1.py [--ladder N:dt ...] [--check solver:N:dt ...] [--out FILE]
@@ -29,7 +34,6 @@ import numpy as np
 
 L, D, RHO, E, G = 10.0, 1e-3, 1780.0, 1.3e9, 9.81
 ANGLE = 30.0
-HERE = os.path.dirname(os.path.abspath(__file__))
 SOLVERS = {"GA": "GeneralizedAlpha", "RK44": "RK44", "VV": "VelocityVerlet", "DOPRI5": "DOPRI5"}
 
 
@@ -120,7 +124,7 @@ def main():
     ap.add_argument("--duration", type=float, default=5.0)
     ap.add_argument("--rate", type=int, default=200)
     ap.add_argument("--save-runs", help="an .npz file for every run's tip series")
-    ap.add_argument("--out", default=os.path.join(HERE, "reference_model1.json"))
+    ap.add_argument("--out", help="a .json for the finest run")
     args = ap.parse_args()
     times = np.arange(0, int(round(args.duration * args.rate)) + 1) / args.rate
     print(f"Exudyn {exu.__version__}, ObjectANCFCable2D, model I, {args.duration:g} s", flush=True)
@@ -170,9 +174,10 @@ def main():
         elements=n_ref, dt=dt_ref, rate=args.rate, duration=args.duration,
         convergence=log,
         tip=np.round(ref, 9).tolist())
-    with open(args.out, "w") as f:
-        json.dump(out, f, indent=0)
-    print(f"wrote {args.out}")
+    if args.out:
+        with open(args.out, "w") as f:
+            json.dump(out, f, indent=0)
+        print(f"wrote {args.out}")
 
 
 if __name__ == "__main__":

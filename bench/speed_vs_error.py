@@ -184,6 +184,33 @@ def fastest(rows, err_of, rtf_of, targets=TARGETS):
     return out
 
 
+def parse_table():
+    """The measured rows of bench/results_speed_vs_error.md: {stamp, panels, fig5, drone}."""
+    text = open(os.path.join(HERE, "results_speed_vs_error.md")).read().splitlines()
+    out = dict(stamp=text[2].split(", one core")[0], panels={c: [] for c in CASES}, fig5=[],
+               drone=[])
+    section = None
+    for line in text:
+        if line.startswith("## "):
+            section = ("model I" if line.startswith("## model I") else
+                       "model 0" if line.startswith("## model 0") else
+                       "fig5" if line.startswith("## Fig. 5") else
+                       "drone" if line.startswith("## drone") else None)
+        if section == "fig5" and not line.startswith("## The"):
+            out["fig5"].append(line)
+        cells = [c.strip() for c in line.strip("|").split("|")] if line.startswith("| ") else []
+        if not cells or cells[0] in ("method", "integrator") or cells[0].startswith("---"):
+            continue
+        num = lambda c: float(c) if c not in ("", "nan") else float("nan")   # noqa: E731
+        if section in CASES and len(cells) == 8:
+            m, b, n, i, lbl, dt, r, e = cells
+            out["panels"][section].append((m, b, int(n), i, lbl, num(dt), num(r), num(e)))
+        elif section == "drone" and len(cells) == 7:
+            m, n, i, dt, r, st, e = cells
+            out["drone"].append((m, int(n), i, dt, num(r), int(st), num(e)))
+    return out
+
+
 def peers_from_table():
     """(name, RTF, error) of the peer rows of bench/results_peers.md (for the plot)."""
     path = os.path.join(HERE, "results_peers.md")
@@ -240,15 +267,22 @@ def main():
     ap.add_argument("--quick", action="store_true")
     ap.add_argument("--drone-cache", help="an .npz for the drone reference")
     ap.add_argument("--no-drone", action="store_true")
+    ap.add_argument("--from-table", action="store_true",
+                    help="no runs: re-render the fastest-configuration table and the plot from "
+                         "the measured rows of bench/results_speed_vs_error.md and the current "
+                         "bench/results_peers.md")
     args = ap.parse_args()
+    old = parse_table() if args.from_table else None
     ns = (10, 20, 40, 80) if args.quick else (10, 20, 40, 80, 160)
     repeats = 1 if args.quick else 3
-    for integrator in ("rk4", "verlet", "generalized-alpha"):    # compile before timing
+    for integrator in ("rk4", "verlet", "generalized-alpha") if old is None else ():
         model("model I", (10,), 1e-3 if integrator == "generalized-alpha" else 1e-5,
               integrator).run(1e-2, 1000)
     mode = " --quick" if args.quick else ""
+    stamp = (old["stamp"] if old else
+             f"`python bench/speed_vs_error.py{mode}`, {datetime.date.today().isoformat()}")
     lines = ["# Speed against true error", "",
-             f"`python bench/speed_vs_error.py{mode}`, {datetime.date.today().isoformat()}, one "
+             f"{stamp}, one "
              f"core of a shared 2-core machine; RTF = simulated s per wall s, the median of "
              f"{repeats} (runs interleaved), a ratio between rows of this one run, not an absolute "
              "figure. Every error is against an independent reference over the whole run "
@@ -258,7 +292,7 @@ def main():
     m1 = _t, _tip, meta = reference_model1.load()
     panels = {}
     for case in CASES:
-        rows = line_case(case, ns, repeats)
+        rows = old["panels"][case] if old else line_case(case, ns, repeats)
         panels[case] = rows
         if case == "model I":
             lines += ["## model I, 5 s", "",
@@ -278,7 +312,9 @@ def main():
         lines += [f"| {m} | {b} | {n} | {i} | {lbl} | {dt:.3g} | {r:.3g} | {e:.2e} |"
                   for m, b, n, i, lbl, dt, r, e in rows]
         lines.append("")
-    if not args.quick:
+    if old and old["fig5"]:
+        lines += [x for x in old["fig5"] if not x.startswith("Rows marked diverged")]
+    elif not args.quick and not old:
         lines += ["## Fig. 5: RTF as the short body shrinks", "",
                   "Model I line, L = 1 m, VB-VFE 10 + 10, L_A from 0.5 m to 0.06 m at α = "
                   "−0.02 m/s (22 s); RTF over each window. The error here is the integration "
@@ -289,7 +325,11 @@ def main():
         lines += [f"| {i} | {st} | " + " | ".join(f"{r:.3g}" for r in rtf) + f" | {e:.2e} | {stat} |"
                   for i, st, rtf, e, stat in fig5_case()]
         lines.append("")
-    drone = [] if args.no_drone else drone_case(args.quick, args.drone_cache)
+    if any("| diverged |" in x for x in lines):
+        lines += ["Rows marked diverged stopped before the end (their RTF counts only the "
+                  "windows before), so they give no figure.", ""]
+    drone = (old["drone"] if old else
+             [] if args.no_drone else drone_case(args.quick, args.drone_cache))
     if drone:
         lines += ["## drone_lowering, 41 s", "",
                   "`config/scenarios/drone_lowering.yaml` through the Simulation, the whole 41 s, "
@@ -319,6 +359,10 @@ def main():
             "none | | | | | | |" if r is None else
             f"{r[0]} | linear | {r[1]} | {r[2]} | {r[3]} | {r[4]:.3g} | {r[6]:.3f} |"))
     peers = peers_from_table()
+    if old:
+        lines += ["", f"(The peers' rows and the plot re-rendered with `--from-table` on "
+                  f"{datetime.date.today().isoformat()} from bench/results_peers.md; no rows "
+                  "re-measured.)"]
     if peers:
         best = fastest([(n, r, e) for n, r, e in peers], lambda p: p[2], lambda p: p[1])
         for target, p in best.items():
