@@ -1,4 +1,4 @@
-"""Peers on the same scene, side by side (issue: speed against error, item 4):
+"""Peers on the same scene, side by side:
 scipy's solve_ivp (DOP853, Radau) on a plain numpy right-hand side, which is what a user would
 write instead, and Exudyn (``ObjectANCFCable2D``) with its explicit solvers (RK44, velocity
 Verlet, adaptive DOPRI5) and its implicit generalized-α solver, against this package's RK4,

@@ -1,4 +1,4 @@
-"""Speed against true error (issue: speed against error, item 3): integrator × step × N on
+"""Speed against true error: integrator × step × N on
 each case, real-time factor on one core against the error with respect to an independent
 reference over the whole run.  Writes bench/results_speed_vs_error.md and bench/speed_vs_error.png
 (RTF against error, log–log, one marker per method/integrator, the peers of
@@ -306,7 +306,9 @@ def main():
                       "N = 80 → 160 moves it by 1.0e-4 % of L; test/test_bending.py, "
                       "bench/exudyn_model0.py). Exudyn's RK44 at N = 40 differs from its "
                       "generalized-α by 0.03 % of L at t = 0.2 s (bench/results_bending.md): "
-                      "errors below about 0.03 % are within the reference's own spread.", ""]
+                      "errors below about 0.03 % are within the reference's own spread. The 1 s "
+                      "runs take a few ms of wall at the fastest rows: their RTFs scatter by 2× "
+                      "and more.", ""]
         lines += ["| method | bending | N | integrator | step | Δt (s) | RTF | error max (% of L) |",
                   "|---|---|---|---|---|---|---|---|"]
         lines += [f"| {m} | {b} | {n} | {i} | {lbl} | {dt:.3g} | {r:.3g} | {e:.2e} |"
@@ -359,17 +361,17 @@ def main():
             "none | | | | | | |" if r is None else
             f"{r[0]} | linear | {r[1]} | {r[2]} | {r[3]} | {r[4]:.3g} | {r[6]:.3f} |"))
     peers = peers_from_table()
-    if old:
-        lines += ["", f"(The peers' rows and the plot re-rendered with `--from-table` on "
-                  f"{datetime.date.today().isoformat()} from bench/results_peers.md; no rows "
-                  "re-measured.)"]
     if peers:
         best = fastest([(n, r, e) for n, r, e in peers], lambda p: p[2], lambda p: p[1])
         for target, p in best.items():
             lines.append(f"| model I, peers at N = 40 (bench/results_peers.md) | < {target:g} % | "
                          + ("none | | | | | | |" if p is None else
-                            f"{p[0]} | | 40 | | | {p[1]:.3g} (its own run) | {p[2]:.2e} |"))
+                            f"{p[0]} | | 40 | | | {p[1]:.3g} (in the peers run: compare with our rows there, not here) | {p[2]:.2e} |"))
     lines.append("")
+    if old:
+        lines += [f"(The peers' rows and the plot re-rendered with `--from-table` on "
+                  f"{datetime.date.today().isoformat()} from bench/results_peers.md; no rows "
+                  "re-measured.)", ""]
     write_report(os.path.join(HERE, "results_speed_vs_error.md"), lines)
     plot(panels, drone, peers)
 
@@ -392,8 +394,8 @@ def plot(panels, drone, peers):
             for name, rtf, e in peers:
                 ax.loglog([e], [rtf], "x" if name.startswith("Exudyn") else "+", color="k",
                           alpha=0.7)
-            ax.loglog([], [], "x", color="k", label="Exudyn (N = 40)")
-            ax.loglog([], [], "+", color="k", label="scipy (N = 40)")
+            ax.loglog([], [], "x", color="k", label="Exudyn (N = 40; RTF from the peers run)")
+            ax.loglog([], [], "+", color="k", label="scipy (N = 40; RTF from the peers run)")
             ax.set_title("model I, 5 s, against ANCF N = 320")
         else:
             ax.set_title("model 0, 1 s, against Exudyn")
