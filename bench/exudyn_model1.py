@@ -14,9 +14,11 @@ The reference ladder runs Exudyn's explicit velocity Verlet (no numerical dampin
 N = 40, 80, 160, 320, the step halved at each N; its RK44 and its generalized-α (ρ∞ = 0.9, its
 default) at N = 40 are the checks of the solver.  It prints how far the tip moves over 0–5 s
 from rung to rung (% of L); with --out it writes the finest run, with --save-runs every run (the
-.npz that bench/reference_model1.py --exudyn compares).  Measured (Exudyn 1.13.6, N = 40): over
+.npz that bench/reference_model1.py --exudyn compares).  The default ladder is long (most
+of an hour on one core); what was measured (Exudyn 1.13.6) is N = 40 only: over
 5 s Exudyn does not converge in Δt — velocity Verlet Δt 2e-5 -> 1e-5 moves the tip by 0.09 % of
-L, RK44 Δt 2e-5 -> 1e-5 by 0.019 % over the first 2 s, the runs parting at the whip at
+L, RK44 Δt 2e-5 -> 1e-5 by 0.019 % over the first 2 s, generalized-α Δt 1e-4 -> 5e-5 by 0.10 %
+over the first 2 s, the runs parting at the whip at
 t ≈ 1.5–1.6 s — where this package's RK4 at N = 40 moves by 3e-8 % for the same halving; so the
 reference of model I is the refined run of bench/reference_model1.py, not this one.  Exudyn is this script's own requirement
 (``pip install exudyn==1.13.6``); it is not run in CI.
