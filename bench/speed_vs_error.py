@@ -41,7 +41,7 @@ import reference_model1  # noqa: E402
 from common import MODEL_ONE_LINE, write_report  # noqa: E402
 from vbvfe_ros.model import Tether, TetherParams, straight  # noqa: E402
 
-FIG5_LINE = dict(diameter=1e-3, density=1780.0, youngs_modulus=1.3e9)
+FIG5_LINE = dict(diameter=1e-3, density=1780.0, youngs_modulus=1.3e9, compression=True)  # the paper's beam
 MODEL0 = dict(length=1.2, diameter=0.05, density=5540.0, youngs_modulus=0.7e6, compression=True)
 CASES = {
     "model I": dict(line=MODEL_ONE_LINE, angle=30.0),
