@@ -8,6 +8,7 @@
 Usage: python bench/bench_analysis.py [--scenario FILE]
 """
 import argparse
+import datetime
 import os
 import sys
 import tempfile
@@ -33,6 +34,7 @@ def main():
     with tempfile.TemporaryDirectory() as tmp:
         rec = os.path.join(tmp, "run.mcap")
         run = run_scenario(scenario, rec)
+        load = os.getloadavg()[0]
         w0 = time.perf_counter()
         result = analyse_recording(rec)
         wall = time.perf_counter() - w0
@@ -64,7 +66,9 @@ def main():
         f"{timings[1]:.1f} s |",
         f"| same, 2 processes | {timings[2]:.1f} s (speed-up {timings[1] / timings[2]:.2f} "
         "on 2 cores) |", "",
-        "Reproduce: `python bench/bench_analysis.py`. Shared, noisy 2-core machine.", ""]
+        f"Reproduce: `python bench/bench_analysis.py`; {datetime.date.today().isoformat()}, "
+        f"a shared, noisy 2-core machine (1-minute load average {load:.2f} at the start).",
+        ""]
     write_report(os.path.join(HERE, "results_analysis.md"), lines)
 
 
