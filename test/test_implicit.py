@@ -220,3 +220,39 @@ def test_an_implicit_recording_is_analysed_against_an_explicit_reference(tmp_pat
     assert r["reference"]["elements"] == 80
     assert r["reference"]["dt"] < 1e-4                       # RK4's limit at N = 80: 1.1e-4
     assert 0.0 < r["summary"]["eps_star_max"] < 0.05, r["summary"]
+
+
+def test_newtons_tolerance_bounds_the_drift_of_many_small_steps():
+    """The drone lowering scene in air (the first 4 s: one body, descending and drifting, the
+    conventional ANCF 60) at 1 ms steps against RK4 at dt: auto: Newton's leftover each step
+    (method.newton_tol × L) adds up over the steps.  At the default 1e-8 the pull drifts
+    1.04 % off; at 1e-10, 0.066 %, in the same two iterations a step (measured).  The
+    scenario key reaches the kernel, and only generalized-α takes it."""
+    from vbvfe_ros.scenario import ScenarioError, load_scenario, parse_scenario
+    from vbvfe_ros.simulation import Simulation
+
+    from model_cases import DRONE_SCENE
+    base = load_scenario(DRONE_SCENE).to_dict()
+    base["duration"] = 4.0
+    base["method"] = {"formulation": "ancf", "elements": [60]}
+
+    def run(**method):
+        d = dict(base, method=dict(base["method"], **method))
+        sim = Simulation(parse_scenario(d))
+        out = sim.advance(np.arange(1, 401) / 100)
+        assert sim.status == "ok", sim.tether.failure
+        return sim, np.linalg.norm(out.top_force, axis=1)
+
+    _, ref = run(integrator="rk4", dt="auto")
+    sim, loose = run(integrator="generalized-alpha", dt=1e-3)
+    assert sim.tether.P[K.P_GA_TOL] == 1e-8
+    sim, tight = run(integrator="generalized-alpha", dt=1e-3, newton_tol=1e-10)
+    assert sim.tether.P[K.P_GA_TOL] == 1e-10
+    assert sim.tether.newton_stats()["iterations_per_step"] < 2.5
+    assert np.max(np.abs(tight / ref - 1)) < 2e-3
+    assert np.max(np.abs(loose / ref - 1)) > 5e-3          # the drift the tolerance bounds
+    for bad, words in (({"integrator": "rk4", "newton_tol": 1e-10}, "generalized-alpha"),
+                       ({"integrator": "generalized-alpha", "newton_tol": 0.0}, "> 0")):
+        with pytest.raises(ScenarioError, match="method.newton_tol") as err:
+            parse_scenario(dict(base, method=dict(base["method"], **bad)))
+        assert words in str(err.value)

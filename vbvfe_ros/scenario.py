@@ -183,6 +183,7 @@ class MethodSpec(_ArrayFields):
     vfe: str = "ale"                      # ale | paper: the VFE kinetic energy
     track_time: Optional[float] = None    # time constant of the tracker, s ("track" only)
     rho_inf: Optional[float] = None       # spectral radius ρ∞ (generalized-alpha only)
+    newton_tol: Optional[float] = None    # Newton's tolerance × L (generalized-alpha only)
 
     def alpha_schedule(self):
         """(t, L_A, alpha) at each breakpoint of the piecewise-constant alpha, as three float
@@ -199,6 +200,7 @@ class MethodSpec(_ArrayFields):
     def to_dict(self) -> dict:
         vbvfe = self.formulation == "vb-vfe"
         tracking = vbvfe and isinstance(self.alpha, str)
+        implicit = self.integrator == "generalized-alpha"
         alpha = self.alpha.tolist() if isinstance(self.alpha, np.ndarray) else self.alpha
         return _drop_none({
             "formulation": self.formulation,
@@ -214,7 +216,9 @@ class MethodSpec(_ArrayFields):
             "alpha_max": self.alpha_max if tracking else None,
             "alpha_slew": self.alpha_slew if tracking else None,
             "track_time": self.track_time if tracking else None,
-            "rho_inf": self.rho_inf,
+            # generalized-α's keys only with it (a copy made explicit keeps no stale one)
+            "rho_inf": self.rho_inf if implicit else None,
+            "newton_tol": self.newton_tol if implicit else None,
             "vfe": self.vfe if vbvfe else None,
         })
 
@@ -554,7 +558,7 @@ def _parse_method(root: Mapping, duration: float, tether: TetherSpec) -> MethodS
     node = _section(root, path, "", ("formulation", "elements", "initial_length_a", "alpha",
                                      "axial", "dimensionless", "time_map", "integrator", "dt",
                                      "alpha_max", "alpha_slew", "track_time", "vfe",
-                                     "rho_inf"),
+                                     "rho_inf", "newton_tol"),
                     required=True)
     formulation = _choice(node, "formulation", path, FORMULATIONS, default="vb-vfe")
     vbvfe = formulation == "vb-vfe"
@@ -614,6 +618,11 @@ def _parse_method(root: Mapping, duration: float, tether: TetherSpec) -> MethodS
         raise ScenarioError(_join(path, "rho_inf"),
                             "only allowed with method.integrator: generalized-alpha")
     rho_inf = _float(node, "rho_inf", path, default=0.8, ge=0.0, le=1.0) if implicit else None
+    if "newton_tol" in node and not implicit:
+        raise ScenarioError(_join(path, "newton_tol"),
+                            "only allowed with method.integrator: generalized-alpha")
+    newton_tol = _float(node, "newton_tol", path, default=1e-8, gt=0.0, le=1e-3) \
+        if implicit else None
     if node.get("dt") == "auto":
         dt = "auto"
     else:
@@ -632,6 +641,7 @@ def _parse_method(root: Mapping, duration: float, tether: TetherSpec) -> MethodS
         integrator=integrator,
         dt=dt,
         rho_inf=rho_inf,
+        newton_tol=newton_tol,
         alpha_max=alpha_max,
         alpha_slew=alpha_slew,
         track_time=track_time,

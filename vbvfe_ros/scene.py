@@ -80,6 +80,7 @@ def tether_params(scenario) -> TetherParams:
         elements=tuple(m.elements), dt=dt,
         integrator=m.integrator, vfe=m.vfe,
         **({} if m.rho_inf is None else {"rho_inf": m.rho_inf}),
+        **({} if m.newton_tol is None else {"newton_tol": m.newton_tol}),
         length_a=m.initial_length_a if vbvfe else None,
         alpha=_alpha(m) if vbvfe else 0.0,
         axial=m.axial, top=top, bottom=scenario.bottom.type,
