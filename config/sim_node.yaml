@@ -10,6 +10,7 @@
     tether.youngs_modulus: 1300000000.0    # Young's modulus E (Pa)
     tether.compression: false    # false: a line (no axial force when shorter than its rest length, it never pushes); true: the paper's elastic beam
     tether.damping_ratio: 0.02    # material damping: the damping ratio of the line's first axial mode (the payload bouncing on it)
+    tether.bending: "linear"    # linear (in r'') | curvature (the material curvature, for large strain and curvature)
     top.fixed: [0.0, 0.0, 12.0]    # top end (the attachment point) [x, y, z] in frame_id (m), held until /drone/pose arrives; the model is planar (x-z), y must be 0
     bottom.type: "payload"    # bottom end: free | payload
     bottom.mass: 0.5    # payload mass (kg)
@@ -35,6 +36,7 @@
     method.integrator: "rk4"    # rk4 | verlet | generalized-alpha
     method.dt: "auto"    # initial step (s), or 'auto' (explicit: 0.8 x the stability limit; generalized-alpha: one step a sample, at most 0.01 s)
     method.rho_inf: 0.8    # generalized-alpha: spectral radius at infinite frequency (0: the most numerical damping, 1: none)
+    method.newton_tol: 1.0e-8    # generalized-alpha: Newton's tolerance x L on the positions (smaller: less drift over many small steps)
     method.dimensionless: true    # integrate the dimensionless equations
     real_time_factor: 1.0    # simulated seconds per wall second; 0: as fast as possible
     publish_rate: 100.0    # output samples per simulated second (Hz)

@@ -32,12 +32,25 @@ def test_the_shipped_parameter_file_sets_every_parameter_and_is_valid():
     ("bottom.volume", -1e-4), ("bottom.type", "anchor"), ("method.dt", "fast"),
     ("real_time_factor", -1.0), ("lockstep", "yes"), ("top.fixed", [0.0, 12.0]),
     ("top.fixed", [0.0, 1.0, 12.0]), ("publish_rate", 0.0), ("water.level", "high"),
+    ("tether.bending", "cubic"), ("method.newton_tol", 0.0),
 ])
 def test_a_bad_parameter_is_refused_with_its_name(name, value):
     with pytest.raises(ParameterError) as err:
         configure({name: value})
     assert err.value.name == name, str(err.value)
     assert name in str(err.value)
+
+
+def test_the_bending_form_and_newtons_tolerance_reach_the_model():
+    """The scenario keys tether.bending and method.newton_tol, as node parameters."""
+    from vbvfe_ros.model import _kernels as K
+    from vbvfe_ros.simulation import Simulation
+    config = configure({"tether.bending": "curvature", "method.integrator": "generalized-alpha",
+                        "method.newton_tol": 1e-10, "top.fixed": [0.0, 0.0, 4.0]})
+    assert config.scenario.tether.bending == "curvature"
+    tether = Simulation(config.scenario).tether
+    assert tether.I[K.I_BENDING] == K.BENDING_CURVATURE
+    assert tether.P[K.P_GA_TOL] == 1e-10
 
 
 def test_integers_are_taken_where_numbers_are_expected():

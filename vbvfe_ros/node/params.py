@@ -42,6 +42,8 @@ PARAMETERS = (
        "length, it never pushes); true: the paper's elastic beam", "bool"),
     _P("tether.damping_ratio", 0.02, "material damping: the damping ratio of the line's first "
        "axial mode (the payload bouncing on it)", "float", 0.0, 0.99),
+    _P("tether.bending", "linear", "linear (in r'') | curvature (the material curvature, for "
+       "large strain and curvature)", "str", choices=("linear", "curvature")),
     _P("top.fixed", [0.0, 0.0, 12.0],
        "top end (the attachment point) [x, y, z] in frame_id (m), held until /drone/pose "
        "arrives; the model is planar (x-z), y must be 0", "floats", -1e5, 1e5),
@@ -83,6 +85,8 @@ PARAMETERS = (
        "limit; generalized-alpha: one step a sample, at most 0.01 s)", "float_or_str"),
     _P("method.rho_inf", 0.8, "generalized-alpha: spectral radius at infinite frequency "
        "(0: the most numerical damping, 1: none)", "float", 0.0, 1.0),
+    _P("method.newton_tol", 1e-8, "generalized-alpha: Newton's tolerance x L on the positions "
+       "(smaller: less drift over many small steps)", "float", 1e-15, 1e-3),
     _P("method.dimensionless", True, "integrate the dimensionless equations", "bool"),
     # the node itself
     _P("real_time_factor", 1.0, "simulated seconds per wall second; 0: as fast as possible",
@@ -200,6 +204,7 @@ def scenario_mapping(values):
             "tether.youngs_modulus": v["tether.youngs_modulus"],
             "tether.compression": v["tether.compression"],
             "tether.damping_ratio": v["tether.damping_ratio"],
+            "tether.bending": v["tether.bending"],
             "top.fixed": v["top.fixed"], "bottom.type": v["bottom.type"],
             "initial.shape": "equilibrium",
             "water.level": v["water.level"], "water.density": v["water.density"],
@@ -212,6 +217,7 @@ def scenario_mapping(values):
             "method.dt": v["method.dt"], "output.rate": v["publish_rate"]}
     if v["method.integrator"] == "generalized-alpha":
         flat["method.rho_inf"] = v["method.rho_inf"]
+        flat["method.newton_tol"] = v["method.newton_tol"]
     if v["bottom.type"] == "payload":
         for key in ("mass", "volume", "drag_area", "drag_coefficient"):
             flat[f"bottom.{key}"] = v[f"bottom.{key}"]
