@@ -302,7 +302,8 @@ def test_under_waves_the_hover_pull_holds_the_quasi_static_closed_form(integrato
     follows weight − buoyancy of the payload and of the wet line, m_p g − ρ_w V g + ρA g L −
     ρ_w A g L_wet(t), within 0.5 % over the whole run (the wet length changes it by
     0.13 %); the junction stays on the water line.  (Generalized-α at its automatic 10 ms
-    step: 0.84 %, not met; README, "What is not here yet".)"""
+    step: 0.89 % at the default method.newton_tol 1e-8, not met; 0.027 % at 1e-10; README,
+    "What is not here yet".)"""
     times = np.arange(0.0, 10.0 + 1e-9, 0.02)
     heights = 0.5 * np.sin(2 * np.pi * 0.5 * times)
     level = np.c_[times, heights].tolist()
