@@ -3,6 +3,7 @@
 that depend on their inputs alone.  Each test has its own ROS_DOMAIN_ID; discovery is
 localhost only."""
 import math
+import time
 
 import numpy as np
 import pytest
@@ -272,7 +273,8 @@ def test_reset_returns_to_the_start_state_and_pause_stops_simulated_time(live_no
 
     reply = client.call(srv.SetBool, "/sim_node/pause", srv.SetBool.Request(data=True))
     assert reply is not None and reply.success, reply
-    client.spin(0.5)                                            # what was on its way
+    # what was on its way arrives first (a loaded machine delays it by far more than a tick)
+    assert _until_the_clock_stands(client), client.sim_time()
     n = len(client.received["/clock"])
     t_paused = client.sim_time()
     client.spin(2.0)
@@ -283,6 +285,21 @@ def test_reset_returns_to_the_start_state_and_pause_stops_simulated_time(live_no
     assert reply is not None and reply.success, reply
     assert client.spin_until(lambda: client.sim_time() > t_paused + 0.5, 30)
     assert client.diagnostics()["internal_errors"] == "0"
+
+
+def _until_the_clock_stands(client, still=1.0, ceiling=120.0):
+    """Spin until /clock has shown one time for `still` s of wall time (the paused node
+    repeats it), up to `ceiling`; False if it never stood."""
+    end = time.monotonic() + ceiling
+    last, since = client.sim_time(), time.monotonic()
+    while time.monotonic() < end:
+        client.spin(0.1)
+        now = client.sim_time()
+        if now != last:
+            last, since = now, time.monotonic()
+        elif time.monotonic() - since >= still:
+            return True
+    return False
 
 
 # --- the attachment point ------------------------------------------------------------------
@@ -378,8 +395,9 @@ def test_in_lockstep_a_pause_holds_the_poses_and_the_node_steps_to_them_when_res
     n = len(client.received["/clock"])
     client.pose(0.0, 4.0, stamp=0.3)
     client.spin(2.0)                                # the heartbeat /clock comes twice a second
+    assert client.spin_until(lambda: len(client.received["/clock"]) > n + 1, 60)
     held = np.unique(_clock_times(client, n))
-    assert len(client.received["/clock"]) > n and np.all(held <= 0.1 + 1e-9), held
+    assert np.all(held <= 0.1 + 1e-9), held
     reply = client.call(srv.SetBool, "/sim_node/pause", srv.SetBool.Request(data=False))
     assert reply is not None and reply.success, reply
     assert client.spin_until(lambda: client.sim_time() >= 0.3 - 1e-9, 30)
