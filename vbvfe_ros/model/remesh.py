@@ -172,8 +172,8 @@ def element_stretch(tether):
     d = q[2::2] - q[0:-2:2]
     a = l[:, None] * q[1:-2:2]
     b = l[:, None] * q[3::2]
-    s2 = (36.0 * np.sum(d * d, 1) - 6.0 * np.sum(d * (a + b), 1)
-          + 4.0 * np.sum(a * a + b * b, 1) - 2.0 * np.sum(a * b, 1)) / 30.0
+    # the kernel's own formula (its Python body: elementwise on the arrays)
+    s2 = K._mean_length_sq.py_func(d[:, 0], d[:, 1], a[:, 0], a[:, 1], b[:, 0], b[:, 1])
     nodes = tether.node_arclength()
     return 0.5 * (nodes[1:] + nodes[:-1]), l, np.sqrt(s2)
 
