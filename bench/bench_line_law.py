@@ -27,12 +27,15 @@ AREA = np.pi * LINE["diameter"] ** 2 / 4
 VB = dict(elements=(20, 20), length_a=5.0, alpha=0.1, step="reanchored")
 PAYLOAD = dict(bottom="payload", payload_mass=0.5, payload_volume=2e-4, water_level=0.0,
                top=(0.0, 4.0))
+IN_AIR = dict(bottom="payload", payload_mass=0.5, top=(0.0, 12.0))
 CASES = {
     "model I, ANCF 40, RK4": dict(elements=(40,)),
     "model I, VB-VFE 20+20 (α 0.1), RK4": dict(VB),
     "model I, ANCF 40, Verlet": dict(elements=(40,), integrator="verlet"),
     "model I, VB-VFE 20+20 (α 0.1), Verlet": dict(VB, integrator="verlet"),
     "payload in water, VB-VFE 16+24, RK4": dict(PAYLOAD, elements=(16, 24), length_a=4.0),
+    "payload in air, ANCF 40, RK4": dict(IN_AIR, elements=(40,)),
+    "payload in air, ANCF 40, Verlet": dict(IN_AIR, elements=(40,), integrator="verlet"),
 }
 
 
@@ -68,7 +71,7 @@ def main():
     ap.add_argument("--quick", action="store_true", help="shorter runs")
     ap.add_argument("--out", default=os.path.join(HERE, "results_line_law.md"))
     args = ap.parse_args()
-    run_s, repeats, dt = (0.1, 3, 2e-5) if args.quick else (0.5, 5, 2e-5)
+    run_s, repeats, dt = (0.1, 3, 2e-5) if args.quick else (0.3, 11, 2e-5)
     rows = []
     for name, case in CASES.items():
         laws = variants(case)
@@ -78,11 +81,12 @@ def main():
         for _ in range(repeats):                          # interleaved: the same load on each
             for k, law in laws.items():
                 times[k].append(step_cost(dt, run_s, case, law))
-        base = np.median(times["elastic beam"])
+        beam = np.array(times["elastic beam"])
         for k in laws:
             med = float(np.median(times[k]))
-            rows.append((name, k, med, min(times[k]), max(times[k]), med / base))
-            print(f"{name:42s} {k:22s} {med:6.2f} us/step  x{med / base:.3f}", flush=True)
+            ratio = float(np.median(np.array(times[k]) / beam))   # repeat by repeat
+            rows.append((name, k, med, min(times[k]), max(times[k]), ratio))
+            print(f"{name:42s} {k:22s} {med:6.2f} us/step  x{ratio:.3f}", flush=True)
     lines = [
         "# The line law's cost",
         "",
@@ -91,7 +95,10 @@ def main():
         f"Python {platform.python_version()}, one core; Δt = {dt:g} s fixed, {run_s:g} s "
         f"simulated per repeat, median of {repeats} (spread lowest–highest), the three "
         "variants of a case interleaved. Cost = µs of process CPU time per step against "
-        "the elastic beam of the same case, measured in this run.",
+        "the elastic beam of the same case, taken repeat by repeat (the same load on both) "
+        "and given as the median of those ratios. A line's default damping is ζ = 0.02 with "
+        "a payload and none without: the model I rows with ζ = 0.02 (a free end) are not a "
+        "default.",
         "",
         "| case | line law | µs per step (median) | spread | cost against the beam |",
         "|---|---|---|---|---|",

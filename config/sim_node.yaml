@@ -36,7 +36,7 @@
     method.integrator: "rk4"    # rk4 | verlet | generalized-alpha
     method.dt: "auto"    # initial step (s), or 'auto' (explicit: 0.8 x the stability limit; generalized-alpha: one step a sample, at most 0.01 s)
     method.rho_inf: 0.8    # generalized-alpha: spectral radius at infinite frequency (0: the most numerical damping, 1: none)
-    method.newton_tol: 1.0e-8    # generalized-alpha: Newton's tolerance x L on the positions (smaller: less drift over many small steps)
+    method.newton_tol: 1.0e-10   # generalized-alpha: Newton's tolerance x L on the positions (smaller: less drift over many small steps)
     method.dimensionless: true    # integrate the dimensionless equations
     real_time_factor: 1.0    # simulated seconds per wall second; 0: as fast as possible
     publish_rate: 100.0    # output samples per simulated second (Hz)

@@ -50,12 +50,6 @@ def _pull(out):
     return np.linalg.norm(out.top_force, axis=1)
 
 
-def _peak_mean(force, rate, window=0.05):
-    """The largest mean of the force over `window` s (a pull a flight controller feels)."""
-    k = max(1, int(round(window * rate)))
-    return np.convolve(force, np.ones(k) / k, mode="valid").max()
-
-
 # --- slack and snap ------------------------------------------------------------------------
 def _snap_top(drift=0.3, z0=12.0, hold=0.5, fall=1.0, brake=0.3, factor=1.5, end=3.0):
     """The drone hovers, drops at 1.5 g for a second (the payload falls at g: the line goes
@@ -81,18 +75,76 @@ def _snap_top(drift=0.3, z0=12.0, hold=0.5, fall=1.0, brake=0.3, factor=1.5, end
 SNAP = _snap_top()
 
 
+def _momentum(tether):
+    """The momentum (x, z) of the line and payload: ρA ∫ ṙ ds + m_p v_p (one body, the
+    conventional ANCF: nodes are material points)."""
+    from vbvfe_ros.model import element
+    p = tether.params
+    l = p.length / tether.n_elements
+    out = []
+    for c in (0, 1):
+        v = tether.v[:, c]
+        e_dot = np.stack([v[0:-2:2], l * v[1:-2:2], v[2::2], l * v[3::2]], axis=1)
+        out.append(p.mass_per_length * l * float(np.sum(e_dot @ element.LOAD))
+                   + p.payload_mass * v[-2])
+    return np.array(out)
+
+
+#: s: the window of the snap's impulse, and the times the payload's velocity is compared at
+#: (on every sample grid)
+SNAP_WINDOW = (1.7, 2.5)
+SNAP_TIMES = (1.8, 1.9, 2.0, 2.1, 2.2, 2.3)
+#: s: the pull a flight controller feels is the pull's mean over this window
+PEAK_WINDOW = 0.05
+
+
+def _snap_run(integrator, dt, rate):
+    """The snap (conventional ANCF 40), stepped sample by sample at `rate`: (simulation,
+    samples, the peak pull's PEAK_WINDOW mean, the impulse over SNAP_WINDOW, the payload's
+    vertical velocity at SNAP_TIMES).  The pull's mean over any window comes from the
+    momentum balance of line and payload, ΔP/Δt + W ẑ from the states at the window's ends
+    (W their weight): the exact mean, not a quadrature of sampled pulls.  Sampled pulls carry
+    the line's axial waves above any sample rate: the 50 ms mean of 1 kHz samples put the
+    fine RK4 runs at Δt = 5e-6 and 1e-5 2.2 % apart, generalized-α's 2 ms run 4.6 % off
+    them, where the momentum puts them 0.1 % apart and within 0.6 %."""
+    sim = Simulation(parse_scenario(_scene(SNAP, 3.0, integrator=integrator, dt=dt,
+                                           rate=rate, ancf=True)))
+    n = int(round(3.0 * rate))
+    times = np.arange(n + 1) / rate
+    momentum = np.zeros((n + 1, 2))
+    payload = np.zeros(n + 1)
+    momentum[0] = _momentum(sim.tether)
+    payload[0] = sim.tether.v[-2, 1]
+    parts = []
+    for k in range(1, n + 1):
+        parts.append(sim.advance(times[k:k + 1]))
+        if sim.status != "ok":
+            break
+        momentum[k] = _momentum(sim.tether)
+        payload[k] = sim.tether.v[-2, 1]
+    p = sim.tether.params
+    weight = (p.mass_per_length * p.length + p.payload_mass) * p.gravity
+    w = int(round(PEAK_WINDOW * rate))
+    mean = (momentum[w:] - momentum[:-w]) / PEAK_WINDOW + np.array([0.0, weight])
+    at = [int(round(t * rate)) for t in SNAP_TIMES]
+    a, b = (int(round(t * rate)) for t in SNAP_WINDOW)
+    impulse = momentum[b, 1] - momentum[a, 1] + weight * (b - a) / rate
+    from vbvfe_ros.model import Samples
+    return (sim, Samples.concat(parts), np.linalg.norm(mean, axis=1).max(), impulse,
+            payload[at])
+
+
 @pytest.fixture(scope="module")
 def snap_reference():
-    """The snap with RK4 at Δt = 5e-6 (1/46 of its automatic step), 1 kHz samples; refined
-    until it stops moving: at 1e-5 the peak pull is within 1 % of it (0.66 %; at 2e-5,
-    1.9 %: the snap converges at first order)."""
+    """The snap with RK4 at Δt = 5e-6 (1/46 of its automatic step), 1 kHz samples: (peak
+    pull, impulse, payload velocities).  Refined until it stops moving: at 1e-5 the peak pull
+    is within 0.5 % of it (measured 0.1 %)."""
     refs = {}
     for dt in (5e-6, 1e-5):
-        sim, out = _run(_scene(SNAP, 3.0, dt=dt, ancf=True))
+        sim, _, peak, impulse, velocity = _snap_run("rk4", dt, 1000)
         assert sim.status == "ok", sim.tether.failure
-        refs[dt] = out
-    peaks = [_peak_mean(_pull(refs[dt]), 1000) for dt in (5e-6, 1e-5)]
-    assert abs(peaks[1] / peaks[0] - 1) < 1e-2, peaks
+        refs[dt] = peak, impulse, velocity
+    assert abs(refs[1e-5][0] / refs[5e-6][0] - 1) < 5e-3, (refs[1e-5][0], refs[5e-6][0])
     return refs[5e-6]
 
 
@@ -100,100 +152,42 @@ def snap_reference():
 @pytest.mark.parametrize("integrator", ["rk4", "verlet", "generalized-alpha"])
 def test_the_snap_peak_pull_is_within_5_percent_of_the_fine_step_run(snap_reference,
                                                                        integrator):
-    """The peak pull (50 ms mean) after slack and snap, each integrator at dt: auto, against
-    RK4 at Δt = 1e-5; a slack line never pushes (tension ≥ 0 at every sample).  Verlet
-    diverged at the snap's onset (t = 1.87 s) before the automatic step took the snap margin
-    (Tether._slack_margin): its highest frequency is 1.23 × the hanging line's."""
-    sim, out = _run(_scene(SNAP, 3.0, integrator=integrator, ancf=True))
+    """The peak pull (its 50 ms mean, _snap_run) after slack and snap, each integrator at
+    dt: auto, against RK4 at Δt = 5e-6; a slack line never pushes (tension ≥ 0 at every
+    sample).  Verlet diverged at the snap's onset (t = 1.87 s) before the automatic step
+    took the snap margin (Tether._slack_margin): its highest frequency is 1.23 × the
+    hanging line's; and again, stepped a sample at a time, when the kernel looked for a
+    slack element only every 64 steps of a call.  Measured: RK4 −0.44 %, Verlet −0.06 %,
+    generalized-α −0.32 %."""
+    sim, out, peak, _, _ = _snap_run(integrator, "auto", 1000)
     assert sim.status == "ok", sim.tether.failure
-    ref = _peak_mean(_pull(snap_reference), 1000)
-    peak = _peak_mean(_pull(out), 1000)
+    ref = snap_reference[0]
     assert ref > 80.0                       # the snap happened: ~20 × the hanging pull
     assert abs(peak / ref - 1) < 0.05, (peak, ref)
     assert out.tension.min() >= 0.0
 
 
-def _momentum_z(tether):
-    """The vertical momentum of the line and payload: ρA ∫ ṙ_z ds + m_p v_p (one body, the
-    conventional ANCF: nodes are material points)."""
-    from vbvfe_ros.model import element
-    p = tether.params
-    n = tether.n_elements
-    l = p.length / n
-    v = tether.v[:, 1]
-    e_dot = np.stack([v[0:-2:2], l * v[1:-2:2], v[2::2], l * v[3::2]], axis=1)
-    return p.mass_per_length * l * float(np.sum(e_dot @ element.LOAD)) \
-        + p.payload_mass * v[-2]
-
-
-SNAP_WINDOW = (1.7, 2.5)
-#: s: where the payload's velocity is compared through the snap (on every sample grid)
-SNAP_TIMES = (1.8, 1.9, 2.0, 2.1, 2.2, 2.3)
-
-
-def _snap_run(integrator, dt, rate):
-    """The snap (conventional ANCF 40), sampled at `rate`: (simulation, impulse, the
-    payload's vertical velocity at SNAP_TIMES, samples).  The impulse is ∫ pull_z dt over
-    SNAP_WINDOW, the momentum the line takes out of the falling payload, by the momentum
-    balance of line and payload: ΔP_z + W Δt from the states at the window's ends (W their
-    weight).  Not from the samples: a trapezoid over 40 Hz samples of a 0.1 s snap swings by
-    ±6 % with where they fall and the run's round-off (the fine RK4 run's own: 14.80 and
-    15.48 N s against 14.60 at 1 kHz), which is what the generalized-α test at 25 ms
-    measured before."""
-    from vbvfe_ros.model import Samples
-    sim = Simulation(parse_scenario(_scene(SNAP, 3.0, integrator=integrator, dt=dt,
-                                           rate=rate, ancf=True)))
-    stops = sorted(set(SNAP_WINDOW) | set(SNAP_TIMES) | {3.0})
-    parts, momentum, velocity, k0 = [], {}, {}, 0
-    for t in stops:
-        k1 = int(round(t * rate))
-        parts.append(sim.advance(np.arange(k0 + 1, k1 + 1) / rate))
-        k0 = k1
-        momentum[t] = _momentum_z(sim.tether)
-        velocity[t] = sim.tether.v[-2, 1]
-    p = sim.tether.params
-    weight = (p.mass_per_length * p.length + p.payload_mass) * p.gravity
-    a, b = SNAP_WINDOW
-    impulse = momentum[b] - momentum[a] + weight * (b - a)
-    return (sim, impulse, np.array([velocity[t] for t in SNAP_TIMES]),
-            Samples.concat(parts))
-
-
-@pytest.fixture(scope="module")
-def snap_reference_state():
-    """Impulse and payload velocities of RK4 at Δt = 1e-5 (0.66 % from 5e-6 in the peak)."""
-    sim, impulse, velocity, _ = _snap_run("rk4", 1e-5, 1000)
-    assert sim.status == "ok", sim.tether.failure
-    return impulse, velocity
-
-
 @pytest.mark.slow
 @pytest.mark.parametrize("step", [0.025, 0.01, 0.005, 0.002])
-def test_generalized_alpha_at_any_step_is_within_5_percent_or_stops(snap_reference,
-                                                                     snap_reference_state,
-                                                                     step):
+def test_generalized_alpha_at_any_step_is_within_5_percent_or_stops(snap_reference, step):
     """Sampled at one step a sample (so the samples do not cut the step), generalized-α's
     error control halves the steps that do not resolve the snap, or the run stops saying
     why.  Against the fine RK4 run: the impulse within 5 % (measured 0.05–0.4 %); the
     payload's velocity through the snap within 2 % of its swing (measured 0.3–0.5 %; without
-    the error control 3.6–4.1 % at 10 and 25 ms); where the samples resolve 50 ms (ten or
-    more), the peak pull within 5 %.  (A 50 ms mean of two or five samples of a 0.1 s snap
-    swings by ±15 % with where the samples fall.)"""
+    the error control 3.6–4.1 % at 10 and 25 ms); the peak pull within 5 % (measured
+    0.1–1.5 %, the most at 25 ms, where the window starts only every step)."""
     rate = 1.0 / step
-    sim, impulse, velocity, out = _snap_run("generalized-alpha", step, rate)
+    sim, _, peak, impulse, velocity = _snap_run("generalized-alpha", step, rate)
     if sim.status != "ok":
         assert sim.tether.failure
         return
-    ref_impulse, ref_velocity = snap_reference_state
+    ref_peak, ref_impulse, ref_velocity = snap_reference
     assert ref_impulse > 10.0               # the snap happened: 2 × the hanging line's W Δt
     assert abs(impulse / ref_impulse - 1) < 0.05, (impulse, ref_impulse)
     swing = np.ptp(ref_velocity)
     assert swing > 20.0                     # the payload falls at 13 m/s and rebounds at 12
     assert np.abs(velocity - ref_velocity).max() < 0.02 * swing, (velocity, ref_velocity)
-    if step <= 0.005:
-        peak = _peak_mean(_pull(out), rate)
-        ref = _peak_mean(_pull(snap_reference), 1000)
-        assert abs(peak / ref - 1) < 0.05, (peak, ref)
+    assert abs(peak / ref_peak - 1) < 0.05, (peak, ref_peak)
 
 
 def test_generalized_alpha_halves_the_steps_its_error_estimate_refuses():
@@ -297,13 +291,14 @@ def test_the_loads_follow_the_water_line_not_the_bodies():
                                    atol=1e-9 * np.abs(forces[0]).max())
 
 
-def test_under_waves_the_hover_pull_holds_the_quasi_static_closed_form(integrator="rk4"):
+@pytest.mark.parametrize("integrator", ["rk4", "generalized-alpha"])
+def test_under_waves_the_hover_pull_holds_the_quasi_static_closed_form(integrator):
     """Waves 0.5 m high at 0.5 Hz over a hovering drone, the payload 6 m under: the pull
     follows weight − buoyancy of the payload and of the wet line, m_p g − ρ_w V g + ρA g L −
     ρ_w A g L_wet(t), within 0.5 % over the whole run (the wet length changes it by
-    0.13 %); the junction stays on the water line.  (Generalized-α at its automatic 10 ms
-    step: 0.89 % at the default method.newton_tol 1e-8, not met; 0.027 % at 1e-10; README,
-    "What is not here yet".)"""
+    0.13 %); the junction stays on the water line.  Generalized-α at its automatic 10 ms
+    step: 0.027 % at the default method.newton_tol 1e-10 (0.89 % at 1e-8: Newton's
+    leftover adds up over the steps)."""
     times = np.arange(0.0, 10.0 + 1e-9, 0.02)
     heights = 0.5 * np.sin(2 * np.pi * 0.5 * times)
     level = np.c_[times, heights].tolist()
@@ -382,6 +377,51 @@ def test_a_run_past_the_strain_a_line_survives_stops_saying_what_where_and_when(
     assert 50 < len(out.t) < 200 and np.isfinite(out.positions).all()
     assert (out.tension / ea).max() <= 1.0
     assert 50.0 * G > ea                          # it cannot hold the payload
+
+
+def _flight(integrator, bottom):
+    """The payload on its line in air (no material damping), the drone flying sideways at
+    2 m/s for 2 s and bobbing ±0.5 m: 10 s at 100 Hz."""
+    rows = [[round(t, 3), 2.0 * min(max(t - 0.5, 0.0), 2.0), 0.0, 12.0 + 0.5 * math.sin(t)]
+            for t in np.arange(0.0, 10.0 + 1e-9, 0.05)]
+    d = _scene(rows, 10.0, integrator=integrator, ancf=True, rate=100,
+               tether={"damping_ratio": 0.0}, bottom=bottom)
+    return Simulation(parse_scenario(d))
+
+
+def test_the_energy_guard_counts_the_work_at_the_top():
+    """Without drag or damping the line's energy (Tether.energy: kinetic, strain, bending,
+    gravity) changes by the work the drone does at the top, counted by the kernel step by
+    step (−pull · top velocity): within 1 % of that work over the flight (measured 0.08 %
+    with RK4, 0.04 % with Verlet; generalized-α takes out 1.7 % of it, as its ρ∞ does)."""
+    for integrator in ("rk4", "verlet"):
+        sim = _flight(integrator, {"drag_area": 0.0})
+        e0 = sim.tether.energy().sum()
+        sim.advance(np.arange(1, 1001) / 100)
+        assert sim.status == "ok", sim.tether.failure
+        work = sim.tether.W[K.W_E_WORK]
+        assert work > 1.0                       # the drone lifts and swings its payload
+        gained = sim.tether.energy().sum() - e0 - work
+        assert abs(gained) < 1e-2 * work, (integrator, gained, work)
+
+
+@pytest.mark.parametrize("integrator", ["rk4", "generalized-alpha"])
+def test_energy_gained_without_work_at_the_top_stops_the_run_saying_so(integrator):
+    """The payload's drag turned around (a sign error: it pushes along the velocity, in air
+    of 1.225 kg/m³): the swing grows with no work at the top to pay for it.  The run stops
+    with status diverged, the failure says energy was gained without work at the top, since
+    when and when; its strain and speed stayed far from what the other guards watch (it
+    would otherwise run on, status ok)."""
+    sim = _flight(integrator, {"drag_area": 0.05, "drag_coefficient": 1.0})
+    sim.tether.P[K.P_AIR_RHO] = 1.225
+    sim.tether.P[K.P_PCD] *= -1.0
+    out = sim.advance(np.arange(1, 1001) / 100)
+    assert sim.status == "diverged"
+    assert sim.tether.failure.startswith("energy gained without work at the top"), \
+        sim.tether.failure
+    assert "since t = 0 s" in sim.tether.failure and "at t = " in sim.tether.failure
+    assert 300 < len(out.t) < 1000 and np.isfinite(out.positions).all()
+    assert (out.tension / (LINE["youngs_modulus"] * AREA)).max() < 0.02
 
 
 # --- statics ---------------------------------------------------------------------------------

@@ -225,9 +225,9 @@ def test_an_implicit_recording_is_analysed_against_an_explicit_reference(tmp_pat
 def test_newtons_tolerance_bounds_the_drift_of_many_small_steps():
     """The drone lowering scene in air (the first 4 s: one body, descending and drifting, the
     conventional ANCF 60) at 1 ms steps against RK4 at dt: auto: Newton's leftover each step
-    (method.newton_tol × L) adds up over the steps.  At the default 1e-8 the pull drifts
-    1.04 % off; at 1e-10, 0.066 %, in the same two iterations a step (measured).  The
-    scenario key reaches the kernel, and only generalized-α takes it."""
+    (method.newton_tol × L) adds up over the steps.  At 1e-8 the pull drifts 1.04 % off; at
+    the default 1e-10, 0.066 %, in the same two iterations a step (measured).  The scenario
+    key reaches the kernel, and only generalized-α takes it."""
     from vbvfe_ros.scenario import ScenarioError, load_scenario, parse_scenario
     from vbvfe_ros.simulation import Simulation
 
@@ -244,9 +244,9 @@ def test_newtons_tolerance_bounds_the_drift_of_many_small_steps():
         return sim, np.linalg.norm(out.top_force, axis=1)
 
     _, ref = run(integrator="rk4", dt="auto")
-    sim, loose = run(integrator="generalized-alpha", dt=1e-3)
+    sim, loose = run(integrator="generalized-alpha", dt=1e-3, newton_tol=1e-8)
     assert sim.tether.P[K.P_GA_TOL] == 1e-8
-    sim, tight = run(integrator="generalized-alpha", dt=1e-3, newton_tol=1e-10)
+    sim, tight = run(integrator="generalized-alpha", dt=1e-3)
     assert sim.tether.P[K.P_GA_TOL] == 1e-10
     assert sim.tether.newton_stats()["iterations_per_step"] < 2.5
     assert np.max(np.abs(tight / ref - 1)) < 2e-3

@@ -621,7 +621,7 @@ def _parse_method(root: Mapping, duration: float, tether: TetherSpec) -> MethodS
     if "newton_tol" in node and not implicit:
         raise ScenarioError(_join(path, "newton_tol"),
                             "only allowed with method.integrator: generalized-alpha")
-    newton_tol = _float(node, "newton_tol", path, default=1e-8, gt=0.0, le=1e-3) \
+    newton_tol = _float(node, "newton_tol", path, default=1e-10, gt=0.0, le=1e-3) \
         if implicit else None
     if node.get("dt") == "auto":
         dt = "auto"

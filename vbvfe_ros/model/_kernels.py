@@ -96,10 +96,29 @@ STATUS_YIELD = 4
 # tripped (GUARD_*), the element or node, its value
 W_GUARD = 56
 GUARD_NONE, GUARD_FINITE, GUARD_STRAIN, GUARD_SPEED = 0, 1, 2, 3
+# the energy guard (_energy_gained): energy gained without work at the top (GUARD_ENERGY;
+# W[W_GUARD + 1] the time it is counted from, W[W_GUARD + 2] the energy gained).  In air only,
+# where the line's energy (_energy) and the work at the top are all there is: drag and the
+# material damping only take energy out.  In water the level, the payload's buoyancy and the
+# added mass crossing the junction do work it does not count, so it does not watch there.
+GUARD_ENERGY = 4
+# W slots: the energy the gain is counted from, the work done at the top since, the power at
+# the top at the last step, 1.0 once counting (0.0: start again at the next step: the caller
+# changed the state or the scene), steps since the last look, the time counted from
+W_E_REF, W_E_WORK, W_E_POWER, W_E_SET, W_E_STEPS, W_E_T0 = 9, 10, 12, 13, 14, 15
+# W[W_E_OUT:W_E_OUT + 4]: _energy's output
+W_E_OUT = 20
+# the guard looks every ENERGY_EVERY explicit steps (_energy costs ~10 axial passes) or
+# ENERGY_EVERY_GA generalized-α steps, and trips at a gain above ENERGY_GAIN_MAX × (the
+# weight of line and payload × L + the work at the top)
+ENERGY_EVERY, ENERGY_EVERY_GA = 256, 16
+ENERGY_GAIN_MAX = 0.05
 # W slot: the explicit step being taken (0: implicit, or none), for the damping's limit
 W_STEP = 59
 # W slot: the damping coefficient the explicit step in hand takes (_damping_limit)
 W_DAMP = 8
+# row of the force kernel's scratch w: each element's length measure s (_axial_lengths)
+ROW_S = 11
 # the line's dashpot is held to h (c/L) gᵀM⁻¹g ≤ DAMP_CFL (_damping_limit), found again
 # every DAMP_EVERY explicit steps (every 16 let a 50 kg payload dropped on its unstretched
 # line diverge within 64 steps at half the step limit; every 4 holds it)
@@ -496,17 +515,14 @@ def _mean_length_sq(dx, dz, ax, az, bx, bz):
 
 
 @njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
-def _axial_rows(w, k0, k1, l, ea, ei, mg, paper, tension, nv, slack):
-    """Element rows of cax K̄_l e + cb K̄_t e + m g ∫S for the elements [k0, k1) of one body,
-    from the node arrays w[0:4] = (x, z, x', z') into w[4:11] = (r0x, r0z, r1x, r1z, r3x,
-    r3z, r2z); r2x = −r0x.  The axial force is N = EA (s − l)/l + nv (nv: the line's damping
-    force, _element_forces) and cax = N/s; with slack (1.0) an element carries N only while
-    it is longer than its rest length and N > 0 (a line does not push); with 0.0 it is the
-    paper's elastic beam.  Unit-stride and branch-free, so the loop is vectorised (0.1 µs
-    for 40 elements against 0.4–0.5 µs for the scalar loop over the (n, 2) state; the
-    unsigned index spares the wraparound select that keeps the compiler from it)."""
-    eal = ea / l
-    cb = ei / (l * l * l)
+def _axial_lengths(w, k0, k1, l, paper):
+    """Each element's length measure s of the elements [k0, k1) of one body into
+    w[ROW_S, k], from the node arrays w[0:4]: the mean length, s² = eᵀ K̄_l e with
+    K̄_l = (1/30)[[36,3,-36,3],[3,4,-3,-1],[-36,-3,36,-3],[3,-1,-3,4]], or the chord d of
+    Eq. (17) with paper: the squares blended, one square root (a root costs as much as the
+    rest of the element).  The first of the two loops of the axial pass (_axial_rows the
+    second): split so, each loop vectorises from fewer elements a body and with fewer alias
+    checks, and the damped pass takes s from its rate loop (_stretch_rate) instead."""
     pf = 1.0 if paper else 0.0                   # a blend, not a branch: the loop vectorises
     for kk in range(k0, k1):
         k = np.uint64(kk)
@@ -517,12 +533,34 @@ def _axial_rows(w, k0, k1, l, ea, ei, mg, paper, tension, nv, slack):
         az = l * w[3, k]
         bx = l * w[2, k1u]
         bz = l * w[3, k1u]
-        # mean length s² = eᵀ K̄_l e, K̄_l = (1/30)[[36,3,-36,3],[3,4,-3,-1],[-36,-3,36,-3],
-        # [3,-1,-3,4]]; or the chord d of Eq. (17): the squares blended, one square root
-        # (a root costs as much as the rest of the element)
         d2 = dx * dx + dz * dz
         s2 = _mean_length_sq(dx, dz, ax, az, bx, bz)
-        s = np.sqrt(pf * d2 + (1.0 - pf) * s2)
+        w[ROW_S, k] = np.sqrt(pf * d2 + (1.0 - pf) * s2)
+
+
+@njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
+def _axial_rows(w, k0, k1, l, ea, ei, mg, tension, nv, slack):
+    """Element rows of cax K̄_l e + cb K̄_t e + m g ∫S for the elements [k0, k1) of one body,
+    from the node arrays w[0:4] = (x, z, x', z') and the length measures s in w[ROW_S]
+    (_axial_lengths or _stretch_rate) into w[4:11] = (r0x, r0z, r1x, r1z, r3x, r3z, r2z);
+    r2x = −r0x.  The axial force is N = EA (s − l)/l + nv (nv: the line's damping force,
+    _element_forces) and cax = N/s; with slack (1.0) an element carries N only while it is
+    longer than its rest length and N > 0 (a line does not push); with 0.0 it is the paper's
+    elastic beam.  Unit-stride and branch-free, so the loop is vectorised (0.1 µs for 40
+    elements against 0.4–0.5 µs for the scalar loop over the (n, 2) state; the unsigned
+    index spares the wraparound select that keeps the compiler from it)."""
+    eal = ea / l
+    cb = ei / (l * l * l)
+    for kk in range(k0, k1):
+        k = np.uint64(kk)
+        k1u = k + np.uint64(1)
+        dx = w[0, k1u] - w[0, k]
+        dz = w[1, k1u] - w[1, k]
+        ax = l * w[2, k]
+        az = l * w[3, k]
+        bx = l * w[2, k1u]
+        bz = l * w[3, k1u]
+        s = w[ROW_S, k]
         n = eal * (s - l) + nv
         taut = 1.0 if s > TAUT * l else 0.0
         n = slack * (taut * max(n, 0.0)) + (1.0 - slack) * n
@@ -692,7 +730,8 @@ def _stretch_rate(w, k0, k1, l, ld, paper, slack):
     """Σ ṡ_k over the elements [k0, k1) of one body that carry axial force (with slack,
     those longer than TAUT × their rest length l; else all): ṡ the rate of the element's
     length measure s (the mean length √(eᵀK̄_l e), or the chord with paper), from the node
-    arrays of q in w[0:4] and of v in w[16:20]; ė = (v_k, l̇ r'_k + l v'_k, …).  Unit-stride
+    arrays of q in w[0:4] and of v in w[16:20]; ė = (v_k, l̇ r'_k + l v'_k, …); s into
+    w[ROW_S, k] on the way (_axial_rows takes it from there).  Unit-stride
     and branch-free; the sum vectorises only with reassociation (0.93 µs for 40 elements
     without, 0.1 µs with)."""
     pf = 1.0 if paper else 0.0
@@ -721,6 +760,7 @@ def _stretch_rate(w, k0, k1, l, ld, paper, slack):
                + 4.0 * (ax * dax + az * daz + bx * dbx + bz * dbz)
                - (dax * bx + daz * bz + ax * dbx + az * dbz)) * (1.0 / 30.0)
         s = np.sqrt(pf * d2 + (1.0 - pf) * s2)
+        w[ROW_S, k] = s                          # for _axial_rows
         on = 1.0 - slack * (0.0 if s > TAUT * l else 1.0)
         rate += on * (pf * dd + (1.0 - pf) * ds2) / s
     return rate
@@ -1220,7 +1260,11 @@ def _element_forces(q, v, P, I, lens, f, tension, w, ale):
         if lens[W_STEP] > 0.0:
             damp = lens[W_DAMP]
         nv = damp * rate / P[P_L]
-    _axial_rows(w, 0, na, la, ea, eil, rhoa * la * g, paper, tension, nv, slack)
+    else:
+        _axial_lengths(w, 0, na, la, paper)
+        if ne > na:
+            _axial_lengths(w, na, ne, lens[1], paper)
+    _axial_rows(w, 0, na, la, ea, eil, rhoa * la * g, tension, nv, slack)
     if curv:
         _curvature_rows(w, 0, na, la, ei)
     if ne > na:
@@ -1228,7 +1272,7 @@ def _element_forces(q, v, P, I, lens, f, tension, w, ale):
         # body B in water: buoyancy ρ_w A g folded into its weight
         area = np.pi * P[P_DIAM] ** 2 / 4.0
         mgb = lb * g * (rhoa - (P[P_RHOW] * area if water else 0.0))
-        _axial_rows(w, na, ne, lb, ea, eil, mgb, paper, tension, nv, slack)
+        _axial_rows(w, na, ne, lb, ea, eil, mgb, tension, nv, slack)
         if curv:
             _curvature_rows(w, na, ne, lb, ei)
     if ale:
@@ -1597,6 +1641,50 @@ def _level_at(t, lv_t, lv_z):
 
 
 @njit(cache=True, **_FAST, error_model="numpy")
+def _energy_watched(P, I):
+    """Whether the energy guard watches this line: in air (no water), with the mean-length
+    axial force (the chord of Eq. (17) as printed has no energy of its own) and one body or
+    the ALE form of the VFE terms (the paper's Eq. (16) does not keep the material's energy)."""
+    return (I[I_WATER] == WATER_NONE and I[I_AXIAL] == AXIAL_MEAN_LENGTH
+            and (I[I_NB] == 0 or I[I_VFE] == VFE_ALE))
+
+
+@njit(cache=True, **_FAST, error_model="numpy")
+def _top_power(react, W, nd):
+    """The power the top puts into the line: −(the line's pull on the top) · the top's
+    velocity, both of the last right-hand side."""
+    pw = 0.0
+    for c in range(nd):
+        pw -= react[c] * W[28 + c]
+    return pw
+
+
+@njit(cache=True, **_FAST, error_model="numpy")
+def _energy_gained(t, q, v, P, I, sch_t, sch_la, sch_alpha, W, react):
+    """The energy guard: True (and the guard's slots set) when the line's energy has grown
+    by more than ENERGY_GAIN_MAX × (its scale + |work at the top|) beyond the work done at the
+    top since W[W_E_T0]; with W[W_E_SET] = 0 it starts counting from the state now."""
+    _energy(t, q, v, P, I, sch_t, sch_la, sch_alpha, W, W[W_E_OUT:W_E_OUT + 4])
+    e = W[W_E_OUT] + W[W_E_OUT + 1] + W[W_E_OUT + 2] + W[W_E_OUT + 3]
+    if W[W_E_SET] == 0.0:
+        W[W_E_REF] = e
+        W[W_E_WORK] = 0.0
+        W[W_E_POWER] = _top_power(react, W, q.shape[1])
+        W[W_E_T0] = t
+        W[W_E_SET] = 1.0
+        return False
+    mp = P[P_MP] if I[I_BOTTOM] == BOTTOM_PAYLOAD else 0.0
+    scale = (P[P_RHOA] * P[P_L] + mp) * P[P_G] * P[P_L]
+    gain = e - W[W_E_REF] - W[W_E_WORK]
+    if gain > ENERGY_GAIN_MAX * (scale + abs(W[W_E_WORK])) + 1e-9:
+        W[W_GUARD] = GUARD_ENERGY
+        W[W_GUARD + 1] = W[W_E_T0]
+        W[W_GUARD + 2] = gain
+        return True
+    return False
+
+
+@njit(cache=True, **_FAST, error_model="numpy")
 def _advance(t, q, v, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work, tension,
              react, wq, wv, ka, sq, sa, sample_t, out_pos, out_tan, out_ten, out_top, out_bnd,
              lv_t, lv_z, ga, band, fac):
@@ -1617,6 +1705,8 @@ def _advance(t, q, v, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work,
     h = 0.0
     verlet = I[I_INTEGRATOR] == VERLET
     galpha = I[I_INTEGRATOR] == GALPHA
+    watch = _energy_watched(P, I)
+    every = ENERGY_EVERY_GA if galpha else ENERGY_EVERY
     if verlet:                                     # a(t, q, v) for the first half kick
         _accel(t, q, v, ka, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work,
                tension, react)
@@ -1644,6 +1734,10 @@ def _advance(t, q, v, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work,
                             return STATUS_YIELD, t, s, nsteps
                 if budget > 0 and nsteps >= budget:
                     return STATUS_YIELD, t, s, nsteps      # the caller calls again
+            if watch and (W[W_E_SET] == 0.0 or W[W_E_STEPS] >= every):
+                W[W_E_STEPS] = 0.0
+                if _energy_gained(t, q, v, P, I, sch_t, sch_la, sch_alpha, W, react):
+                    return STATUS_DIVERGED, t, s, nsteps
             if table:
                 P[P_HW] = _level_at(t, lv_t, lv_z)
             hn = _nominal_dt(t, P, I, W)
@@ -1677,6 +1771,11 @@ def _advance(t, q, v, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work,
                           work, tension, react, wq, wv, ka, sq, sa)
             t = ts if h == rem else t + h
             nsteps += 1
+            if watch:                              # the work at the top: trapezoids
+                pw = _top_power(react, W, nd)
+                W[W_E_WORK] += 0.5 * h * (W[W_E_POWER] + pw)
+                W[W_E_POWER] = pw
+                W[W_E_STEPS] += 1.0
         if table:
             P[P_HW] = _level_at(t, lv_t, lv_z)
         _accel(t, q, v, ka, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work,
@@ -1700,6 +1799,14 @@ def _advance(t, q, v, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work,
         # one body, whose loads are split at the crossing itself, and without water)
         out_bnd[s, 5] = (q[2 * I[I_NA], nd - 1] - P[P_HW]) if (
             I[I_NB] > 0 and I[I_WATER] == WATER_BODY_B) else 0.0
+        # at every sample too: a caller that steps a few steps a call (the node's real-time
+        # loop) never reaches the 64 steps of the check above, and Verlet met the snap
+        # without its margin (diverged at t = 1.86 s stepped at 1 kHz)
+        if P[P_SLACK_SEEN] == 0.0 and I[I_SLACK] == 1 and not galpha:
+            for k in range(ne):
+                if tension[k] <= 0.0:
+                    P[P_SLACK_SEEN] = 1.0
+                    return STATUS_YIELD, t, s + 1, nsteps
     return STATUS_OK, t, sample_t.shape[0], nsteps
 
 

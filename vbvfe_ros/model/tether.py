@@ -33,7 +33,8 @@ STATUS = {K.STATUS_OK: "ok", K.STATUS_DIVERGED: "diverged",
           K.STATUS_BODY_VANISHED: "body vanished", K.STATUS_NEWTON: "newton failed"}
 #: what the physics guard found (K._unphysical), as the status names it
 GUARDS = {K.GUARD_FINITE: "a coordinate not finite or beyond 1e6 L",
-          K.GUARD_STRAIN: "strain", K.GUARD_SPEED: "speed"}
+          K.GUARD_STRAIN: "strain", K.GUARD_SPEED: "speed",
+          K.GUARD_ENERGY: "energy gained without work at the top"}
 #: the physics guard's defaults: the largest element strain (no tether material survives
 #: 100 %; the paper's model 0 reaches 35 %) and the fastest node, as a multiple of the axial
 #: wave speed √(E/ρ) (nothing on a line moves as fast as the wave that loads it)
@@ -83,7 +84,7 @@ class TetherParams:
     step: str = "fixed"
     integrator: str = "rk4"
     rho_inf: float = 0.8              # generalized-α: spectral radius at infinite frequency
-    newton_tol: float = 1e-8          # generalized-α: last correction, × L on positions
+    newton_tol: float = 1e-10         # generalized-α: last correction, × L on positions
     vfe: str = "ale"                  # "paper": Eq. (16) as printed, without the convective terms
     # media (DESIGN §2.6): with a water level, body B is in water and body A in air
     water_level: object = None
@@ -281,7 +282,8 @@ class Tether:
         self.react = np.zeros(ND)
         self._scratch = [np.zeros((n, ND)) for _ in range(5)]
         # generalized-α: (q̈_n, a_n, …) and Newton's band and factors; they belong to the
-        # state (_ga_t, _ga_q, _ga_v) (any other change of t, q or v starts them afresh)
+        # state (_ga_t, _ga_q, _ga_v) the kernel left (any other change of t, q or v starts
+        # them afresh, and the energy guard's count too)
         self._ga = np.zeros((9, n, ND))
         self._band = np.zeros((ND * n, K.GA_BW + 1))
         self._fac = np.zeros((ND * n + 2 * K.GA_BW, K.GA_BW + 1))
@@ -303,6 +305,8 @@ class Tether:
     def set_top(self, top):
         """A fixed point (x, z) or a trajectory [[t, x, z], ...]."""
         self.tr_t, self.tr_c = trajectory_pieces(top)
+        if hasattr(self, "W"):
+            self.W[K.W_E_SET] = 0.0       # the energy guard counts afresh from the next step
 
     def set_water_level(self, level):
         """The water level from now on: a number, or a table [[t, z], ...] (piecewise linear in
@@ -445,9 +449,10 @@ class Tether:
         if self.status != "ok":
             return 0                      # a run that went wrong stays stopped where it was
         implicit = self.implicit
-        if implicit and not self._ga_current():
+        if not self._ga_current():
             self.I[K.I_GA_VALID] = 0
-        elif not implicit and self.t >= self._next_check and not self._check_step():
+            self.W[K.W_E_SET] = 0.0       # changed from outside: the energy guard afresh
+        if not implicit and self.t >= self._next_check and not self._check_step():
             return 0
         done = 0
         status = K.STATUS_YIELD
@@ -463,8 +468,7 @@ class Tether:
             self.steps_taken += nsteps
             if self.P[K.P_SLACK_SEEN] == 1.0:
                 self._slack_margin()
-        if implicit:
-            self._mark_ga_state()
+        self._mark_ga_state()
         self.status = STATUS[status]
         self.failure = self._failure(status)
         return done
@@ -530,6 +534,9 @@ class Tether:
             if kind == K.GUARD_SPEED:
                 return (f"node {at} moves at {value:.4g} m/s (limit "
                         f"{self.P[K.P_SPEED_MAX]:.4g} m/s) {where}")
+            if kind == K.GUARD_ENERGY:
+                return (f"{GUARDS[kind]}: {value:.4g} J gained since "
+                        f"t = {self.W[K.W_GUARD + 1]:.6g} s {where}")
             return f"{GUARDS[kind]} {where}"
         if status == K.STATUS_BODY_VANISHED:
             la, lb, alpha = self.body_lengths()
@@ -551,7 +558,8 @@ class Tether:
                 "factored_per_step": self.W[K.W_GA_FACTORED] * per}
 
     def _mark_ga_state(self):
-        """The state the generalized-α state belongs to is the state now."""
+        """The state the kernel left (the generalized-α state and the energy guard's count
+        belong to it) is the state now."""
         np.copyto(self._ga_q, self.q)
         np.copyto(self._ga_v, self.v)
         self._ga_t = self.t

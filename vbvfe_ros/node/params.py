@@ -85,7 +85,7 @@ PARAMETERS = (
        "limit; generalized-alpha: one step a sample, at most 0.01 s)", "float_or_str"),
     _P("method.rho_inf", 0.8, "generalized-alpha: spectral radius at infinite frequency "
        "(0: the most numerical damping, 1: none)", "float", 0.0, 1.0),
-    _P("method.newton_tol", 1e-8, "generalized-alpha: Newton's tolerance x L on the positions "
+    _P("method.newton_tol", 1e-10, "generalized-alpha: Newton's tolerance x L on the positions "
        "(smaller: less drift over many small steps)", "float", 1e-15, 1e-3),
     _P("method.dimensionless", True, "integrate the dimensionless equations", "bool"),
     # the node itself
