@@ -9,7 +9,8 @@ The d-generic node arrays w hold the rows [x_0..x_{d-1}, x'_0..x'_{d-1}], the el
 [r0 (d), r1 (d), r3 (d), -r2 of the last axis] (for d = 2 today's layout, w[4:11]), and the
 split shapes one scratch row more (cax); gravity acts on the last axis (z up).  The shapes:
 
-- today: _kernels._node_arrays, _axial_rows (one call per body), _gather_rows (d = 2); and
+- today: _kernels._node_arrays, _axial_lengths and _axial_rows (one call each per body: the
+  axial pass's two loops), _gather_rows (d = 2); and
   _kernels._element_forces itself with no drag, payload or damping, which is that pass;
 - factory: make_element_pass(d) builds @njit functions that close over the integer D (numba
   freezes a closure's integers as constants), inner loops `for a in range(D)`, the element
@@ -337,15 +338,23 @@ def lit_element_pass(q, w, f, tension, prm, nb, d):
 
 # --- today's planar kernels, and shape (b): d = 3 written out ---------------------------------
 @njit(cache=True, **OPTS)
+def today_rows(w, k0, k1, l, ea, ei, mg, paper, tension, nv, slack):
+    """Today's axial pass of one body: its two loops, the length measures
+    (_kernels._axial_lengths), then the rows (_kernels._axial_rows)."""
+    K._axial_lengths(w, k0, k1, l, paper)
+    K._axial_rows(w, k0, k1, l, ea, ei, mg, tension, nv, slack)
+
+
+@njit(cache=True, **OPTS)
 def today_pass(q, w, f, tension, prm, nb):
     na = nb[0]
     ne = nb[1]
     K._node_arrays(q, w, 0, ne + 1)
-    K._axial_rows(w, 0, na, prm[0], prm[2], prm[3], prm[4], prm[6] > 0.0, tension, prm[8],
-                  prm[7])
+    today_rows(w, 0, na, prm[0], prm[2], prm[3], prm[4], prm[6] > 0.0, tension, prm[8],
+               prm[7])
     if ne > na:
-        K._axial_rows(w, na, ne, prm[1], prm[2], prm[3], prm[5], prm[6] > 0.0, tension,
-                      prm[8], prm[7])
+        today_rows(w, na, ne, prm[1], prm[2], prm[3], prm[5], prm[6] > 0.0, tension,
+                   prm[8], prm[7])
     K._gather_rows(f, w, ne)
 
 
@@ -357,8 +366,8 @@ def today_pass_loop(q, w, f, tension, prm, nb):
     for b in range(2 if ne > na else 1):
         k0 = 0 if b == 0 else na
         k1 = na if b == 0 else ne
-        K._axial_rows(w, k0, k1, prm[b], prm[2], prm[3], prm[4 + b], prm[6] > 0.0, tension,
-                      prm[8], prm[7])
+        today_rows(w, k0, k1, prm[b], prm[2], prm[3], prm[4 + b], prm[6] > 0.0, tension,
+                   prm[8], prm[7])
     K._gather_rows(f, w, ne)
 
 
@@ -653,7 +662,8 @@ def vector_loops(fn, d):
 def row_kernels():
     """The element-row kernels as fresh, uncached copies (their code can be read):
     (label, d, dispatcher, whether d is a literal argument)."""
-    out = [("today's _axial_rows", 2, njit(**OPTS)(K._axial_rows.py_func), False),
+    out = [("today's _axial_lengths and _axial_rows", 2, njit(**OPTS)(today_rows.py_func),
+            False),
            ("written out, one element loop", 3, njit(**OPTS)(_axial_rows3.py_func), False)]
     for d in (2, 3):
         out.append(("factory, one element loop", d,
@@ -734,7 +744,7 @@ def main():
         return dict(name=name, d=d, fn=fn, extra=extra, kind=kind)
 
     variants = [
-        var("today: _node_arrays, _axial_rows per body, _gather_rows", 2, today_pass),
+        var("today: _node_arrays, _axial_lengths and _axial_rows per body, _gather_rows", 2, today_pass),
         var("today, loop over the bodies", 2, today_pass_loop),
         var("today: _element_forces (no drag, payload, damping)", 2, None, kind="ef")]
     for d in (2, 3):
