@@ -26,6 +26,8 @@ from typing import Optional, Union
 import numpy as np
 import yaml
 
+from .embedding import AXIS_NAMES, OUT_OF_PLANE, is_planar
+
 __all__ = [
     "AirSpec", "BottomSpec", "InitialSpec", "MethodSpec", "OutputSpec", "Scenario",
     "ScenarioError", "TetherSpec", "TopSpec", "WaterSpec", "load_scenario", "parse_scenario",
@@ -418,9 +420,13 @@ def _choice(node: Mapping, key: str, path: str, choices, default=_REQUIRED) -> s
     return value
 
 
-def _planar_y(y: float, where: str) -> None:
-    if y != 0.0:
-        raise ScenarioError(where, f"planar model: y must be 0 (got {y!r})")
+def _planar(point, where: str, first: int = 0) -> None:
+    """A world point [x, y, z] (entries first, first + 1, first + 2 of the row at `where`) in
+    the planar model's plane (embedding), else the error at its out-of-plane entry."""
+    if not is_planar(point):
+        raise ScenarioError(f"{where}[{first + OUT_OF_PLANE}]",
+                            f"planar model: {AXIS_NAMES[OUT_OF_PLANE]} must be 0 "
+                            f"(got {float(point[OUT_OF_PLANE])!r})")
 
 
 def _point(node: Mapping, key: str, path: str, default=_REQUIRED) -> tuple:
@@ -429,9 +435,9 @@ def _point(node: Mapping, key: str, path: str, default=_REQUIRED) -> tuple:
     value = _get(node, key, path, default)
     if not _is_sequence(value) or len(value) != 3:
         raise ScenarioError(where, f"must be a list of 3 numbers [x, y, z] (got {_show(value)})")
-    x, y, z = (_number(c, f"{where}[{i}]") for i, c in enumerate(value))
-    _planar_y(y, f"{where}[1]")
-    return (x, y, z)
+    point = tuple(_number(c, f"{where}[{i}]") for i, c in enumerate(value))
+    _planar(point, where)
+    return point
 
 
 def _time_table(value, where: str, columns: str, min_rows: int) -> np.ndarray:
@@ -490,8 +496,8 @@ def _parse_top(root: Mapping) -> TopSpec:
     if "trajectory" in node:
         where = _join(path, "trajectory")
         table = _time_table(node["trajectory"], where, "t, x, y, z", min_rows=2)
-        for i, y in enumerate(table[:, 2]):
-            _planar_y(float(y), f"{where}[{i}][2]")
+        for i, row in enumerate(table):
+            _planar(row[1:], f"{where}[{i}]", first=1)
         return TopSpec(fixed=None, trajectory=table)
     return TopSpec(fixed=_point(node, "fixed", path, default=[0.0, 0.0, 0.0]), trajectory=None)
 

@@ -3,17 +3,13 @@ import dataclasses
 
 import numpy as np
 
+from .embedding import model_point, to_model, vertical
 from .model import Tether, TetherParams, axial_damping, initial, solve_equilibrium
 from .model.tracking import WaterLineTracker, crossing_arclength
 from .scenario import ScenarioError
 
 #: a tracking scenario starts with two bodies when both parts are this many elements long
 BIRTH = 1.5
-
-
-def _xz(point):
-    """A scenario point (x, y, z) -> the planar model's (x, z)."""
-    return (float(point[0]), float(point[2]))
 
 
 def _alpha(method):
@@ -61,9 +57,9 @@ def tether_params(scenario) -> TetherParams:
     tether = scenario.tether
     if scenario.top.trajectory is not None:
         tr = np.asarray(scenario.top.trajectory, dtype=float)
-        top = tr[:, [0, 1, 3]]
+        top = np.column_stack((tr[:, 0], to_model(tr[:, 1:])))     # [t, x, z] rows
     else:
-        top = _xz(scenario.top.fixed)
+        top = model_point(scenario.top.fixed)
     vbvfe = m.formulation == "vb-vfe"
     if vbvfe and m.dimensionless:
         # with tracking, elements move between the bodies: the step keeps its Courant number
@@ -84,7 +80,8 @@ def tether_params(scenario) -> TetherParams:
         length_a=m.initial_length_a if vbvfe else None,
         alpha=_alpha(m) if vbvfe else 0.0,
         axial=m.axial, top=top, bottom=scenario.bottom.type,
-        bottom_point=_xz(scenario.bottom.point) if scenario.bottom.point is not None else None,
+        bottom_point=(model_point(scenario.bottom.point) if scenario.bottom.point is not None
+                      else None),
         payload_mass=scenario.bottom.mass or 0.0, step=step,
         compression=tether.compression, bending=tether.bending, damping=_damping(scenario),
         **_media(scenario))
@@ -179,9 +176,9 @@ def _refuse_a_floating_payload(tether, scenario):
     if p.bottom != "payload" or p.water_level is None:
         return
     level = tether.water_level_at(0.0)
-    if tether.positions[-1, 1] >= level:
+    if vertical(tether.positions[-1]) >= level:
         return                                   # hanging straight down it stays dry
-    wet = min(level - tether.positions[:, 1].min(), p.length)
+    wet = min(level - vertical(tether.positions).min(), p.length)
     line = (p.mass_per_length - (p.water_density * p.area)) * p.gravity * wet
     lift = p.water_density * p.payload_volume * p.gravity - p.payload_mass * p.gravity - line
     if lift > 0.0:

@@ -15,6 +15,7 @@ import warnings
 
 import numpy as np
 
+from ..embedding import AXIS_NAMES, OUT_OF_PLANE, out_of_plane, vertical
 from .compare import analyse_recording
 
 
@@ -66,8 +67,8 @@ def _pilot_plots(result, out, files):
     force = result["top_force_3d"]
     fig, ax = plt.subplots(figsize=(7, 3.8))
     ax.plot(t, pilot["top_force_magnitude"], "k", label="|F|")
-    for c, name in ((0, "x"), (1, "y"), (2, "z")):
-        if c != 1 or np.any(force[:, 1] != 0.0):     # y only when the recording has one
+    for c, name in enumerate(AXIS_NAMES):
+        if c != OUT_OF_PLANE or np.any(out_of_plane(force) != 0.0):   # y only when recorded
             ax.plot(t, force[:, c], lw=0.9, label=f"F_{name}")
     ax.plot(summary["top_force_peak_t"], summary["top_force_peak"], "rv", ms=8,
             label=f"peak {summary['top_force_peak']:.3g} N at {summary['top_force_peak_t']:.3g} s")
@@ -138,8 +139,8 @@ def _plots(result, out):
           "ε* of the tip and of the worst node against the reference, with σ*")
 
     fig, axes = plt.subplots(2, 1, figsize=(7, 5), sharex=True)
-    axes[0].plot(t, result["top_force"][:, 1], label="recorded")
-    axes[0].plot(t, result["top_force_reference"][:, 1], ls="--", label="reference")
+    axes[0].plot(t, vertical(result["top_force"]), label="recorded")
+    axes[0].plot(t, vertical(result["top_force_reference"]), ls="--", label="reference")
     axes[0].set_ylabel("top force z (N)")
     axes[0].set_title("top force against the reference, and the boundary speed")
     axes[0].legend()

@@ -6,6 +6,7 @@ import warnings
 
 import numpy as np
 
+from ..embedding import to_model
 from ..io import McapRecorder, pose_track, read_metadata, tether_arrays
 from ..io.reader import mcap_file
 from ..outputs import sample_messages
@@ -108,9 +109,9 @@ def analyse_recording(path, reference_elements=None, reference_dt=None, progress
     result = {
         "t": t, "sigma_star": sigma, "alpha": boundary[:, 2], "L_A": boundary[:, 0],
         "boundary": boundary,
-        "nodes": rec["nodes"][:, :, [0, 2]], "nodes_3d": rec["nodes"],
+        "nodes": to_model(rec["nodes"]), "nodes_3d": rec["nodes"],
         "top_force_3d": rec["top_force"], "tension": rec["tension"],
-        "top_force": rec["top_force"][:, [0, 2]], "scenario": scenario, "pilot": pilot,
+        "top_force": to_model(rec["top_force"]), "scenario": scenario, "pilot": pilot,
     }
     summary = {
         "sigma_star_max": float(np.nanmax(sigma)) if np.any(np.isfinite(sigma)) else None,

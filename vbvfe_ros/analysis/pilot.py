@@ -2,6 +2,8 @@
 the length of line under water, σ*.  Arrays in, arrays out (no files, no plots)."""
 import numpy as np
 
+from ..embedding import height
+
 
 def material_points(length, l_a, n_a, n_b):
     """Material coordinates s_k (m from the top, unstretched) of the recorded nodes: N_A equal
@@ -79,8 +81,8 @@ def pilot_quantities(t, nodes, tension, top_force, boundary, counts, length, lev
     i_t, k_t = np.unravel_index(int(np.argmax(tension)), tension.shape)
     wet = None
     if level_at is not None:
-        level = water_level(t, nodes[:, :, 2], boundary, counts, level_at)
-        wet = wetted_length(s_nodes, nodes[:, :, 2], level)
+        level = water_level(t, height(nodes), boundary, counts, level_at)
+        wet = wetted_length(s_nodes, height(nodes), level)
     summary = {
         "top_force_peak": float(magnitude[peak]),
         "top_force_peak_t": float(t[peak]),

@@ -3,12 +3,14 @@ import math
 
 import numpy as np
 
+from ..embedding import horizontal, in_plane, vertical
+
 
 def straight(tether, angle_deg=0.0):
-    """Unstretched and straight from the top end along (sin θ, −cos θ); θ from the downward
-    vertical, 90° is horizontal along +x (model 0)."""
+    """Unstretched and straight from the top end along (sin θ, −cos θ) (horizontal, vertical);
+    θ from the downward vertical, 90° is horizontal along +x (model 0)."""
     th = math.radians(angle_deg)
-    direction = np.array([math.sin(th), -math.cos(th)])
+    direction = in_plane(math.sin(th), -math.cos(th))
     top, _, _ = tether.top_motion(tether.t)
     s = tether.node_arclength()
     tether.set_shape(top + s[:, None] * direction, np.tile(direction, (len(s), 1)))
@@ -22,7 +24,7 @@ def sine(tether, amplitude):
     span = end - top
     chord = np.linalg.norm(span)
     ex = span / chord
-    ez = np.array([-ex[1], ex[0]])
+    ez = in_plane(-vertical(ex), horizontal(ex))          # ex turned up by 90° in the plane
     u = tether.node_arclength() / tether.params.length          # 0..1 along the span
     w = amplitude * np.sin(np.pi * u)
     dw = amplitude * np.pi / tether.params.length * np.cos(np.pi * u)
@@ -45,7 +47,8 @@ def catenary(tether):
     arc lengths: the starting guess of a static solve (straight if the line is taut)."""
     top, _, _ = tether.top_motion(tether.t)
     end = np.asarray(tether.params.bottom_point, dtype=float)
-    dx, dz = end - top
+    span = end - top
+    dx, dz = horizontal(span), vertical(span)
     length = tether.params.length
     flip = dx < 0
     dx = abs(dx)
@@ -73,4 +76,4 @@ def catenary(tether):
     tx, tz = 1 / np.sqrt(1 + slope ** 2), slope / np.sqrt(1 + slope ** 2)
     if flip:
         x, tx = -x, -tx
-    tether.set_shape(top + np.c_[x, z], stretch * np.c_[tx, tz])
+    tether.set_shape(top + in_plane(x, z), stretch * in_plane(tx, tz))

@@ -15,7 +15,7 @@ from scipy.interpolate import CubicSpline
 from . import _kernels as K
 from . import element
 
-ND = 2  # directions of the planar model: x, z
+from ..embedding import MODEL_DIM as ND  # directions of the planar model: x, z
 
 AXIAL_FORMS = {"mean-length": K.AXIAL_MEAN_LENGTH, "paper": K.AXIAL_PAPER}
 #: bending energy: ½ EI ∫ |r''|² dx (linear in the coordinates) or ½ EI ∫ κ² dx on the material

@@ -2,6 +2,7 @@
 speed α that moves the junction there."""
 import numpy as np
 
+from ..embedding import vertical
 from ._kernels import crossing
 
 
@@ -10,7 +11,7 @@ def crossing_arclength(tether, level, s=None):
     the current shape (linear between nodes), 0 if the whole tether is under water, L if it
     is all above.  s: the nodes' arc lengths, if known already."""
     s = tether.node_arclength() if s is None else s
-    return float(crossing(tether.q[0::2, 1], s, level))
+    return float(crossing(vertical(tether.q[0::2]), s, level))
 
 
 class WaterLineTracker:
@@ -60,10 +61,10 @@ class WaterLineTracker:
         if lo < sc < hi:
             _, top_velocity, _ = tether.top_motion(tether.t)
             k = int(np.searchsorted(s, sc))
-            z = tether.positions[:, 1]
+            z = vertical(tether.positions)
             dzds = (z[k] - z[k - 1]) / (s[k] - s[k - 1])
             if dzds < 0.0:
-                rate = (level_rate - top_velocity[1]) / dzds
+                rate = (level_rate - vertical(top_velocity)) / dzds
         sc = min(max(sc, lo), hi)
         err = sc - la
         wanted = rate + err / self.time_constant

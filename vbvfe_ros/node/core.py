@@ -10,6 +10,7 @@ import math
 
 import numpy as np
 
+from ..embedding import model_point, to_model, vertical
 from ..model import _kernels as K
 from ..model.tether import _mass_structures
 from ..outputs import TOP_POSE, sample_messages
@@ -46,7 +47,7 @@ class SimCore:
         self.log = log or (lambda level, text: None)
         self.sim = Simulation(config.scenario)
         top = config["top.fixed"]
-        self.filter = TopFilter((top[0], top[2]), config["input.smoothing_time"],
+        self.filter = TopFilter(to_model(top), config["input.smoothing_time"],
                                 config["input.timeout"])
         self.pose_gate = PoseGate(config["input.max_speed"], config["input.max_future"],
                                   config["frame_id"])
@@ -78,19 +79,19 @@ class SimCore:
                              "(further ones are counted in /diagnostics, not logged)")
 
     def attach_point(self, position, orientation):
-        """The tether's top (x, z) for a drone pose: attach_offset (in the drone's body frame)
-        rotated by the orientation (x, y, z, w; normalised) and added to the position.  The
-        model is planar: the point's y is dropped, as the pose's own y is.  None for an
-        orientation of norm 0 while the offset is not zero."""
+        """The tether's top (the model's point, embedding.model_point) for a drone pose:
+        attach_offset (in the drone's body frame) rotated by the orientation (x, y, z, w;
+        normalised) and added to the position.  The model is planar: the point's y is dropped,
+        as the pose's own y is.  None for an orientation of norm 0 while the offset is not
+        zero."""
         p = np.asarray(position, dtype=float)
         if not self.attach_offset.any():
-            return float(p[0]), float(p[2])
+            return model_point(p)
         q = np.asarray(orientation, dtype=float)
         norm = float(np.linalg.norm(q))
         if not norm > 1e-9:
             return None
-        top = p + quaternion_rotate(q / norm, self.attach_offset)
-        return float(top[0]), float(top[2])
+        return model_point(p + quaternion_rotate(q / norm, self.attach_offset))
 
     def on_pose(self, stamp, position, orientation, frame_id=""):
         """A received pose; stamp in s or None (a zero stamp), frame_id its header's.
@@ -224,7 +225,7 @@ class SimCore:
         values = {"t": f"{self.sim.t:.6f}", "dt": f"{dt:.4g}", "sigma_star": f"{sigma:.4g}",
                   "L_A": f"{la:.6g}", "L_B": f"{lb:.6g}", "alpha": f"{alpha:.4g}",
                   "junction_offset": f"{offset:.4g}",
-                  "top_force_z": f"{force[1]:.6g}",
+                  "top_force_z": f"{vertical(force):.6g}",
                   "water_level": "none" if self.sim.water_level is None
                   else f"{self.sim.water_level:.6g}",
                   "steps": str(self.sim.steps_taken), "model": self.stopped or "ok"}

@@ -19,17 +19,18 @@ ABSURD = 1.0e5
 
 
 class TopFilter:
-    """Smooth planar (x, z) top motion following a target given by poses."""
+    """Smooth top motion following a target given by poses, in the model's coordinates
+    (embedding.to_model of the poses; as many directions as the position given)."""
 
     def __init__(self, position, smoothing_time, hold_after):
         self.tau = float(smoothing_time)
         self.hold_after = float(hold_after)
         self.x = np.array(position, dtype=float)        # state: position, velocity, acceleration
-        self.v = np.zeros(2)
-        self.a = np.zeros(2)
+        self.v = np.zeros_like(self.x)
+        self.a = np.zeros_like(self.x)
         self.target = self.x.copy()                      # last accepted pose, its time, velocity
         self.target_t = None
-        self.target_v = np.zeros(2)
+        self.target_v = np.zeros_like(self.x)
 
     def set_target(self, position, t):
         """An accepted pose at time t (s): the target from now on; its velocity is estimated
@@ -51,18 +52,18 @@ class TopFilter:
         """Target position and velocity at t: the last pose carried on at its velocity, or held
         still once the input is silent."""
         if self.target_t is None or self.silent(t):
-            return self.target, np.zeros(2)
+            return self.target, np.zeros_like(self.target)
         return self.target + self.target_v * (t - self.target_t), self.target_v
 
     def pieces(self, t0, t1):
-        """Advance the filter from t0 to t1; return (breaks, coefficients (m-1, 4, 2)) of the
+        """Advance the filter from t0 to t1; return (breaks, coefficients (m-1, 4, d)) of the
         motion, ascending powers of τ = t − break.  The last piece runs on past t1 by one
         piece so that evaluations a rounding error beyond t1 stay on the curve."""
         w = 1.0 / self.tau
         n = max(1, int(math.ceil((t1 - t0) / (0.2 * self.tau))))   # ω h ≤ 0.2: a stable hold
         h = (t1 - t0) / n
         breaks = t0 + h * np.arange(n + 2)
-        coef = np.zeros((n + 1, 4, 2))
+        coef = np.zeros((n + 1, 4) + self.x.shape)
         for i in range(n + 1):
             pos, vel = self._aim(breaks[i])
             jerk = w ** 3 * (pos - self.x) + 3 * w ** 2 * (vel - self.v) - 3 * w * self.a

@@ -4,6 +4,7 @@ import struct
 
 import numpy as np
 
+from ..embedding import height
 from ..io import cdr
 
 
@@ -83,7 +84,7 @@ def _stamp(msg_time_cls, t):
 
 def split_by_level(points, level):
     """(air points, water points) of a polyline (n, 3), cut where it crosses z = level."""
-    z = points[:, 2] - level
+    z = height(points) - level
     air, water = [], []
     for k in range(len(points)):
         (air if z[k] >= 0.0 else water).append(points[k])

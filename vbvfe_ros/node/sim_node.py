@@ -18,7 +18,7 @@ import time
 import traceback
 
 from .. import __version__
-from ..outputs import to_3d
+from ..embedding import to_world
 from .compile_watch import CompileWatch
 from .core import MEDIA, SimCore
 from .messages import clock_cdr, diagnostic_array, marker_array, message_class, serialize
@@ -274,7 +274,7 @@ class SimNode:
     def _publish_markers(self, t):
         core = self.core
         s = core.last
-        points = to_3d(s.positions[0])
+        points = to_world(s.positions[0])
         na, nb = core.sim.elements                 # (N_A, 0) or (0, N_B): one body
         junction = points[na] if na and nb else None
         payload = points[-1] if self.config["bottom.type"] == "payload" else None
