@@ -46,6 +46,11 @@ P_LC = 14
 # P[P_J:P_J+13]: unit-length junction data of _mass_solve: S̄_A (00, 01, 11), S̄_B (00, 01, 11),
 # γ = eᵀM̄⁻¹e, ζ = eᵀZ (2), the top-position row of M̄_A (4)
 P_J = 16
+P_SA = P_J             # P[P_SA:P_SA + 3]: S̄_A (00, 01, 11) of body A (Tether's mass structures)
+P_SB = P_J + 3         # P[P_SB:P_SB + 3]: S̄_B (00, 01, 11) of body B, without the payload
+P_GAMMA = P_J + 6      # γ = eᵀM̄⁻¹e of the body that holds the payload (mass structures)
+P_ZETA = P_J + 7       # P[P_ZETA:P_ZETA + 2]: ζ = eᵀZ_B, the payload row of Z (mass structures)
+P_TOP_ROW = P_J + 9    # P[P_TOP_ROW:P_TOP_ROW + 4]: the top-position row of M̄_A (mass structures)
 # media (DESIGN §2.6): water per I[I_WATER] (WATER_*); inertia per length of body B (with
 # added mass), water and air properties, payload volume and drag, line diameter
 (P_RHOA_B, P_RHOW, P_WCDN, P_WCDT, P_HW, P_AIR_RHO, P_ACDN, P_ACDT, P_PVOL, P_PAREA, P_PCD,
@@ -117,8 +122,64 @@ ENERGY_GAIN_MAX = 0.05
 W_STEP = 59
 # W slot: the damping coefficient the explicit step in hand takes (_damping_limit)
 W_DAMP = 8
+# W slots of the body lengths, written by _body_lengths (at every right-hand side):
+W_LA = 0               # l_A, the element length of body A
+W_LB = 1               # l_B, the element length of body B (0 without one)
+W_LDA = 2              # l̇_A = α / N_A
+W_LDB = 3              # l̇_B = −α / N_B (0 without body B)
+W_LEN_A = 4            # L_A(t), the length of body A
+W_LEN_B = 5            # L_B(t) = L − L_A(t)
+W_ALPHA = 6            # α(t) = dL_A/dt
+# W[W_TOP_ROW:W_TOP_ROW + 4]: the mass matrix's top-position row M[0, 0:4] before it becomes
+# an identity row (_accel, from P_TOP_ROW; _split_mass across the water line)
+W_TOP_ROW = 16
+# _top_motion's output at off: position (x, z) at off, velocity at off + TOP_V, acceleration
+# at off + TOP_A
+TOP_V, TOP_A = 4, 8
+W_TOP_R = 24           # W[W_TOP_R + c]: the top's position now (_top_motion from _accel)
+W_TOP_V = W_TOP_R + TOP_V   # W[W_TOP_V + c]: its velocity (likewise)
+W_TOP_A = W_TOP_R + TOP_A   # W[W_TOP_A + c]: its acceleration (likewise)
+# junction scratch of _mass_solve (two bodies and a payload), direction c at + 3c (+ 2c for x_J)
+W_JA = 40              # W[W_JA + 3c : +2]: M̄_ji y_A, body A's interior coupled into the junction
+W_JB = 46              # W[W_JB + 3c : +2]: the same of body B; W[W_JB + 2 + 3c]: y_B at payload
+W_XJ = 52              # W[W_XJ + 2c : +2]: the junction's solution x_J (position, slope row)
+NW = 64                # the length of W
+# rows of the force kernel's scratch w (NW_ROWS, n), a column a node or an element:
+# w[ROW_Q:ROW_Q + 4]: the node arrays (x, z, x', z') of q (_node_arrays, from _element_forces
+# and _damping_limit); a direction c's position row is ROW_X + c, its slope row ROW_XS + c
+ROW_Q = 0
+ROW_X, ROW_Z, ROW_XS, ROW_ZS = ROW_Q, ROW_Q + 1, ROW_Q + 2, ROW_Q + 3
+# w[ROW_EL:ROW_EL + 7]: each element's rows (r0x, r0z, r1x, r1z, r3x, r3z, r2z) (_axial_rows,
+# _curvature_rows; gathered by _gather_rows, _gather_rows_ale); r2x = −r0x
+ROW_EL = 4
+ROW_R0X, ROW_R0Z, ROW_R1X, ROW_R1Z, ROW_R3X, ROW_R3Z, ROW_R2Z = range(ROW_EL, ROW_EL + 7)
 # row of the force kernel's scratch w: each element's length measure s (_axial_lengths)
 ROW_S = 11
+# w[ROW_V:ROW_V + 4]: the node arrays of v (_node_arrays from _element_forces, with ALE terms
+# or damping), rows as those of q
+ROW_V = 16
+ROW_VX, ROW_VZ, ROW_VXS, ROW_VZS = ROW_V, ROW_V + 1, ROW_V + 2, ROW_V + 3
+# w[ROW_WET:ROW_WET + 2]: each element's wet part [a, b] of [0, 1] (_split_loads; read by
+# _split_mass and _ga_matrix)
+ROW_WET = 20
+ROW_WET_FROM, ROW_WET_TO = ROW_WET, ROW_WET + 1
+# w[ROW_ALE + 4c : +4]: the ALE rows of direction c, on node k's position and slope rows, then
+# node k + 1's (_ale_rows; gathered by _gather_rows_ale)
+ROW_ALE = 22
+ROW_ALE_X, ROW_ALE_Z = ROW_ALE, ROW_ALE + 4
+# w[ROW_GRAD:ROW_GRAD + 6]: ∂s/∂e of each taut element on r0, a = l r'_0, b = l r'_1 of x, then
+# of z (∂s/∂r1 = −∂s/∂r0) (_length_gradients; read by _damping_mobility)
+ROW_GRAD = 30
+ROW_G_R0X, ROW_G_AX, ROW_G_BX, ROW_G_R0Z, ROW_G_AZ, ROW_G_BZ = range(ROW_GRAD, ROW_GRAD + 6)
+NW_ROWS = 36           # the rows of w
+# columns of the mass structures (n, M_COLS), set once by Tether's _mass_structures (M_BAND:
+# by _split_mass at every right-hand side across the water line):
+M_FAC = 0              # mass[:, M_FAC:M_FAC + 7]: each body's unit-length factors (_factor's band)
+M_DINV = M_FAC + 6     # mass[:, M_DINV]: their 1/D
+M_Z = 8                # mass[:, M_Z:M_Z + 2]: Z = M̄_ii⁻¹ M̄_ij (twisted: X = L⁻¹ M̄_ij)
+M_W = 10               # mass[:, M_W]: the payload column w = M̄⁻¹ e
+M_BAND = 11            # mass[:, M_BAND:M_BAND + 4]: the split mass's lower band (_split_mass)
+M_COLS = 15            # the columns of the mass structures
 # the line's dashpot is held to h (c/L) gᵀM⁻¹g ≤ DAMP_CFL (_damping_limit), found again
 # every DAMP_EVERY explicit steps (every 16 let a 50 kg payload dropped on its unstretched
 # line diverge within 64 steps at half the step limit; every 4 holds it)
@@ -160,9 +221,9 @@ def _length_a(t, sch_t, sch_la, sch_alpha):
 
 @njit(cache=True, **_FAST, error_model="numpy")
 def _top_motion(t, tr_t, tr_c, out, off):
-    """Top position, velocity, acceleration (x, z) into out[off:off+2], [off+4:off+6],
-    [off+8:off+10], from cubic pieces c0 + c1 τ + c2 τ² + c3 τ³.  Beyond the last break the
-    top holds its last position at rest."""
+    """Top position, velocity, acceleration (x, z) into out[off:off+2],
+    [off+TOP_V:off+TOP_V+2], [off+TOP_A:off+TOP_A+2], from cubic pieces
+    c0 + c1 τ + c2 τ² + c3 τ³.  Beyond the last break the top holds its last position at rest."""
     m = tr_t.shape[0]
     j = 0
     for i in range(m - 1):
@@ -175,28 +236,28 @@ def _top_motion(t, tr_t, tr_c, out, off):
     for c in range(2):
         a0, a1, a2, a3 = tr_c[j, 0, c], tr_c[j, 1, c], tr_c[j, 2, c], tr_c[j, 3, c]
         out[off + c] = a0 + tau * (a1 + tau * (a2 + tau * a3))
-        out[off + 4 + c] = 0.0 if held else a1 + tau * (2.0 * a2 + 3.0 * tau * a3)
-        out[off + 8 + c] = 0.0 if held else 2.0 * a2 + 6.0 * tau * a3
+        out[off + TOP_V + c] = 0.0 if held else a1 + tau * (2.0 * a2 + 3.0 * tau * a3)
+        out[off + TOP_A + c] = 0.0 if held else 2.0 * a2 + 6.0 * tau * a3
 
 
 @njit(cache=True, **_FAST, error_model="numpy")
 def _body_lengths(t, P, I, sch_t, sch_la, sch_alpha, out):
-    """out = [l_A, l_B, ldot_A, ldot_B, L_A, L_B, alpha]."""
+    """out = [l_A, l_B, ldot_A, ldot_B, L_A, L_B, alpha] (slots W_LA … W_ALPHA)."""
     na = I[I_NA]
     nb = I[I_NB]
     la, alpha = _length_a(t, sch_t, sch_la, sch_alpha)
     lb = P[P_L] - la
-    out[0] = la / na
-    out[2] = alpha / na
+    out[W_LA] = la / na
+    out[W_LDA] = alpha / na
     if nb > 0:
-        out[1] = lb / nb
-        out[3] = -alpha / nb
+        out[W_LB] = lb / nb
+        out[W_LDB] = -alpha / nb
     else:
-        out[1] = 0.0
-        out[3] = 0.0
-    out[4] = la
-    out[5] = lb
-    out[6] = alpha
+        out[W_LB] = 0.0
+        out[W_LDB] = 0.0
+    out[W_LEN_A] = la
+    out[W_LEN_B] = lb
+    out[W_ALPHA] = alpha
 
 
 @njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
@@ -346,40 +407,40 @@ def _mass_solve_twisted(a, P, I, W, mass, q, v, ra, rb):
     and one backward sweep a body and no pass over Z: body A's interior is factored
     top-down and body B's bottom-up, so both eliminations end next to the junction.
     With L D Lᵀ the unit-length interior block of a body in its order and X = L⁻¹ M̄_ij
-    (nonzero on its last two rows, mass[:, 8:10]): u = D⁻¹ L⁻¹ D⁻¹ a_i (forward), the
+    (nonzero on its last two rows, mass[:, M_Z:M_Z + 2]): u = D⁻¹ L⁻¹ D⁻¹ a_i (forward), the
     junction's right-hand side takes D_j Xᵀ u of each body, and the interior is
     x_i = (1/l_i) D⁻¹ L⁻ᵀ (u − l_i D⁻¹ X D_j x_J) (backward, ȳ taken off in it); the Schur
     complement of the junction is that of _mass_solve."""
     n = a.shape[0]
     ja = I[I_JA]
-    la = W[0]
-    lb = W[1]
+    la = W[W_LA]
+    lb = W[W_LB]
     ila = 1.0 / la
     ilb = 1.0 / lb
     na = ja // 2
     nn = n // 2
     _forward(mass, a, 0, na, 1, ila)
     _forward(mass, a, nn - 1, nn - na - 1, -1, ilb)
-    s00 = la * P[P_J + 0] + lb * P[P_J + 3]             # the Schur complement of _mass_solve
-    s01 = la * la * P[P_J + 1] + lb * lb * P[P_J + 4]
-    s11 = la * la * la * P[P_J + 2] + lb * lb * lb * P[P_J + 5]
+    s00 = la * P[P_SA] + lb * P[P_SB]                   # the Schur complement of _mass_solve
+    s01 = la * la * P[P_SA + 1] + lb * lb * P[P_SB + 1]
+    s11 = la * la * la * P[P_SA + 2] + lb * lb * lb * P[P_SB + 2]
     det = s00 * s11 - s01 * s01
     i0, i1, k0, k1 = ja - 2, ja - 1, ja + 2, ja + 3      # the rows next to the junction
     for c in range(2):
-        ta0 = mass[i0, 8] * a[i0, c] + mass[i1, 8] * a[i1, c]
-        ta1 = mass[i0, 9] * a[i0, c] + mass[i1, 9] * a[i1, c]
-        tb0 = mass[k0, 8] * a[k0, c] + mass[k1, 8] * a[k1, c]
-        tb1 = mass[k0, 9] * a[k0, c] + mass[k1, 9] * a[k1, c]
+        ta0 = mass[i0, M_Z] * a[i0, c] + mass[i1, M_Z] * a[i1, c]
+        ta1 = mass[i0, M_Z + 1] * a[i0, c] + mass[i1, M_Z + 1] * a[i1, c]
+        tb0 = mass[k0, M_Z] * a[k0, c] + mass[k1, M_Z] * a[k1, c]
+        tb1 = mass[k0, M_Z + 1] * a[k0, c] + mass[k1, M_Z + 1] * a[k1, c]
         r0 = a[ja, c] - ta0 - tb0
         r1 = a[ja + 1, c] - la * ta1 - lb * tb1
         x0 = (s11 * r0 - s01 * r1) / det
         x1 = (s00 * r1 - s01 * r0) / det
         xa1 = la * x1
         xb1 = lb * x1
-        a[i0, c] -= la * mass[i0, 6] * (mass[i0, 8] * x0 + mass[i0, 9] * xa1)
-        a[i1, c] -= la * mass[i1, 6] * (mass[i1, 8] * x0 + mass[i1, 9] * xa1)
-        a[k0, c] -= lb * mass[k0, 6] * (mass[k0, 8] * x0 + mass[k0, 9] * xb1)
-        a[k1, c] -= lb * mass[k1, 6] * (mass[k1, 8] * x0 + mass[k1, 9] * xb1)
+        a[i0, c] -= la * mass[i0, M_DINV] * (mass[i0, M_Z] * x0 + mass[i0, M_Z + 1] * xa1)
+        a[i1, c] -= la * mass[i1, M_DINV] * (mass[i1, M_Z] * x0 + mass[i1, M_Z + 1] * xa1)
+        a[k0, c] -= lb * mass[k0, M_DINV] * (mass[k0, M_Z] * x0 + mass[k0, M_Z + 1] * xb1)
+        a[k1, c] -= lb * mass[k1, M_DINV] * (mass[k1, M_Z] * x0 + mass[k1, M_Z + 1] * xb1)
         a[ja, c] = x0 - _ybar(q, v, ja, c, ra)          # body A owns the junction
         a[ja + 1, c] = x1 - _ybar(q, v, ja + 1, c, ra)
     _backward(mass, a, na - 1, na, -1, ila, ila * ila, ra, q, v)
@@ -402,15 +463,15 @@ def _mass_solve(a, P, I, W, mass, q, v, ra, rb):
     Two bodies without a payload: _mass_solve_twisted (no Z, no final per-body loops)."""
     n = a.shape[0]
     ja = I[I_JA]
-    la = W[0]
-    lb = W[1]
+    la = W[W_LA]
+    lb = W[W_LB]
     pay = I[I_BOTTOM] == BOTTOM_PAYLOAD
     ib = 2 * (I[I_NA] + I[I_NB]) if pay else -1
     a[0, 0] *= la                                  # prescribed: u_p = l a_p (see docstring)
     a[0, 1] *= la
     if ja < 0:                                     # one body: x = D⁻¹ (M̄ + μ e eᵀ)⁻¹ D⁻¹ a / l
         mu = P[P_MP] / la if pay else 0.0
-        mu = mu / (1.0 + mu * P[P_J + 6])
+        mu = mu / (1.0 + mu * P[P_GAMMA])
         il = 1.0 / la
         if ib >= 0 and mu != 0.0:
             _solve(mass, a, 0, n, il, 1.0, 1.0)
@@ -418,8 +479,8 @@ def _mass_solve(a, P, I, W, mass, q, v, ra, rb):
             y1 = mu * a[ib, 1]
             for i in range(n):
                 f = il * il if (i & 1) else il
-                a[i, 0] = (a[i, 0] - y0 * mass[i, 10]) * f
-                a[i, 1] = (a[i, 1] - y1 * mass[i, 10]) * f
+                a[i, 0] = (a[i, 0] - y0 * mass[i, M_W]) * f
+                a[i, 1] = (a[i, 1] - y1 * mass[i, M_W]) * f
         else:
             _solve(mass, a, 0, n, il, il, il * il)
         return
@@ -428,7 +489,7 @@ def _mass_solve(a, P, I, W, mass, q, v, ra, rb):
         return
     # two bodies and the payload at the bottom of B
     mu = P[P_MP] / lb
-    mu = mu / (1.0 + mu * P[P_J + 6])                    # μ / (1 + μ γ)
+    mu = mu / (1.0 + mu * P[P_GAMMA])                    # μ / (1 + μ γ)
     ila = 1.0 / la
     ilb = 1.0 / lb
     # y_i = M̄_ii⁻¹ D⁻¹ a_i (body B without the payload term: applied below)
@@ -446,50 +507,50 @@ def _mass_solve(a, P, I, W, mass, q, v, ra, rb):
         ya1 = a[ja - 1, c]
         yb0 = a[ja + 2, c]
         yb1 = a[ja + 3, c]
-        W[40 + 3 * c] = ca * (_M[0, 2] * ya0 + _M[1, 2] * ya1)
-        W[41 + 3 * c] = ca * (_M[0, 3] * ya0 + _M[1, 3] * ya1)
-        W[46 + 3 * c] = cb * (_M[2, 0] * yb0 + _M[3, 0] * yb1)
-        W[47 + 3 * c] = cb * (_M[2, 1] * yb0 + _M[3, 1] * yb1)
-        W[48 + 3 * c] = a[ib, c]
+        W[W_JA + 3 * c] = ca * (_M[0, 2] * ya0 + _M[1, 2] * ya1)
+        W[W_JA + 1 + 3 * c] = ca * (_M[0, 3] * ya0 + _M[1, 3] * ya1)
+        W[W_JB + 3 * c] = cb * (_M[2, 0] * yb0 + _M[3, 0] * yb1)
+        W[W_JB + 1 + 3 * c] = cb * (_M[2, 1] * yb0 + _M[3, 1] * yb1)
+        W[W_JB + 2 + 3 * c] = a[ib, c]
     # Schur complement of the junction, S = S_A + S_B(t), S̄_B(t) = S̄_B + μ' ζᵀζ
-    z0 = P[P_J + 7]
-    z1 = P[P_J + 8]
-    sb00 = P[P_J + 3] + mu * z0 * z0
-    sb01 = P[P_J + 4] + mu * z0 * z1
-    sb11 = P[P_J + 5] + mu * z1 * z1
-    s00 = la * P[P_J + 0] + lb * sb00
-    s01 = la * la * P[P_J + 1] + lb * lb * sb01
-    s11 = la * la * la * P[P_J + 2] + lb * lb * lb * sb11
+    z0 = P[P_ZETA]
+    z1 = P[P_ZETA + 1]
+    sb00 = P[P_SB] + mu * z0 * z0
+    sb01 = P[P_SB + 1] + mu * z0 * z1
+    sb11 = P[P_SB + 2] + mu * z1 * z1
+    s00 = la * P[P_SA] + lb * sb00
+    s01 = la * la * P[P_SA + 1] + lb * lb * sb01
+    s11 = la * la * la * P[P_SA + 2] + lb * lb * lb * sb11
     det = s00 * s11 - s01 * s01
     for c in range(2):
         # r_J = b_J − D_jA Z_Aᵀ u_A − D_jB Z_B(t)ᵀ u_B,  Z_B(t)ᵀ u = Z_Bᵀ u − μ' ζᵀ (wᵀ u)
-        oa = 40 + 3 * c
-        ob = 46 + 3 * c
+        oa = W_JA + 3 * c
+        ob = W_JB + 3 * c
         r0 = a[ja, c] - W[oa] - (W[ob] - mu * z0 * W[ob + 2])
         r1 = a[ja + 1, c] - la * W[oa + 1] - lb * (W[ob + 1] - mu * z1 * W[ob + 2])
         x0 = (s11 * r0 - s01 * r1) / det
         x1 = (s00 * r1 - s01 * r0) / det
-        W[52 + 2 * c] = x0
-        W[53 + 2 * c] = x1
+        W[W_XJ + 2 * c] = x0
+        W[W_XJ + 1 + 2 * c] = x1
         a[ja, c] = x0 - _ybar(q, v, ja, c, ra)          # body A owns the junction
         a[ja + 1, c] = x1 - _ybar(q, v, ja + 1, c, ra)
     # interiors: x_i = D⁻¹ [ y'_i / l_i − Z_i(t) D_j x_J ] with y'_i = y_i − μ' w (wᵀ-row of
     # y at ib) the payload's Sherman–Morrison term and Z_B(t) v = Z_B v − μ' w (ζ·v); one
     # pass a body for both columns, the slope rows scaled by 1/l_i and ȳ taken off in it
-    v0a = W[52]
-    v1a = la * W[53]
-    v0b = W[54]
-    v1b = la * W[55]
+    v0a = W[W_XJ]
+    v1a = la * W[W_XJ + 1]
+    v0b = W[W_XJ + 2]
+    v1b = la * W[W_XJ + 3]
     for i in range(0, ja):
         so = ila if (i & 1) else 1.0
-        a[i, 0] = ((a[i, 0] * ila - mass[i, 8] * v0a - mass[i, 9] * v1a) * so
+        a[i, 0] = ((a[i, 0] * ila - mass[i, M_Z] * v0a - mass[i, M_Z + 1] * v1a) * so
                    - _ybar(q, v, i, 0, ra))
-        a[i, 1] = ((a[i, 1] * ila - mass[i, 8] * v0b - mass[i, 9] * v1b) * so
+        a[i, 1] = ((a[i, 1] * ila - mass[i, M_Z] * v0b - mass[i, M_Z + 1] * v1b) * so
                    - _ybar(q, v, i, 1, ra))
-    v0a = W[52]
-    v1a = lb * W[53]
-    v0b = W[54]
-    v1b = lb * W[55]
+    v0a = W[W_XJ]
+    v1a = lb * W[W_XJ + 1]
+    v0b = W[W_XJ + 2]
+    v1b = lb * W[W_XJ + 3]
     # (μ' = 0, a payload of no mass: the same numbers as without the terms)
     y0 = mu * a[ib, 0]
     y1 = mu * a[ib, 1]
@@ -497,10 +558,10 @@ def _mass_solve(a, P, I, W, mass, q, v, ra, rb):
     zvb = mu * (z0 * v0b + z1 * v1b)
     for i in range(ja + 2, n):
         so = ilb if (i & 1) else 1.0
-        wi = mass[i, 10]
-        a[i, 0] = (((a[i, 0] - y0 * wi) * ilb - mass[i, 8] * v0a - mass[i, 9] * v1a
+        wi = mass[i, M_W]
+        a[i, 0] = (((a[i, 0] - y0 * wi) * ilb - mass[i, M_Z] * v0a - mass[i, M_Z + 1] * v1a
                     + zva * wi) * so - _ybar(q, v, i, 0, rb))
-        a[i, 1] = (((a[i, 1] - y1 * wi) * ilb - mass[i, 8] * v0b - mass[i, 9] * v1b
+        a[i, 1] = (((a[i, 1] - y1 * wi) * ilb - mass[i, M_Z] * v0b - mass[i, M_Z + 1] * v1b
                     + zvb * wi) * so - _ybar(q, v, i, 1, rb))
 
 
@@ -517,7 +578,7 @@ def _mean_length_sq(dx, dz, ax, az, bx, bz):
 @njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
 def _axial_lengths(w, k0, k1, l, paper):
     """Each element's length measure s of the elements [k0, k1) of one body into
-    w[ROW_S, k], from the node arrays w[0:4]: the mean length, s² = eᵀ K̄_l e with
+    w[ROW_S, k], from the node arrays w[ROW_Q:ROW_Q + 4]: the mean length, s² = eᵀ K̄_l e with
     K̄_l = (1/30)[[36,3,-36,3],[3,4,-3,-1],[-36,-3,36,-3],[3,-1,-3,4]], or the chord d of
     Eq. (17) with paper: the squares blended, one square root (a root costs as much as the
     rest of the element).  The first of the two loops of the axial pass (_axial_rows the
@@ -527,12 +588,12 @@ def _axial_lengths(w, k0, k1, l, paper):
     for kk in range(k0, k1):
         k = np.uint64(kk)
         k1u = k + np.uint64(1)
-        dx = w[0, k1u] - w[0, k]
-        dz = w[1, k1u] - w[1, k]
-        ax = l * w[2, k]
-        az = l * w[3, k]
-        bx = l * w[2, k1u]
-        bz = l * w[3, k1u]
+        dx = w[ROW_X, k1u] - w[ROW_X, k]
+        dz = w[ROW_Z, k1u] - w[ROW_Z, k]
+        ax = l * w[ROW_XS, k]
+        az = l * w[ROW_ZS, k]
+        bx = l * w[ROW_XS, k1u]
+        bz = l * w[ROW_ZS, k1u]
         d2 = dx * dx + dz * dz
         s2 = _mean_length_sq(dx, dz, ax, az, bx, bz)
         w[ROW_S, k] = np.sqrt(pf * d2 + (1.0 - pf) * s2)
@@ -541,8 +602,9 @@ def _axial_lengths(w, k0, k1, l, paper):
 @njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
 def _axial_rows(w, k0, k1, l, ea, ei, mg, tension, nv, slack):
     """Element rows of cax K̄_l e + cb K̄_t e + m g ∫S for the elements [k0, k1) of one body,
-    from the node arrays w[0:4] = (x, z, x', z') and the length measures s in w[ROW_S]
-    (_axial_lengths or _stretch_rate) into w[4:11] = (r0x, r0z, r1x, r1z, r3x, r3z, r2z);
+    from the node arrays w[ROW_Q:ROW_Q + 4] = (x, z, x', z') and the length measures s in
+    w[ROW_S] (_axial_lengths or _stretch_rate) into w[ROW_EL:ROW_EL + 7] = (r0x, r0z, r1x, r1z,
+    r3x, r3z, r2z);
     r2x = −r0x.  The axial force is N = EA (s − l)/l + nv (nv: the line's damping force,
     _element_forces) and cax = N/s; with slack (1.0) an element carries N only while it is
     longer than its rest length and N > 0 (a line does not push); with 0.0 it is the paper's
@@ -554,12 +616,12 @@ def _axial_rows(w, k0, k1, l, ea, ei, mg, tension, nv, slack):
     for kk in range(k0, k1):
         k = np.uint64(kk)
         k1u = k + np.uint64(1)
-        dx = w[0, k1u] - w[0, k]
-        dz = w[1, k1u] - w[1, k]
-        ax = l * w[2, k]
-        az = l * w[3, k]
-        bx = l * w[2, k1u]
-        bz = l * w[3, k1u]
+        dx = w[ROW_X, k1u] - w[ROW_X, k]
+        dz = w[ROW_Z, k1u] - w[ROW_Z, k]
+        ax = l * w[ROW_XS, k]
+        az = l * w[ROW_ZS, k]
+        bx = l * w[ROW_XS, k1u]
+        bz = l * w[ROW_ZS, k1u]
         s = w[ROW_S, k]
         n = eal * (s - l) + nv
         taut = 1.0 if s > TAUT * l else 0.0
@@ -572,22 +634,22 @@ def _axial_rows(w, k0, k1, l, ea, ei, mg, tension, nv, slack):
         cc = -0.1 * cax - 6.0 * cb
         cd = (4.0 / 30.0) * cax + 4.0 * cb
         ce = (-1.0 / 30.0) * cax + 2.0 * cb
-        w[4, k] = ca * dx + cbb * (ax + bx)
+        w[ROW_R0X, k] = ca * dx + cbb * (ax + bx)
         r0z = ca * dz + cbb * (az + bz) + 0.5 * mg
-        w[5, k] = r0z
-        w[10, k] = r0z - mg
-        w[6, k] = l * (cc * dx + cd * ax + ce * bx)
-        w[7, k] = l * (cc * dz + cd * az + ce * bz + mg * (1.0 / 12.0))
-        w[8, k] = l * (cc * dx + ce * ax + cd * bx)
-        w[9, k] = l * (cc * dz + ce * az + cd * bz - mg * (1.0 / 12.0))
+        w[ROW_R0Z, k] = r0z
+        w[ROW_R2Z, k] = r0z - mg
+        w[ROW_R1X, k] = l * (cc * dx + cd * ax + ce * bx)
+        w[ROW_R1Z, k] = l * (cc * dz + cd * az + ce * bz + mg * (1.0 / 12.0))
+        w[ROW_R3X, k] = l * (cc * dx + ce * ax + cd * bx)
+        w[ROW_R3Z, k] = l * (cc * dz + ce * az + cd * bz - mg * (1.0 / 12.0))
 
 
 @njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
 def _curvature_rows(w, k0, k1, l, ei):
-    """Adds the bending rows of the material curvature to the element rows w[4:11] of
+    """Adds the bending rows of the material curvature to the element rows w[ROW_EL:] of
     _axial_rows (called there with EI = 0) for the elements [k0, k1) of one body, from the
-    node arrays w[0:4].  With u = e_ξ = l r', w = e_ξξ = l² r'' the material curvature is
-    κ = (r' × r'')/|r'|² = κ̂/l, κ̂ = (u × w)/|u|², and the element's energy
+    node arrays w[ROW_Q:ROW_Q + 4].  With u = e_ξ = l r', w = e_ξξ = l² r'' the material
+    curvature is κ = (r' × r'')/|r'|² = κ̂/l, κ̂ = (u × w)/|u|², and the element's energy
     U = ½ EI ∫₀ˡ κ² dx = (EI/2l) ∫₀¹ κ̂² dξ (3-point Gauss, _BQ), whose gradient is
     ∂U/∂e = (EI/l) Σ_g W_g κ̂ (S_ξᵀ ∂κ̂/∂u + S_ξξᵀ ∂κ̂/∂w), ∂κ̂/∂u = ((w_z, −w_x) − 2 κ̂ u)/|u|²,
     ∂κ̂/∂w = (−u_z, u_x)/|u|².  The rows of r_0 are minus those of r_1 (κ does not change under a
@@ -598,12 +660,12 @@ def _curvature_rows(w, k0, k1, l, ei):
     for kk in range(k0, k1):
         k = np.uint64(kk)
         k1u = k + np.uint64(1)
-        dx = w[0, k1u] - w[0, k]
-        dz = w[1, k1u] - w[1, k]
-        ax = l * w[2, k]
-        az = l * w[3, k]
-        bx = l * w[2, k1u]
-        bz = l * w[3, k1u]
+        dx = w[ROW_X, k1u] - w[ROW_X, k]
+        dz = w[ROW_Z, k1u] - w[ROW_Z, k]
+        ax = l * w[ROW_XS, k]
+        az = l * w[ROW_ZS, k]
+        bx = l * w[ROW_XS, k1u]
+        bz = l * w[ROW_ZS, k1u]
         f2x = f2z = f1x = f1z = f3x = f3z = 0.0
         for g in range(3):
             pd, pa, pb = _BU[g, 0], _BU[g, 1], _BU[g, 2]
@@ -632,13 +694,13 @@ def _curvature_rows(w, k0, k1, l, ei):
             f1z += pa * puz + ha * pwz
             f3x += pb * pux + hb * pwx
             f3z += pb * puz + hb * pwz
-        w[4, k] -= f2x
-        w[5, k] -= f2z
-        w[10, k] -= f2z
-        w[6, k] += l * f1x
-        w[7, k] += l * f1z
-        w[8, k] += l * f3x
-        w[9, k] += l * f3z
+        w[ROW_R0X, k] -= f2x
+        w[ROW_R0Z, k] -= f2z
+        w[ROW_R2Z, k] -= f2z
+        w[ROW_R1X, k] += l * f1x
+        w[ROW_R1Z, k] += l * f1z
+        w[ROW_R3X, k] += l * f3x
+        w[ROW_R3Z, k] += l * f3z
 
 
 @njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
@@ -730,27 +792,27 @@ def _stretch_rate(w, k0, k1, l, ld, paper, slack):
     """Σ ṡ_k over the elements [k0, k1) of one body that carry axial force (with slack,
     those longer than TAUT × their rest length l; else all): ṡ the rate of the element's
     length measure s (the mean length √(eᵀK̄_l e), or the chord with paper), from the node
-    arrays of q in w[0:4] and of v in w[16:20]; ė = (v_k, l̇ r'_k + l v'_k, …); s into
-    w[ROW_S, k] on the way (_axial_rows takes it from there).  Unit-stride
-    and branch-free; the sum vectorises only with reassociation (0.93 µs for 40 elements
-    without, 0.1 µs with)."""
+    arrays of q in w[ROW_Q:ROW_Q + 4] and of v in w[ROW_V:ROW_V + 4];
+    ė = (v_k, l̇ r'_k + l v'_k, …); s into w[ROW_S, k] on the way (_axial_rows takes it from
+    there).  Unit-stride and branch-free; the sum vectorises only with reassociation
+    (0.93 µs for 40 elements without, 0.1 µs with)."""
     pf = 1.0 if paper else 0.0
     rate = 0.0
     for kk in range(k0, k1):
         k = np.uint64(kk)
         k1u = k + np.uint64(1)
-        dx = w[0, k1u] - w[0, k]
-        dz = w[1, k1u] - w[1, k]
-        ax = l * w[2, k]
-        az = l * w[3, k]
-        bx = l * w[2, k1u]
-        bz = l * w[3, k1u]
-        ddx = w[16, k1u] - w[16, k]
-        ddz = w[17, k1u] - w[17, k]
-        dax = ld * w[2, k] + l * w[18, k]
-        daz = ld * w[3, k] + l * w[19, k]
-        dbx = ld * w[2, k1u] + l * w[18, k1u]
-        dbz = ld * w[3, k1u] + l * w[19, k1u]
+        dx = w[ROW_X, k1u] - w[ROW_X, k]
+        dz = w[ROW_Z, k1u] - w[ROW_Z, k]
+        ax = l * w[ROW_XS, k]
+        az = l * w[ROW_ZS, k]
+        bx = l * w[ROW_XS, k1u]
+        bz = l * w[ROW_ZS, k1u]
+        ddx = w[ROW_VX, k1u] - w[ROW_VX, k]
+        ddz = w[ROW_VZ, k1u] - w[ROW_VZ, k]
+        dax = ld * w[ROW_XS, k] + l * w[ROW_VXS, k]
+        daz = ld * w[ROW_ZS, k] + l * w[ROW_VZS, k]
+        dbx = ld * w[ROW_XS, k1u] + l * w[ROW_VXS, k1u]
+        dbz = ld * w[ROW_ZS, k1u] + l * w[ROW_VZS, k1u]
         d2 = dx * dx + dz * dz
         s2 = _mean_length_sq(dx, dz, ax, az, bx, bz)
         # s ṡ = ½ d(s²)/dt
@@ -769,36 +831,37 @@ def _stretch_rate(w, k0, k1, l, ld, paper, slack):
 @njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
 def _length_gradients(w, k0, k1, l, paper, slack):
     """∂s/∂e of each taut element of [k0, k1) (rows r0, a, r1, b of x, then of z; 0 for a
-    slack one) into w[30:36], from the node arrays of q in w[0:4]: the chord's (paper) or
+    slack one) into w[ROW_GRAD:ROW_GRAD + 6], from the node arrays of q in w[ROW_Q:]: the
+    chord's (paper) or
     the mean length's (K̄_l e)/s."""
     pf = 1.0 if paper else 0.0
     mb = 1.0 - pf
     for kk in range(k0, k1):
         k = np.uint64(kk)
         k1u = k + np.uint64(1)
-        dx = w[0, k1u] - w[0, k]
-        dz = w[1, k1u] - w[1, k]
-        ax = l * w[2, k]
-        az = l * w[3, k]
-        bx = l * w[2, k1u]
-        bz = l * w[3, k1u]
+        dx = w[ROW_X, k1u] - w[ROW_X, k]
+        dz = w[ROW_Z, k1u] - w[ROW_Z, k]
+        ax = l * w[ROW_XS, k]
+        az = l * w[ROW_ZS, k]
+        bx = l * w[ROW_XS, k1u]
+        bz = l * w[ROW_ZS, k1u]
         d2 = dx * dx + dz * dz
         s2 = _mean_length_sq(dx, dz, ax, az, bx, bz)
         s = np.sqrt(pf * d2 + mb * s2)
         c = (1.0 - slack * (0.0 if s > TAUT * l else 1.0)) / s
-        w[30, k] = c * (-pf * dx + mb * (-36.0 * dx + 3.0 * (ax + bx)) * (1.0 / 30.0))
-        w[31, k] = c * mb * (-3.0 * dx + 4.0 * ax - bx) * (1.0 / 30.0)
-        w[32, k] = c * mb * (-3.0 * dx - ax + 4.0 * bx) * (1.0 / 30.0)
-        w[33, k] = c * (-pf * dz + mb * (-36.0 * dz + 3.0 * (az + bz)) * (1.0 / 30.0))
-        w[34, k] = c * mb * (-3.0 * dz + 4.0 * az - bz) * (1.0 / 30.0)
-        w[35, k] = c * mb * (-3.0 * dz - az + 4.0 * bz) * (1.0 / 30.0)
+        w[ROW_G_R0X, k] = c * (-pf * dx + mb * (-36.0 * dx + 3.0 * (ax + bx)) * (1.0 / 30.0))
+        w[ROW_G_AX, k] = c * mb * (-3.0 * dx + 4.0 * ax - bx) * (1.0 / 30.0)
+        w[ROW_G_BX, k] = c * mb * (-3.0 * dx - ax + 4.0 * bx) * (1.0 / 30.0)
+        w[ROW_G_R0Z, k] = c * (-pf * dz + mb * (-36.0 * dz + 3.0 * (az + bz)) * (1.0 / 30.0))
+        w[ROW_G_AZ, k] = c * mb * (-3.0 * dz + 4.0 * az - bz) * (1.0 / 30.0)
+        w[ROW_G_BZ, k] = c * mb * (-3.0 * dz - az + 4.0 * bz) * (1.0 / 30.0)
 
 
 @njit(cache=True, **_FAST, fastmath={"contract", "reassoc"}, error_model="numpy")
 def _mobility_interior(w, k0, k1, l, m):
     """Σ over the nodes k0+1 … k1−1 inside one body (element mass m, length l) of
     |g_pos|²/m_pos + |g_slope|²/m_slope, g the sum of the two elements' ∂s/∂q at the node
-    (w[30:36], _length_gradients); lumped masses 2 × 156/420 m and 2 × 4/420 m l².  Unit-stride
+    (w[ROW_GRAD:], _length_gradients); lumped masses 2 × 156/420 m and 2 × 4/420 m l².  Unit-stride
     and branch-free: the loop is vectorised."""
     ip = 420.0 / (2.0 * 156.0 * m)
     isl = 420.0 / (2.0 * 4.0 * m * l * l)
@@ -806,10 +869,10 @@ def _mobility_interior(w, k0, k1, l, m):
     for kk in range(k0 + 1, k1):
         k = np.uint64(kk)
         p = k - np.uint64(1)
-        gx = w[30, p] - w[30, k]
-        gz = w[33, p] - w[33, k]
-        hx = l * (w[32, p] + w[31, k])
-        hz = l * (w[35, p] + w[34, k])
+        gx = w[ROW_G_R0X, p] - w[ROW_G_R0X, k]
+        gz = w[ROW_G_R0Z, p] - w[ROW_G_R0Z, k]
+        hx = l * (w[ROW_G_BX, p] + w[ROW_G_AX, k])
+        hz = l * (w[ROW_G_BZ, p] + w[ROW_G_AZ, k])
         out += (gx * gx + gz * gz) * ip + (hx * hx + hz * hz) * isl
     return out
 
@@ -817,26 +880,26 @@ def _mobility_interior(w, k0, k1, l, m):
 @njit(cache=True, **_FAST, error_model="numpy")
 def _damping_mobility(w, P, I, lens):
     """gᵀ M⁻¹ g (lumped M) of the line's damping, g = ∂S/∂q the gradient of the taut
-    elements' total length (from w[30:36], _length_gradients): the line's dashpot c/L acts at
+    elements' total length (from w[ROW_GRAD:], _length_gradients): the line's dashpot c/L acts at
     the rate (c/L) gᵀM⁻¹g.  Along a straight or smoothly curved taut line g telescopes to the
     payload's row (a rate 2ζω₁); where taut and slack elements alternate it does not, and
     the dashpot becomes one of each taut element's light nodes (_element_forces limits it).
     The top node is prescribed; the junction and the bottom node are taken on their own."""
     na = I[I_NA]
     ne = na + I[I_NB]
-    la = lens[0]
+    la = lens[W_LA]
     ma = P[P_RHOA] * la
     out = _mobility_interior(w, 0, na, la, ma)
     if ne > na:
-        lb = lens[1]
+        lb = lens[W_LB]
         mb = P[P_RHOA_B] * lb
         out += _mobility_interior(w, na, ne, lb, mb)
         # the junction: A's last element ends there, B's first starts there
         k, p = na, na - 1
-        gx = w[30, p] - w[30, k]
-        gz = w[33, p] - w[33, k]
-        hx = la * w[32, p] + lb * w[31, k]
-        hz = la * w[35, p] + lb * w[34, k]
+        gx = w[ROW_G_R0X, p] - w[ROW_G_R0X, k]
+        gz = w[ROW_G_R0Z, p] - w[ROW_G_R0Z, k]
+        hx = la * w[ROW_G_BX, p] + lb * w[ROW_G_AX, k]
+        hz = la * w[ROW_G_BZ, p] + lb * w[ROW_G_AZ, k]
         out += ((gx * gx + gz * gz) * 420.0 / (156.0 * (ma + mb))
                 + (hx * hx + hz * hz) * 420.0 / (4.0 * (ma * la * la + mb * lb * lb)))
         lend, mend = lb, mb
@@ -845,31 +908,31 @@ def _damping_mobility(w, P, I, lens):
     # the bottom node: the last element's end (and the payload)
     p = ne - 1
     mass = mend * (156.0 / 420.0) + (P[P_MP] if I[I_BOTTOM] == BOTTOM_PAYLOAD else 0.0)
-    gx = w[30, p]
-    gz = w[33, p]
-    hx = lend * w[32, p]
-    hz = lend * w[35, p]
+    gx = w[ROW_G_R0X, p]
+    gz = w[ROW_G_R0Z, p]
+    hx = lend * w[ROW_G_BX, p]
+    hz = lend * w[ROW_G_BZ, p]
     out += (gx * gx + gz * gz) / mass + (hx * hx + hz * hz) * 420.0 / (4.0 * mend * lend * lend)
     return out
 
 
 @njit(cache=True, **_FAST, error_model="numpy")
 def _damping_limit(q, P, I, W, w, h):
-    """The line's damping coefficient for an explicit step from the state q (W[0:7] its body
-    lengths): P[P_DAMP], held to h (c/L) gᵀM⁻¹g ≤ DAMP_CFL (the dashpot rate at which RK4 and
-    Verlet stay stable with a margin; only where taut and slack elements alternate does it
-    bind), h the integrator's stability limit of the taut line (P[P_HSTAB]; the step h in
-    hand until that is known), so the damping does not change with the step a run takes.
-    Once a step, not once a right-hand side (the gradients and the mobility cost as much as
-    the axial pass)."""
+    """The line's damping coefficient for an explicit step from the state q (its body
+    lengths in W[W_LA:W_ALPHA + 1]): P[P_DAMP], held to h (c/L) gᵀM⁻¹g ≤ DAMP_CFL (the dashpot
+    rate at which RK4 and Verlet stay stable with a margin; only where taut and slack
+    elements alternate does it bind), h the integrator's stability limit of the taut line
+    (P[P_HSTAB]; the step h in hand until that is known), so the damping does not change
+    with the step a run takes.  Once a step, not once a right-hand side (the gradients and
+    the mobility cost as much as the axial pass)."""
     na = I[I_NA]
     ne = na + I[I_NB]
     paper = I[I_AXIAL] == AXIAL_PAPER
     slack = 1.0 if I[I_SLACK] else 0.0
-    _node_arrays(q, w, 0, ne + 1)
-    _length_gradients(w, 0, na, W[0], paper, slack)
+    _node_arrays(q, w, ROW_Q, ne + 1)
+    _length_gradients(w, 0, na, W[W_LA], paper, slack)
     if ne > na:
-        _length_gradients(w, na, ne, W[1], paper, slack)
+        _length_gradients(w, na, ne, W[W_LB], paper, slack)
     mob = _damping_mobility(w, P, I, W)
     if P[P_HSTAB] > 0.0:
         h = P[P_HSTAB]
@@ -884,41 +947,44 @@ def _gather_rows(f, w, ne):
     """f <- −(Tᵀ-assembled element rows) of all ne elements (_axial_rows), every row of f
     written: node i takes element i's rows 0, 1 and element i − 1's rows 2, 3, so there is
     no zeroing pass and no read-modify-write chain between neighbouring elements."""
-    f[0, 0] = -w[4, 0]
-    f[0, 1] = -w[5, 0]
-    f[1, 0] = -w[6, 0]
-    f[1, 1] = -w[7, 0]
+    f[0, 0] = -w[ROW_R0X, 0]
+    f[0, 1] = -w[ROW_R0Z, 0]
+    f[1, 0] = -w[ROW_R1X, 0]
+    f[1, 1] = -w[ROW_R1Z, 0]
     for ii in range(1, ne):
         i = np.uint64(ii)
         p = i - np.uint64(1)
-        f[2 * i, 0] = w[4, p] - w[4, i]
-        f[2 * i, 1] = w[10, p] - w[5, i]
-        f[2 * i + 1, 0] = -w[8, p] - w[6, i]
-        f[2 * i + 1, 1] = -w[9, p] - w[7, i]
-    f[2 * ne, 0] = w[4, ne - 1]
-    f[2 * ne, 1] = w[10, ne - 1]
-    f[2 * ne + 1, 0] = -w[8, ne - 1]
-    f[2 * ne + 1, 1] = -w[9, ne - 1]
+        f[2 * i, 0] = w[ROW_R0X, p] - w[ROW_R0X, i]
+        f[2 * i, 1] = w[ROW_R2Z, p] - w[ROW_R0Z, i]
+        f[2 * i + 1, 0] = -w[ROW_R3X, p] - w[ROW_R1X, i]
+        f[2 * i + 1, 1] = -w[ROW_R3Z, p] - w[ROW_R1Z, i]
+    f[2 * ne, 0] = w[ROW_R0X, ne - 1]
+    f[2 * ne, 1] = w[ROW_R2Z, ne - 1]
+    f[2 * ne + 1, 0] = -w[ROW_R3X, ne - 1]
+    f[2 * ne + 1, 1] = -w[ROW_R3Z, ne - 1]
 
 
 @njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
 def _gather_rows_ale(f, w, ne):
-    """_gather_rows with the ALE rows of _ale_rows (w[22:30]) added in the same pass."""
-    f[0, 0] = w[22, 0] - w[4, 0]
-    f[0, 1] = w[26, 0] - w[5, 0]
-    f[1, 0] = w[23, 0] - w[6, 0]
-    f[1, 1] = w[27, 0] - w[7, 0]
+    """_gather_rows with the ALE rows of _ale_rows (w[ROW_ALE:ROW_ALE + 8]) added in the same
+    pass."""
+    f[0, 0] = w[ROW_ALE_X, 0] - w[ROW_R0X, 0]
+    f[0, 1] = w[ROW_ALE_Z, 0] - w[ROW_R0Z, 0]
+    f[1, 0] = w[ROW_ALE_X + 1, 0] - w[ROW_R1X, 0]
+    f[1, 1] = w[ROW_ALE_Z + 1, 0] - w[ROW_R1Z, 0]
     for ii in range(1, ne):
         i = np.uint64(ii)
         p = i - np.uint64(1)
-        f[2 * i, 0] = (w[4, p] - w[4, i]) + (w[22, i] + w[24, p])
-        f[2 * i, 1] = (w[10, p] - w[5, i]) + (w[26, i] + w[28, p])
-        f[2 * i + 1, 0] = (-w[8, p] - w[6, i]) + (w[23, i] + w[25, p])
-        f[2 * i + 1, 1] = (-w[9, p] - w[7, i]) + (w[27, i] + w[29, p])
-    f[2 * ne, 0] = w[4, ne - 1] + w[24, ne - 1]
-    f[2 * ne, 1] = w[10, ne - 1] + w[28, ne - 1]
-    f[2 * ne + 1, 0] = w[25, ne - 1] - w[8, ne - 1]
-    f[2 * ne + 1, 1] = w[29, ne - 1] - w[9, ne - 1]
+        f[2 * i, 0] = (w[ROW_R0X, p] - w[ROW_R0X, i]) + (w[ROW_ALE_X, i] + w[ROW_ALE_X + 2, p])
+        f[2 * i, 1] = (w[ROW_R2Z, p] - w[ROW_R0Z, i]) + (w[ROW_ALE_Z, i] + w[ROW_ALE_Z + 2, p])
+        f[2 * i + 1, 0] = ((-w[ROW_R3X, p] - w[ROW_R1X, i])
+                           + (w[ROW_ALE_X + 1, i] + w[ROW_ALE_X + 3, p]))
+        f[2 * i + 1, 1] = ((-w[ROW_R3Z, p] - w[ROW_R1Z, i])
+                           + (w[ROW_ALE_Z + 1, i] + w[ROW_ALE_Z + 3, p]))
+    f[2 * ne, 0] = w[ROW_R0X, ne - 1] + w[ROW_ALE_X + 2, ne - 1]
+    f[2 * ne, 1] = w[ROW_R2Z, ne - 1] + w[ROW_ALE_Z + 2, ne - 1]
+    f[2 * ne + 1, 0] = w[ROW_ALE_X + 3, ne - 1] - w[ROW_R3X, ne - 1]
+    f[2 * ne + 1, 1] = w[ROW_ALE_Z + 3, ne - 1] - w[ROW_R3Z, ne - 1]
 
 
 @njit(cache=True, **_FAST, error_model="numpy")
@@ -1087,40 +1153,41 @@ def _medium_by_position(q, v, P, I, lens, f):
     h = P[P_HW]
     rair = P[P_AIR_RHO]
     for k in range(na, ne):                     # body B, down from the junction
-        l = lens[1]
+        l = lens[W_LB]
         a, b = _crossing_xi(q, k, l, h)
         if a == 0.0 and b == 1.0:
             break
         # off: the buoyancy folded into its weight and the water drag of _drag
         _buoyancy_segment(q, k, l, 0.0, 1.0, -P[P_RHOW] * np.pi * P[P_DIAM] ** 2 / 4.0
                           * P[P_G] * l, f)
-        _drag_segment(q, v, k, l, lens[3], -ne, 0.0, 1.0, -P[P_RHOW], P[P_DIAM], P[P_WCDN],
-                      P[P_WCDT], f)
-        _split_element_loads(q, v, P, k, l, lens[3], -ne, a, b, f)
+        _drag_segment(q, v, k, l, lens[W_LDB], -ne, 0.0, 1.0, -P[P_RHOW], P[P_DIAM],
+                      P[P_WCDN], P[P_WCDT], f)
+        _split_element_loads(q, v, P, k, l, lens[W_LDB], -ne, a, b, f)
     for kk in range(na):                        # body A, up from the junction
         k = na - 1 - kk
-        l = lens[0]
+        l = lens[W_LA]
         a, b = _crossing_xi(q, k, l, h)
         if b <= a:
             break
         if rair > 0.0:                          # off: the air drag of _drag
-            _drag_segment(q, v, k, l, lens[2], 0, 0.0, 1.0, -rair, P[P_DIAM], P[P_ACDN],
+            _drag_segment(q, v, k, l, lens[W_LDA], 0, 0.0, 1.0, -rair, P[P_DIAM], P[P_ACDN],
                           P[P_ACDT], f)
-        _split_element_loads(q, v, P, k, l, lens[2], 0, a, b, f)
+        _split_element_loads(q, v, P, k, l, lens[W_LDA], 0, a, b, f)
 
 
 @njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
 def _split_loads(q, v, P, I, lens, f, w):
     """Conventional reference (one body, fixed mesh; DESIGN §2.5): buoyancy and water drag on
     the part of each element below the water line, air drag on the rest, by quadrature split
-    at the crossing.  The parts go to w[20, k], w[21, k] for the added mass of _split_mass."""
+    at the crossing.  The parts go to w[ROW_WET_FROM, k], w[ROW_WET_TO, k] for the added mass of
+    _split_mass."""
     ne = I[I_NA]
-    l = lens[0]
+    l = lens[W_LA]
     h = P[P_HW]
     for k in range(ne):
         a, b = _submerged_interval(q, k, l, h)
-        w[20, k] = a
-        w[21, k] = b
+        w[ROW_WET_FROM, k] = a
+        w[ROW_WET_TO, k] = b
         _split_element_loads(q, v, P, k, l, 0.0, 0, a, b, f)
 
 
@@ -1128,19 +1195,20 @@ def _split_loads(q, v, P, I, lens, f, w):
 def _split_mass(P, I, W, w, mass):
     """Conventional reference: M(t) = Σ m Tᵀ (M̄ + C_a (ρ_w/ρ) ∫_a^b SᵀS dξ) T + payload, with
     the wet part [a, b] of each element from _split_loads; refactorised at every evaluation
-    (the cost the VB-VFE split avoids).  Keeps the original top row in W[16:20]."""
+    (the cost the VB-VFE split avoids).  Keeps the original top row in
+    W[W_TOP_ROW:W_TOP_ROW + 4]."""
     ne = I[I_NA]
     n = 2 * (ne + 1)
-    l = W[0]
+    l = W[W_LA]
     m = P[P_RHOA] * l
     ratio = (P[P_RHOA_B] - P[P_RHOA]) / P[P_RHOA]       # C_a ρ_w A / (ρ A)
-    mb = mass[:, 11:15]
+    mb = mass[:, M_BAND:M_BAND + 4]
     for i in range(n):
         for j in range(4):
             mb[i, j] = 0.0
     for k in range(ne):
-        a = w[20, k]
-        b = w[21, k]
+        a = w[ROW_WET_FROM, k]
+        b = w[ROW_WET_TO, k]
         i0 = 2 * k
         for r in range(4):
             tr = l if (r & 1) else 1.0
@@ -1161,7 +1229,7 @@ def _split_mass(P, I, W, w, mass):
     if I[I_BOTTOM] == BOTTOM_PAYLOAD:
         mb[ib, 0] += P[P_MP]
     for j in range(4):
-        W[16 + j] = mb[j, j]                     # M[0, j] = M[j, 0]
+        W[W_TOP_ROW + j] = mb[j, j]              # M[0, j] = M[j, 0]
     mb[0, 0] = 1.0
     for j in range(1, 4):
         mb[j, j] = 0.0
@@ -1240,11 +1308,11 @@ def _element_forces(q, v, P, I, lens, f, tension, w, ale):
     paper = I[I_AXIAL] == AXIAL_PAPER
     slack = 1.0 if I[I_SLACK] else 0.0
     damp = P[P_DAMP]
-    _node_arrays(q, w, 0, ne + 1)
+    _node_arrays(q, w, ROW_Q, ne + 1)
     if ale or damp > 0.0:                        # v's node arrays: ALE terms and damping
-        _node_arrays(v, w, 16, ne + 1)
+        _node_arrays(v, w, ROW_V, ne + 1)
     water = I[I_WATER] == WATER_BODY_B
-    la = lens[0]
+    la = lens[W_LA]
     nv = 0.0
     if damp > 0.0:
         # Kelvin–Voigt on the mean strain rate of the line, ε̄̇ = Σ ṡ / L over its taut
@@ -1253,9 +1321,9 @@ def _element_forces(q, v, P, I, lens, f, tension, w, ale):
         # set the explicit step).  Over L, not over the taut length: one element taut in a
         # slack line is then damped by c/L, not as a dashpot c/l of its own (that is a
         # 4c/(ρA l²) rate, 20× above RK4's step on the snap)
-        rate = _stretch_rate(w, 0, na, la, lens[2], paper, slack)
+        rate = _stretch_rate(w, 0, na, la, lens[W_LDA], paper, slack)
         if ne > na:
-            rate += _stretch_rate(w, na, ne, lens[1], lens[3], paper, slack)
+            rate += _stretch_rate(w, na, ne, lens[W_LB], lens[W_LDB], paper, slack)
         # an explicit step holds c to what it can take (_damping_limit, once a step)
         if lens[W_STEP] > 0.0:
             damp = lens[W_DAMP]
@@ -1263,12 +1331,12 @@ def _element_forces(q, v, P, I, lens, f, tension, w, ale):
     else:
         _axial_lengths(w, 0, na, la, paper)
         if ne > na:
-            _axial_lengths(w, na, ne, lens[1], paper)
+            _axial_lengths(w, na, ne, lens[W_LB], paper)
     _axial_rows(w, 0, na, la, ea, eil, rhoa * la * g, tension, nv, slack)
     if curv:
         _curvature_rows(w, 0, na, la, ei)
     if ne > na:
-        lb = lens[1]
+        lb = lens[W_LB]
         # body B in water: buoyancy ρ_w A g folded into its weight
         area = np.pi * P[P_DIAM] ** 2 / 4.0
         mgb = lb * g * (rhoa - (P[P_RHOW] * area if water else 0.0))
@@ -1278,27 +1346,28 @@ def _element_forces(q, v, P, I, lens, f, tension, w, ale):
     if ale:
         # a body at rest (l̇ = 0) gives r = 0: zero rows
         ma = rhoa * la
-        _ale_rows(w, 0, 0, na, 0, la, lens[2], ma)
-        _ale_rows(w, 1, 0, na, 0, la, lens[2], ma)
+        _ale_rows(w, 0, 0, na, 0, la, lens[W_LDA], ma)
+        _ale_rows(w, 1, 0, na, 0, la, lens[W_LDA], ma)
         if ne > na:
-            mb = P[P_RHOA_B] * lens[1]
-            _ale_rows(w, 0, na, ne, na - ne, lens[1], lens[3], mb)
-            _ale_rows(w, 1, na, ne, na - ne, lens[1], lens[3], mb)
+            mb = P[P_RHOA_B] * lens[W_LB]
+            _ale_rows(w, 0, na, ne, na - ne, lens[W_LB], lens[W_LDB], mb)
+            _ale_rows(w, 1, na, ne, na - ne, lens[W_LB], lens[W_LDB], mb)
         _gather_rows_ale(f, w, ne)
     else:
         _gather_rows(f, w, ne)
     if I[I_WATER] == WATER_SPLIT:
         _split_loads(q, v, P, I, lens, f, w)
     elif P[P_AIR_RHO] > 0.0:
-        _drag(q, v, 0, na, la, lens[2], 0, P[P_AIR_RHO], P[P_DIAM], P[P_ACDN], P[P_ACDT], f)
+        _drag(q, v, 0, na, la, lens[W_LDA], 0, P[P_AIR_RHO], P[P_DIAM], P[P_ACDN], P[P_ACDT], f)
     if ne > na:
-        lb = lens[1]
+        lb = lens[W_LB]
         if water:
-            _drag(q, v, na, ne, lb, lens[3], -ne, P[P_RHOW], P[P_DIAM], P[P_WCDN], P[P_WCDT], f)
+            _drag(q, v, na, ne, lb, lens[W_LDB], -ne, P[P_RHOW], P[P_DIAM], P[P_WCDN], P[P_WCDT],
+                  f)
             _medium_by_position(q, v, P, I, lens, f)
         elif P[P_AIR_RHO] > 0.0:
-            _drag(q, v, na, ne, lb, lens[3], -ne, P[P_AIR_RHO], P[P_DIAM], P[P_ACDN], P[P_ACDT],
-                  f)
+            _drag(q, v, na, ne, lb, lens[W_LDB], -ne, P[P_AIR_RHO], P[P_DIAM], P[P_ACDN],
+                  P[P_ACDT], f)
     if I[I_BOTTOM] == BOTTOM_PAYLOAD:
         f[2 * ne, 1] -= P[P_MP] * g
         _payload_forces(q, v, P, I, f)
@@ -1317,7 +1386,7 @@ def _vfe_velocity_terms(q, v, P, I, lens, f, ra, rb):
     ne = na + I[I_NB]
     ja = 2 * na
     if ne > na and ra != rb:
-        lb = lens[1]
+        lb = lens[W_LB]
         for c in range(2):
             d0 = (rb - ra) * v[ja, c]
             d1 = 3.0 * (rb - ra) * v[ja + 1, c] + (rb * rb - ra * ra) * q[ja + 1, c]
@@ -1341,8 +1410,9 @@ def _ale_rows(w, c, k0, k1, j0, l, ld, m):
     m (C1 − C1ᵀ) ė + m C2 e with C1 = ∫ c Sᵀ S_ξ, C2 = ∫ c² S_ξᵀ S_ξ (the terms in ṁ and Ċ1
     cancel for a constant α).
     Here: the rows of direction c (x: 0, z: 1) of the elements [k0, k1) of one body into
-    w[22+4c:26+4c] (the slope rows already × l; gathered by _gather_rows_ale), from the node
-    arrays of q in w[0:4] and of v in w[16:20]; j = j0 + (k − k0).  Per element the matrices
+    w[ROW_ALE+4c:ROW_ALE+4c+4] (the slope rows already × l; gathered by _gather_rows_ale), from
+    the node arrays of q in w[ROW_Q:ROW_Q + 4] and of v in w[ROW_V:ROW_V + 4];
+    j = j0 + (k − k0).  Per element the matrices
     r (j CA0 + CA1) (antisymmetric: 6 entries, a..) and r² (j² CB0 + 2 j CB1 + CB2) (b..) are
     formed from their integer entries (420 × the matrices of element.CONV_A, CONV_B: the
     equivalence test checks them); rows 0 and 2 of the CB matrices are opposite, so their
@@ -1370,21 +1440,21 @@ def _ale_rows(w, c, k0, k1, j0, l, ld, m):
         b13 = cb * (-14.0 * jj - 14.0 * j - 6.0)
         b33 = cb * (56.0 * jj + 84.0 * j + 36.0)
         # e = (r_k, l r'_k, r_k+1, l r'_k+1), ė = (v_k, l̇ r'_k + l v'_k, …) of direction c
-        e1 = l * w[2 + c, k]
-        e3 = l * w[2 + c, k1u]
-        s = w[c, k] - w[c, k1u]
-        d0 = w[16 + c, k]
-        d1 = ld * w[2 + c, k] + l * w[18 + c, k]
-        d2 = w[16 + c, k1u]
-        d3 = ld * w[2 + c, k1u] + l * w[18 + c, k1u]
+        e1 = l * w[ROW_XS + c, k]
+        e3 = l * w[ROW_XS + c, k1u]
+        s = w[ROW_X + c, k] - w[ROW_X + c, k1u]
+        d0 = w[ROW_VX + c, k]
+        d1 = ld * w[ROW_XS + c, k] + l * w[ROW_VXS + c, k]
+        d2 = w[ROW_VX + c, k1u]
+        d3 = ld * w[ROW_XS + c, k1u] + l * w[ROW_VXS + c, k1u]
         g0 = a01 * d1 + a02 * d2 + a03 * d3 + (b00 * s + b01 * e1 + b03 * e3)
         g1 = -a01 * d0 + a12 * d2 + a13 * d3 + (b01 * s + b11 * e1 + b13 * e3)
         g2 = -a02 * d0 - a12 * d1 + a23 * d3 - (b00 * s + b01 * e1 + b03 * e3)
         g3 = -a03 * d0 - a13 * d1 - a23 * d2 + (b03 * s + b13 * e1 + b33 * e3)
-        w[22 + 4 * c, k] = g0
-        w[23 + 4 * c, k] = l * g1
-        w[24 + 4 * c, k] = g2
-        w[25 + 4 * c, k] = l * g3
+        w[ROW_ALE + 4 * c, k] = g0
+        w[ROW_ALE + 1 + 4 * c, k] = l * g1
+        w[ROW_ALE + 2 + 4 * c, k] = g2
+        w[ROW_ALE + 3 + 4 * c, k] = l * g3
 
 
 @njit(cache=True, **_FAST, error_model="numpy")
@@ -1393,21 +1463,22 @@ def _accel(t, q, v, a, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work
     """a <- q̈ at time t; writes the prescribed rows of q and v (top, pinned bottom) and
     react <- the force the tether exerts on the top support.
     mass (n, 15): the constant mass-matrix structures (factors, Z or X, w; see _mass_solve);
-    work (30, n) is scratch.  W: [0:7] body lengths (see _body_lengths), [16:20] the mass row of the top
-    position, [24:36] top position/velocity/acceleration, [40:56] junction scratch."""
+    work (NW_ROWS, n) is scratch.  W: [W_LA:W_ALPHA + 1] body lengths (see _body_lengths),
+    [W_TOP_ROW:W_TOP_ROW + 4] the mass row of the top position, W_TOP_R, W_TOP_V, W_TOP_A
+    top position/velocity/acceleration, [W_JA:W_XJ + 4] junction scratch."""
     ne = I[I_NA] + I[I_NB]
     nd = q.shape[1]
     _body_lengths(t, P, I, sch_t, sch_la, sch_alpha, W)
-    la = W[0]
-    W[16] = la * P[P_J + 9]                         # M[0, 0:4] = l_A (D M̄_A D)[0, 0:4]
-    W[17] = la * la * P[P_J + 10]
-    W[18] = la * P[P_J + 11]
-    W[19] = la * la * P[P_J + 12]
-    _top_motion(t, tr_t, tr_c, W, 24)
+    la = W[W_LA]
+    W[W_TOP_ROW] = la * P[P_TOP_ROW]                # M[0, 0:4] = l_A (D M̄_A D)[0, 0:4]
+    W[W_TOP_ROW + 1] = la * la * P[P_TOP_ROW + 1]
+    W[W_TOP_ROW + 2] = la * P[P_TOP_ROW + 2]
+    W[W_TOP_ROW + 3] = la * la * P[P_TOP_ROW + 3]
+    _top_motion(t, tr_t, tr_c, W, W_TOP_R)
     ib = 2 * ne
     for c in range(nd):
-        q[0, c] = W[24 + c]
-        v[0, c] = W[28 + c]
+        q[0, c] = W[W_TOP_R + c]
+        v[0, c] = W[W_TOP_V + c]
     pinned = I[I_BOTTOM] == BOTTOM_PINNED
     if pinned:
         q[ib, 0] = P[P_BX]
@@ -1416,22 +1487,22 @@ def _accel(t, q, v, a, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work
             v[ib, c] = 0.0
     # the VFE terms (a body of changing length; one body never changes): the ALE rows in
     # the force pass, ȳ in the mass solve's passes (see _vfe_velocity_terms)
-    vfe = W[2] != 0.0 or W[3] != 0.0
+    vfe = W[W_LDA] != 0.0 or W[W_LDB] != 0.0
     _element_forces(q, v, P, I, W, a, tension, work, vfe and I[I_VFE] == VFE_ALE)
     split = I[I_WATER] == WATER_SPLIT
     if split:
         _split_mass(P, I, W, work, mass)
     ra = rb = 0.0
     if vfe:
-        ra = W[2] / W[0]
-        rb = W[3] / W[1] if I[I_NB] > 0 else 0.0
+        ra = W[W_LDA] / W[W_LA]
+        rb = W[W_LDB] / W[W_LB] if I[I_NB] > 0 else 0.0
         _vfe_velocity_terms(q, v, P, I, W, a, ra, rb)
     for c in range(nd):
         # solved for z = q̈ + ȳ: prescribed rows hold a_p + ȳ_p
-        ac = W[32 + c] + _ybar(q, v, 0, c, ra)
+        ac = W[W_TOP_A + c] + _ybar(q, v, 0, c, ra)
         react[c] = a[0, c]                      # completed after the solve
         for j in range(1, 4):                   # prescribed top acceleration moved right
-            a[j, c] -= W[16 + j] * ac
+            a[j, c] -= W[W_TOP_ROW + j] * ac
         a[0, c] = ac
         if pinned:
             a[ib, c] = _ybar(q, v, ib, c, rb)
@@ -1443,7 +1514,7 @@ def _accel(t, q, v, a, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work
         # F_0 − (M ȳ)_0 − Σ M[0, j] q̈_j = F_0 − Σ M[0, j] z_j, z = q̈ + ȳ (rows 0..3: body A)
         s = react[c]
         for j in range(4):
-            s -= W[16 + j] * (a[j, c] + _ybar(q, v, j, c, ra))
+            s -= W[W_TOP_ROW + j] * (a[j, c] + _ybar(q, v, j, c, ra))
         react[c] = s
 
 
@@ -1455,10 +1526,10 @@ def _nominal_dt(t, P, I, W):
         return P[P_DT0]
     if mode == STEP_COURANT:
         # a constant Courant number: the step follows the shortest element of either body
-        return P[P_DT0] * min(W[0], W[1]) / P[P_LC]
-    la = W[4]
-    lb = W[5]
-    alpha = W[6]
+        return P[P_DT0] * min(W[W_LA], W[W_LB]) / P[P_LC]
+    la = W[W_LEN_A]
+    lb = W[W_LEN_B]
+    alpha = W[W_ALPHA]
     dts = P[P_DTSTAR]
     trf = P[P_TRF]
     if mode == STEP_REANCHORED:
@@ -1557,7 +1628,7 @@ def _sigma_star(P, I, W):
     g = P[P_G]
     if g <= 0.0:
         return np.nan
-    la, lb, alpha = W[4], W[5], W[6]
+    la, lb, alpha = W[W_LEN_A], W[W_LEN_B], W[W_ALPHA]
     if la <= lb:
         ls, ls0, als = la, P[P_LA0], alpha
     else:
@@ -1606,8 +1677,8 @@ def _unphysical(q, v, P, I, W, tension, limit):
     worst = 0.0
     for k in range(ne + 1):
         # the material's speed: a VFE node slides along it at ṡ = l̇ j (j from the body's
-        # fixed end; W[2], W[3] the bodies' l̇ of the last right-hand side)
-        slide = W[2] * k if k <= na else W[3] * (k - ne)
+        # fixed end; W[W_LDA], W[W_LDB] the bodies' l̇ of the last right-hand side)
+        slide = W[W_LDA] * k if k <= na else W[W_LDB] * (k - ne)
         sp = 0.0
         for c in range(nd):
             u = v[2 * k, c] - slide * q[2 * k + 1, c]
@@ -1655,7 +1726,7 @@ def _top_power(react, W, nd):
     velocity, both of the last right-hand side."""
     pw = 0.0
     for c in range(nd):
-        pw -= react[c] * W[28 + c]
+        pw -= react[c] * W[W_TOP_V + c]
     return pw
 
 
@@ -1718,7 +1789,7 @@ def _advance(t, q, v, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work,
         ts = sample_t[s]
         while ts - t > 1e-12 * (1.0 + abs(ts)):
             _body_lengths(t, P, I, sch_t, sch_la, sch_alpha, W)
-            if W[4] <= 0.0 or (I[I_NB] > 0 and W[5] <= 0.0):
+            if W[W_LEN_A] <= 0.0 or (I[I_NB] > 0 and W[W_LEN_B] <= 0.0):
                 return STATUS_BODY_VANISHED, t, s, nsteps
             # every 64 steps and at every sample (below): a blow-up grows by orders of
             # magnitude in far fewer steps than it takes to overflow, and a check every step
@@ -1790,9 +1861,9 @@ def _advance(t, q, v, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work,
             out_ten[s, k] = tension[k]
         for c in range(nd):
             out_top[s, c] = react[c]
-        out_bnd[s, 0] = W[4]
-        out_bnd[s, 1] = W[5]
-        out_bnd[s, 2] = W[6]
+        out_bnd[s, 0] = W[W_LEN_A]
+        out_bnd[s, 1] = W[W_LEN_B]
+        out_bnd[s, 2] = W[W_ALPHA]
         out_bnd[s, 3] = _sigma_star(P, I, W)
         out_bnd[s, 4] = h
         # the junction's height above the water line: where the model's media part (0 with
@@ -1832,8 +1903,8 @@ def _energy(t, q, v, P, I, sch_t, sch_la, sch_alpha, W, out):
     water = I[I_WATER] == WATER_BODY_B
     buoy = P[P_RHOW] * np.pi * P[P_DIAM] ** 2 / 4.0 if water else 0.0
     for k in range(ne):
-        l = W[0] if k < na else W[1]
-        ld = W[2] if k < na else W[3]
+        l = W[W_LA] if k < na else W[W_LB]
+        ld = W[W_LDA] if k < na else W[W_LDB]
         m = rhoa * l if k < na else P[P_RHOA_B] * l         # inertia, with added mass in B
         mw = rhoa * l if k < na else (rhoa - buoy) * l      # weight, less buoyancy in B
         j = float(k if k < na else k - ne)
@@ -1929,20 +2000,21 @@ def ga_coefficients(rho_inf):
 @njit(cache=True, **_FAST, error_model="numpy")
 def _split_mass_band(band, mass):
     """band += the mass matrix of the conventional reference across the water line, as the
-    last right-hand side assembled it (_split_mass: mass[:, 11:15], the scalar lower band
-    with the prescribed rows' couplings removed, payload included), per direction."""
+    last right-hand side assembled it (_split_mass: mass[:, M_BAND:M_BAND + 4], the scalar
+    lower band with the prescribed rows' couplings removed, payload included), per direction."""
     n = mass.shape[0]
     for i in range(n):
         for j in range(min(i, 3) + 1):
             for c in range(2):
-                band[2 * i + c, 2 * j] += mass[i, 11 + j]
+                band[2 * i + c, 2 * j] += mass[i, M_BAND + j]
 
 
 @njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
 def _ga_matrix(q, v, P, I, W, work, mass, bp, gp, band):
     """band (2n, 8) <- the lower band of M̃ + β' K + γ' C (see above) at (q, v), with identity
-    rows and columns for the prescribed unknowns.  W[0:4] the body lengths and rates; work
-    and mass as the last right-hand side left them (the wet intervals, the split mass)."""
+    rows and columns for the prescribed unknowns.  W[W_LA:W_LDB + 1] the body lengths and
+    rates; work and mass as the last right-hand side left them (the wet intervals, the split
+    mass)."""
     nd = band.shape[0]
     na = I[I_NA]
     ne = na + I[I_NB]
@@ -1955,7 +2027,7 @@ def _ga_matrix(q, v, P, I, W, work, mass, bp, gp, band):
     water = I[I_WATER] == WATER_BODY_B
     split = I[I_WATER] == WATER_SPLIT
     for k in range(ne):
-        l = W[0] if k < na else W[1]
+        l = W[W_LA] if k < na else W[W_LB]
         m = 0.0 if split else (P[P_RHOA] if k < na else P[P_RHOA_B]) * l
         i0 = 2 * k
         # e = D q per direction, u = K̄_l e, s² = Σ eᵀ K̄_l e
@@ -1983,7 +2055,7 @@ def _ga_matrix(q, v, P, I, W, work, mass, bp, gp, band):
         # lumped drag damping: ρ C_dn D l |v| shared by the two nodes' positions
         wet = 1.0 if (water and k >= na) else 0.0
         if I[I_WATER] == WATER_SPLIT:
-            wet = max(work[21, k] - work[20, k], 0.0)
+            wet = max(work[ROW_WET_TO, k] - work[ROW_WET_FROM, k], 0.0)
         cdn = wet * P[P_RHOW] * P[P_WCDN] + (1.0 - wet) * P[P_AIR_RHO] * P[P_ACDN]
         sp = 0.0
         for c in range(2):
@@ -2134,14 +2206,14 @@ def _mass_product(P, I, W, mass, g, r):
     if I[I_WATER] == WATER_SPLIT:             # the split band (payload in it)
         for i in range(n):
             for j in range(min(i, 3) + 1):
-                mij = mass[i, 11 + j]
+                mij = mass[i, M_BAND + j]
                 for c in range(2):
                     r[i, c] += mij * g[i - j, c]
                     if j > 0:
                         r[i - j, c] += mij * g[i, c]
         return
     for k in range(ne):
-        l = W[0] if k < na else W[1]
+        l = W[W_LA] if k < na else W[W_LB]
         m = (P[P_RHOA] if k < na else P[P_RHOA_B]) * l
         i0 = 2 * k
         for a in range(4):
@@ -2246,8 +2318,8 @@ def _ga_step(t, h, q, v, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, wo
             r[ib, 1] = gb1
         _band_solve(fac, r)
         err = 0.0
-        lim_a = tolx / W[0]                       # the body lengths at t + h (_accel)
-        lim_b = tolx / W[1]
+        lim_a = tolx / W[W_LA]                    # the body lengths at t + h (_accel)
+        lim_b = tolx / W[W_LB]
         for i in range(n):
             lim = (lim_a if i < ja else lim_b) if (i & 1) else tolx
             for c in range(2):
@@ -2293,8 +2365,8 @@ def _ga_step(t, h, q, v, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, wo
             an[i, c] = anew
             qdd[i, c] = x[i, c]
     for c in range(2):                            # the prescribed rows exactly
-        q[0, c] = W[24 + c]
-        v[0, c] = W[28 + c]
+        q[0, c] = W[W_TOP_R + c]
+        v[0, c] = W[W_TOP_V + c]
     if pinned:
         q[ib, 0] = P[P_BX]
         q[ib, 1] = P[P_BZ]

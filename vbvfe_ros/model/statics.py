@@ -14,10 +14,10 @@ def _free_rows(tether):
 
 def static_residual(tether, q):
     """Generalised static force on every row of q (zero at equilibrium), α and velocities 0."""
-    lens = np.zeros(64)
+    lens = np.zeros(K.NW)
     K._body_lengths(tether.t, tether.P, tether.I, tether.sch_t, tether.sch_la, tether.sch_alpha,
                     lens)
-    lens[2] = lens[3] = 0.0
+    lens[K.W_LDA] = lens[K.W_LDB] = 0.0
     f = np.zeros_like(q)
     K._element_forces(q, np.zeros_like(q), tether.P, tether.I, lens, f, tether.tension,
                       tether.work, False)

@@ -275,8 +275,8 @@ class Tether:
         self.t = 0.0
         self.q = np.zeros((n, ND))
         self.v = np.zeros((n, ND))
-        self.W = np.zeros(64)
-        self.work = np.zeros((36, n))     # scratch of the force kernel
+        self.W = np.zeros(K.NW)
+        self.work = np.zeros((K.NW_ROWS, n))   # scratch of the force kernel
         self.mass = _mass_structures(self)
         self.tension = np.zeros(self.n_elements)
         self.react = np.zeros(ND)
@@ -373,7 +373,8 @@ class Tether:
     def top_motion(self, t):
         out = np.zeros(12)
         K._top_motion(t, self.tr_t, self.tr_c, out, 0)
-        return out[0:2].copy(), out[4:6].copy(), out[8:10].copy()
+        return (out[0:2].copy(), out[K.TOP_V:K.TOP_V + 2].copy(),
+                out[K.TOP_A:K.TOP_A + 2].copy())
 
     # --- geometry -----------------------------------------------------------------------
     def body_lengths(self, t=None):
@@ -381,7 +382,7 @@ class Tether:
         w = np.zeros(7)
         K._body_lengths(self.t if t is None else t, self.P, self.I, self.sch_t, self.sch_la,
                         self.sch_alpha, w)
-        return w[4], w[5], w[6]
+        return w[K.W_LEN_A], w[K.W_LEN_B], w[K.W_ALPHA]
 
     def node_arclength(self, t=None):
         """Unstretched arc length of every node from the top (material coordinate now)."""
@@ -577,7 +578,7 @@ class Tether:
 
     def nominal_step(self):
         """The step (s) the integrator takes from now (before it is fitted to the samples)."""
-        w = np.zeros(64)
+        w = np.zeros(K.NW)
         K._body_lengths(self.t, self.P, self.I, self.sch_t, self.sch_la, self.sch_alpha, w)
         return float(K._nominal_dt(self.t, self.P, self.I, w))
 
@@ -624,7 +625,7 @@ class Tether:
         energies of the axial and bending forms in use, gravity (K._energy)."""
         out = np.zeros(4)
         K._energy(self.t, self.q, self.v, self.P, self.I, self.sch_t, self.sch_la,
-                  self.sch_alpha, np.zeros(64), out)
+                  self.sch_alpha, np.zeros(K.NW), out)
         return out
 
 
@@ -649,7 +650,7 @@ def _lower_band(m):
 def _mass_structures(tether):
     """The constant data of the mass solve (see _kernels._mass_solve): factors of each body's
     unit-length interior block, Z = M̄_ii⁻¹ M̄_ij, the payload column w = M̄_ii⁻¹ e, and the
-    2x2 Schur parts S̄ = M̄_jj − M̄_ji Z in P[P_J:]; I[I_JA] = first junction row (or -1).
+    2x2 Schur parts S̄ = M̄_jj − M̄_ji Z in P[P_SA], P[P_SB]; I[I_JA] = first junction row (or -1).
     Two bodies without a payload: body B's factors bottom-up and, in place of Z, X = L⁻¹ M̄_ij
     on the two rows of each body next to the junction (_kernels._mass_solve_twisted)."""
     P, I = tether.P, tether.I
@@ -659,9 +660,9 @@ def _mass_structures(tether):
     pinned = I[K.I_BOTTOM] == K.BOTTOM_PINNED
     payload = I[K.I_BOTTOM] == K.BOTTOM_PAYLOAD
     ib = n - 2                                    # the bottom position row
-    mass = np.zeros((n, 15))                      # [11:15]: the assembled band (split water)
+    mass = np.zeros((n, K.M_COLS))                # [M_BAND:]: the assembled band (split water)
     ma = _unit_mass(na, rhoa)
-    P[K.P_J + 9:K.P_J + 13] = ma[0, :4]          # the top row before it becomes prescribed
+    P[K.P_TOP_ROW:K.P_TOP_ROW + 4] = ma[0, :4]    # the top row before it becomes prescribed
     if nb == 0:
         blocks = [(0, n, ma, None)]
         I[K.I_JA] = -1
@@ -692,18 +693,19 @@ def _mass_structures(tether):
         order = np.arange(m)[::-1] if (twisted and b == 1) else np.arange(m)
         fac = np.zeros((m, 7))
         K._factor(_lower_band(mii[np.ix_(order, order)]), fac, 0, m)
-        mass[r0 + order, :7] = fac
+        mass[r0 + order, K.M_FAC:K.M_FAC + 7] = fac
         if payload and r1 == n:                   # (not twisted: the order is top-down)
             e = np.zeros(m)
             e[ib - r0] = 1.0
             w = np.linalg.solve(mii, e)
-            mass[r0:r1, 10] = w
-            P[K.P_J + 6] = w[ib - r0]
+            mass[r0:r1, K.M_W] = w
+            P[K.P_GAMMA] = w[ib - r0]
         if mij is None:
             continue
         z = np.linalg.solve(mii, mij)
         s = jj[b] - mij.T @ z
-        P[K.P_J + 3 * b:K.P_J + 3 * b + 3] = s[0, 0], s[0, 1], s[1, 1]
+        ps = (K.P_SA, K.P_SB)[b]
+        P[ps:ps + 3] = s[0, 0], s[0, 1], s[1, 1]
         if twisted:
             # X = L⁻¹ M̄_ij (unit lower L of the ordered block): nonzero on its last two
             # rows, the two next to the junction
@@ -712,11 +714,11 @@ def _mass_structures(tether):
                 idx = np.arange(j, m)
                 low[idx, idx - j] = fac[idx, 2 + j]
             x = scipy.linalg.solve_triangular(low, mij[order], lower=True, unit_diagonal=True)
-            mass[r0 + order[-2:], 8:10] = x[-2:]
+            mass[r0 + order[-2:], K.M_Z:K.M_Z + 2] = x[-2:]
             continue
-        mass[r0:r1, 8:10] = z
+        mass[r0:r1, K.M_Z:K.M_Z + 2] = z
         if payload and r1 == n:
-            P[K.P_J + 7:K.P_J + 9] = z[ib - r0]
+            P[K.P_ZETA:K.P_ZETA + 2] = z[ib - r0]
     return mass
 
 
