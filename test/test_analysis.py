@@ -130,7 +130,9 @@ def test_a_sweep_with_no_elements_is_refused_in_one_line(tmp_path, capsys):
 
 def test_the_sweep_on_a_dask_cluster_gives_what_the_local_pool_gives():
     """The same small grid on a Dask cluster (a local one: a scheduler and two worker
-    processes on this machine, reached by its address, as a remote one would be)."""
+    processes on this machine, reached by its address, as a remote one would be), to
+    round-off: a kernel compiled in this process and one its workers load from numba's cache
+    differ in their last bits (2e-10 of ε* here)."""
     distributed = pytest.importorskip("distributed")
     from vbvfe_ros.analysis.sweep import run_sweep
     grid = ([0.2], [0.3])
@@ -138,8 +140,9 @@ def test_the_sweep_on_a_dask_cluster_gives_what_the_local_pool_gives():
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
                                   dashboard_address=None) as cluster:
         remote = run_sweep(*grid, scheduler=cluster.scheduler_address)
-    assert [p["eps_star"] for p in remote["points"]] == [p["eps_star"] for p in local["points"]]
-    assert remote["slope"] == local["slope"]
+    np.testing.assert_allclose([p["eps_star"] for p in remote["points"]],
+                               [p["eps_star"] for p in local["points"]], rtol=1e-8, atol=0)
+    np.testing.assert_allclose(remote["slope"], local["slope"], rtol=1e-8)
 
 
 def test_a_recording_through_the_birth_of_body_b_analyses_against_the_reference(tmp_path):

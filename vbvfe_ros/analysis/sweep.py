@@ -8,7 +8,11 @@ import numpy as np
 
 from ..model import Tether, TetherParams, straight
 
-MODEL_ONE = dict(length=10.0, diameter=1e-3, density=1780.0, youngs_modulus=1.3e9)
+#: the paper's model I: its elastic beam (compression: true).  With a tether's default, a line
+#: that goes slack, the free end's elements flip between slack and taut on the last bit: one
+#: point's ε* was 0.016 % or 0.041 % as the kernels came compiled afresh or from the cache
+MODEL_ONE = dict(length=10.0, diameter=1e-3, density=1780.0, youngs_modulus=1.3e9,
+                 compression=True)
 
 
 def _model(elements, alpha, axial, dt, vfe):
