@@ -3,6 +3,7 @@ payload ringing on its line, and runs that go wrong.  Each asserts a physical fa
 closed form, a conventional reference or a fine-step run of the same model, over the whole
 run; the scenes are what a user writes (fluorocarbon line 10 m, 1 mm, payload 0.5 kg)."""
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -403,6 +404,23 @@ def test_the_energy_guard_counts_the_work_at_the_top():
         assert work > 1.0                       # the drone lifts and swings its payload
         gained = sim.tether.energy().sum() - e0 - work
         assert abs(gained) < 1e-2 * work, (integrator, gained, work)
+
+
+SCENARIOS = sorted(p.name for p in (Path(__file__).parent.parent / "config" / "scenarios")
+                   .glob("*.yaml"))
+
+
+@pytest.mark.parametrize("name", SCENARIOS)
+def test_every_shipped_scenario_runs_its_first_quarter_second_with_no_guard_tripping(name):
+    """The shipped scenarios as they are, for 0.25 s: status ok.  The energy guard once held
+    the paper's weightless model II (a beam released from a sine deflection, 1.7e-4 J of
+    strain energy) to an absolute 1e-9 J and stopped it at t = 0.17 s."""
+    from vbvfe_ros.scenario import load_scenario
+    d = load_scenario(Path(__file__).parent.parent / "config" / "scenarios" / name).to_dict()
+    d["duration"] = 0.25
+    sim, out = _run(d)
+    assert sim.status == "ok", (name, sim.tether.failure)
+    assert np.isfinite(out.positions).all()
 
 
 @pytest.mark.parametrize("integrator", ["rk4", "generalized-alpha"])

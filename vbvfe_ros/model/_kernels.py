@@ -113,9 +113,14 @@ GUARD_ENERGY = 4
 W_E_REF, W_E_WORK, W_E_POWER, W_E_SET, W_E_STEPS, W_E_T0 = 9, 10, 12, 13, 14, 15
 # W[W_E_OUT:W_E_OUT + 4]: _energy's output
 W_E_OUT = 20
+# W slot: the largest kinetic + strain + bending energy the guard has seen since W[W_E_T0]
+W_E_MAX = 11
 # the guard looks every ENERGY_EVERY explicit steps (_energy costs ~10 axial passes) or
 # ENERGY_EVERY_GA generalized-α steps, and trips at a gain above ENERGY_GAIN_MAX × (the
-# weight of line and payload × L + the work at the top)
+# weight of line and payload × L + the largest kinetic, strain and bending energy seen + the
+# work at the top): a scale of the line's own, so that a weightless line released from a
+# deflection (the paper's model II) is held to its own energy, not to round-off (1e-9 J
+# tripped it at t = 0.17 s)
 ENERGY_EVERY, ENERGY_EVERY_GA = 256, 16
 ENERGY_GAIN_MAX = 0.05
 # W slot: the explicit step being taken (0: implicit, or none), for the damping's limit
@@ -1734,10 +1739,14 @@ def _top_power(react, W, nd):
 def _energy_gained(t, q, v, P, I, sch_t, sch_la, sch_alpha, W, react):
     """The energy guard: True (and the guard's slots set) when the line's energy has grown
     by more than ENERGY_GAIN_MAX × (its scale + |work at the top|) beyond the work done at the
-    top since W[W_E_T0]; with W[W_E_SET] = 0 it starts counting from the state now."""
+    top since W[W_E_T0]; with W[W_E_SET] = 0 it starts counting from the state now.  The
+    scale: the weight of line and payload × L, and the largest kinetic, strain and bending
+    energy seen since then (W[W_E_MAX])."""
     _energy(t, q, v, P, I, sch_t, sch_la, sch_alpha, W, W[W_E_OUT:W_E_OUT + 4])
-    e = W[W_E_OUT] + W[W_E_OUT + 1] + W[W_E_OUT + 2] + W[W_E_OUT + 3]
+    enp = W[W_E_OUT] + W[W_E_OUT + 1] + W[W_E_OUT + 2]      # kinetic, strain, bending
+    e = enp + W[W_E_OUT + 3]
     if W[W_E_SET] == 0.0:
+        W[W_E_MAX] = enp
         W[W_E_REF] = e
         W[W_E_WORK] = 0.0
         W[W_E_POWER] = _top_power(react, W, q.shape[1])
@@ -1745,9 +1754,12 @@ def _energy_gained(t, q, v, P, I, sch_t, sch_la, sch_alpha, W, react):
         W[W_E_SET] = 1.0
         return False
     mp = P[P_MP] if I[I_BOTTOM] == BOTTOM_PAYLOAD else 0.0
-    scale = (P[P_RHOA] * P[P_L] + mp) * P[P_G] * P[P_L]
+    W[W_E_MAX] = max(W[W_E_MAX], enp)
+    scale = (P[P_RHOA] * P[P_L] + mp) * P[P_G] * P[P_L] + W[W_E_MAX]
     gain = e - W[W_E_REF] - W[W_E_WORK]
-    if gain > ENERGY_GAIN_MAX * (scale + abs(W[W_E_WORK])) + 1e-9:
+    # (and round-off: the energy's terms are summed from |E| down)
+    limit = ENERGY_GAIN_MAX * (scale + abs(W[W_E_WORK])) + 1e-12 * abs(W[W_E_REF])
+    if gain > limit + 1e-300:
         W[W_GUARD] = GUARD_ENERGY
         W[W_GUARD + 1] = W[W_E_T0]
         W[W_GUARD + 2] = gain
