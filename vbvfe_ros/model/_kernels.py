@@ -115,13 +115,14 @@ W_E_REF, W_E_WORK, W_E_POWER, W_E_SET, W_E_STEPS, W_E_T0 = 9, 10, 12, 13, 14, 15
 W_E_OUT = 20
 # W slot: the largest kinetic + strain + bending energy the guard has seen since W[W_E_T0]
 W_E_MAX = 11
-# the guard looks every ENERGY_EVERY explicit steps (_energy costs ~10 axial passes) or
+# the guard looks every ENERGY_EVERY explicit steps (_energy costs ~10 axial passes: every 256
+# it was 2–6 % of a Verlet step at N = 40, every 1024 it is within the noise) or
 # ENERGY_EVERY_GA generalized-α steps, and trips at a gain above ENERGY_GAIN_MAX × (the
 # weight of line and payload × L + the largest kinetic, strain and bending energy seen + the
 # work at the top): a scale of the line's own, so that a weightless line released from a
 # deflection (the paper's model II) is held to its own energy, not to round-off (1e-9 J
 # tripped it at t = 0.17 s)
-ENERGY_EVERY, ENERGY_EVERY_GA = 256, 16
+ENERGY_EVERY, ENERGY_EVERY_GA = 1024, 16
 ENERGY_GAIN_MAX = 0.05
 # W slot: the explicit step being taken (0: implicit, or none), for the damping's limit
 W_STEP = 59
