@@ -45,6 +45,20 @@ def _clock_times(client, since=0):
     return np.array([_t(m.clock) for m in client.received["/clock"][since:]])
 
 
+def _assert_rate(t, rate, seconds):
+    """The /clock times t (increasing) of a window `seconds` long lie on the grid of `rate`
+    samples per simulated second, no two closer than its period; at least 40 % of the window's
+    samples arrived.
+    The publishers keep the last 10 messages (reliable), so a test client that falls behind on
+    a loaded machine loses some (46 and 88 of 100 seen): the rate is in the spacing, not in
+    the count."""
+    period = 1.0 / rate
+    steps = np.diff(t) / period
+    assert len(t) >= 0.4 * rate * seconds, len(t)
+    assert np.allclose(steps, np.round(steps), atol=1e-6), steps
+    assert np.round(steps).min() == 1, steps
+
+
 def _mean_pull(client, t0, t1):
     """Mean upward pull of the tether on the drone over simulated [t0, t1] (N)."""
     msgs = client.received["/tether/top_force"]
@@ -176,8 +190,7 @@ def test_a_refused_change_keeps_the_old_value_and_an_accepted_publish_rate_chang
     assert client.spin_until(lambda: client.sim_time() > t_refused + 1.2, 60)
     # windows of 1 s and 2 s whose ends lie half a sample period off the samples' times
     t = np.unique(_clock_times(client, n))
-    window = (t > t_refused + 0.105) & (t <= t_refused + 1.105)
-    assert window.sum() == 100, window.sum()                    # still 100 Hz
+    _assert_rate(t[(t > t_refused + 0.105) & (t <= t_refused + 1.105)], 100.0, 1.0)
 
     (result,) = client.set_parameters({"publish_rate": 25})
     assert result.successful, result.reason
@@ -185,9 +198,7 @@ def test_a_refused_change_keeps_the_old_value_and_an_accepted_publish_rate_chang
     assert client.get_parameters(["publish_rate"]) == {"publish_rate": 25}
     assert client.spin_until(lambda: client.sim_time() > t_set + 3.0, 60)
     t = np.unique(_clock_times(client))
-    after = t[(t > t_set + 0.505) & (t <= t_set + 2.505)]
-    assert len(after) == 50, len(after)                         # 2 s at 25 Hz
-    assert np.allclose(np.diff(after), 0.04, atol=1e-9)
+    _assert_rate(t[(t > t_set + 0.505) & (t <= t_set + 2.505)], 25.0, 2.0)
     diag = client.diagnostics()
     assert diag["internal_errors"] == "0" and diag["model"] == "ok"
 

@@ -1758,9 +1758,11 @@ def _energy_gained(t, q, v, P, I, sch_t, sch_la, sch_alpha, W, react):
     W[W_E_MAX] = max(W[W_E_MAX], enp)
     scale = (P[P_RHOA] * P[P_L] + mp) * P[P_G] * P[P_L] + W[W_E_MAX]
     gain = e - W[W_E_REF] - W[W_E_WORK]
-    # (and round-off: the energy's terms are summed from |E| down)
-    limit = ENERGY_GAIN_MAX * (scale + abs(W[W_E_WORK])) + 1e-12 * abs(W[W_E_REF])
-    if gain > limit + 1e-300:
+    # and round-off: the energy's terms are summed from |E| down, and a line at rest without
+    # weight has none to speak of (2e-23 J tripped one): the strain energy of a 1e-6 strain
+    limit = (ENERGY_GAIN_MAX * (scale + abs(W[W_E_WORK])) + 1e-12 * abs(W[W_E_REF])
+             + 0.5e-12 * P[P_EA] * P[P_L])
+    if gain > limit:
         W[W_GUARD] = GUARD_ENERGY
         W[W_GUARD + 1] = W[W_E_T0]
         W[W_GUARD + 2] = gain
