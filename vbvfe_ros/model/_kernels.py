@@ -107,14 +107,13 @@ GUARD_NONE, GUARD_FINITE, GUARD_STRAIN, GUARD_SPEED = 0, 1, 2, 3
 # material damping only take energy out.  In water the level, the payload's buoyancy and the
 # added mass crossing the junction do work it does not count, so it does not watch there.
 GUARD_ENERGY = 4
-# W slots: the energy the gain is counted from, the work done at the top since, the power at
-# the top at the last step, 1.0 once counting (0.0: start again at the next step: the caller
-# changed the state or the scene), steps since the last look, the time counted from
-W_E_REF, W_E_WORK, W_E_POWER, W_E_SET, W_E_STEPS, W_E_T0 = 9, 10, 12, 13, 14, 15
+# W slots: the energy the gain is counted from, the work done at the top since, the largest
+# kinetic + strain + bending energy seen since, the power at the top at the last step, 1.0
+# once counting (0.0: start again at the next step: the caller changed the state or the
+# scene), steps since the last look, the time counted from
+W_E_REF, W_E_WORK, W_E_MAX, W_E_POWER, W_E_SET, W_E_STEPS, W_E_T0 = range(9, 16)
 # W[W_E_OUT:W_E_OUT + 4]: _energy's output
 W_E_OUT = 20
-# W slot: the largest kinetic + strain + bending energy the guard has seen since W[W_E_T0]
-W_E_MAX = 11
 # the guard looks every ENERGY_EVERY explicit steps (_energy costs ~10 axial passes: every 256
 # it was 2–6 % of a Verlet step at N = 40, every 1024 it is within the noise) or
 # ENERGY_EVERY_GA generalized-α steps, and trips at a gain above ENERGY_GAIN_MAX × (the
@@ -1718,6 +1717,20 @@ def _level_at(t, lv_t, lv_z):
 
 
 @njit(cache=True, **_FAST, error_model="numpy")
+def _slack_first_seen(P, I, tension, ne):
+    """True (and P[P_SLACK_SEEN] = 1) the first time an explicit run of a line that goes slack
+    has an element without tension (of the last right-hand side): a snap is to come, and the
+    caller takes its margin (Tether._slack_margin)."""
+    if P[P_SLACK_SEEN] != 0.0 or I[I_SLACK] != 1:
+        return False
+    for k in range(ne):
+        if tension[k] <= 0.0:
+            P[P_SLACK_SEEN] = 1.0
+            return True
+    return False
+
+
+@njit(cache=True, **_FAST, error_model="numpy")
 def _energy_watched(P, I):
     """Whether the energy guard watches this line: in air (no water), with the mean-length
     axial force (the chord of Eq. (17) as printed has no energy of its own) and one body or
@@ -1813,11 +1826,8 @@ def _advance(t, q, v, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work,
                 check = nsteps + 64
                 if _unphysical(q, v, P, I, W, tension, limit) != GUARD_NONE:
                     return STATUS_DIVERGED, t, s, nsteps
-                if P[P_SLACK_SEEN] == 0.0 and I[I_SLACK] == 1 and not galpha:
-                    for k in range(ne):
-                        if tension[k] <= 0.0:               # a slack element: a snap to come
-                            P[P_SLACK_SEEN] = 1.0
-                            return STATUS_YIELD, t, s, nsteps
+                if not galpha and _slack_first_seen(P, I, tension, ne):
+                    return STATUS_YIELD, t, s, nsteps      # a snap to come
                 if budget > 0 and nsteps >= budget:
                     return STATUS_YIELD, t, s, nsteps      # the caller calls again
             if watch and (W[W_E_SET] == 0.0 or W[W_E_STEPS] >= every):
@@ -1888,11 +1898,8 @@ def _advance(t, q, v, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work,
         # at every sample too: a caller that steps a few steps a call (the node's real-time
         # loop) never reaches the 64 steps of the check above, and Verlet met the snap
         # without its margin (diverged at t = 1.86 s stepped at 1 kHz)
-        if P[P_SLACK_SEEN] == 0.0 and I[I_SLACK] == 1 and not galpha:
-            for k in range(ne):
-                if tension[k] <= 0.0:
-                    P[P_SLACK_SEEN] = 1.0
-                    return STATUS_YIELD, t, s + 1, nsteps
+        if not galpha and _slack_first_seen(P, I, tension, ne):
+            return STATUS_YIELD, t, s + 1, nsteps
     return STATUS_OK, t, sample_t.shape[0], nsteps
 
 
