@@ -186,7 +186,7 @@ def test_curvature_force_is_the_gradient_of_its_energy():
                             compression=True))
     rng = np.random.default_rng(7)
     q0 = np.array([[0.0, 0.0], [0.9, -0.8], [1.3, -1.9], [0.2, -1.3]]) + 0.1 * rng.standard_normal((4, 2))
-    lens = np.zeros(64)
+    lens = np.zeros(K.NW)
     lens[0] = 2.0
     f = np.zeros((4, 2))
     K._element_forces(q0, np.zeros_like(q0), t.P, t.I, lens, f, np.zeros(1), np.zeros((36, 4)), False)

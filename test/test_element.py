@@ -29,7 +29,7 @@ def test_force_kernel_equals_matrix_form(axial):
     l = p.length
     q = np.array([[0.0, 0.0], [0.9, -0.5], [1.3, -1.2], [0.2, -1.1]]) + 0.05 * rng.standard_normal((4, 2))
     e = np.array([q[0], l * q[1], q[2], l * q[3]])             # (4, 2): rows of Eq. (4)
-    lens = np.zeros(64)
+    lens = np.zeros(K.NW)
     lens[0] = l
     f = np.zeros((4, 2))
     tension = np.zeros(1)
@@ -56,7 +56,7 @@ def test_mean_length_force_is_the_gradient_of_the_energy_and_paper_form_is_not()
 
     def force_and_gradient(axial):
         t = _one_element(axial)
-        lens = np.zeros(64)
+        lens = np.zeros(K.NW)
         lens[0] = t.params.length
         f = np.zeros((4, 2))
         K._element_forces(q0, np.zeros_like(q0), t.P, t.I, lens, f, np.zeros(1), np.zeros((22, 4)), False)
@@ -68,7 +68,7 @@ def test_mean_length_force_is_the_gradient_of_the_energy_and_paper_form_is_not()
                     q = q0.copy()
                     q[i, c] += sign * 1e-6
                     K._energy(0.0, q, np.zeros_like(q), t.P, t.I, t.sch_t, t.sch_la,
-                              t.sch_alpha, np.zeros(64), out)
+                              t.sch_alpha, np.zeros(K.NW), out)
                     grad[i, c] += sign * out[1:].sum() / 2e-6
         return f, grad
 

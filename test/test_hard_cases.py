@@ -283,7 +283,7 @@ def test_the_loads_follow_the_water_line_not_the_bodies():
         forces = []
         for t in (ancf, vb):
             t.v[:] = v
-            lens = np.zeros(64)
+            lens = np.zeros(K.NW)
             K._body_lengths(0.0, t.P, t.I, t.sch_t, t.sch_la, t.sch_alpha, lens)
             f = np.zeros_like(t.q)
             K._element_forces(t.q, t.v, t.P, t.I, lens, f, t.tension, t.work, False)

@@ -31,7 +31,7 @@ def _tether(elements=(7, 5), **kw):
 
 
 def _lens(t, time=0.7):
-    w = np.zeros(64)
+    w = np.zeros(K.NW)
     K._body_lengths(time, t.P, t.I, t.sch_t, t.sch_la, t.sch_alpha, w)
     return w
 

@@ -82,6 +82,21 @@ class Simulation:
         """(position, velocity, acceleration) of the top at t, each (x, z)."""
         return self.tether.top_motion(t)
 
+    @property
+    def dimension(self):
+        """2: the planar model (x–z plane); 3: the spatial one."""
+        return self.tether.dimension
+
+    def lift(self):
+        """Go on in the spatial model from the planar model's state (no jump: Tether.lifted);
+        the model's arrays have three columns from now on."""
+        if self.dimension == 3:
+            return
+        if self.model is None:
+            self._tether = self._tether.lifted()
+        else:
+            self.model.tether = self.model.tether.lifted()
+
     # --- inputs (they stay with the model through every change of topology) ------------
     def set_top(self, top):
         """A fixed point (x, z) or a trajectory [[t, x, z], ...] (see ``TetherParams.top``)."""

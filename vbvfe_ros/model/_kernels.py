@@ -1,7 +1,8 @@
 """Hot kernels of the tether model (numba, no allocation in the step).
 
-Global coordinates, per direction (x, z): node k has row 2k (position r) and row 2k+1 (the true
-gradient r' = ∂r/∂x).  An element of length l sees e = [r_k, l r'_k, r_k+1, l r'_k+1] (Eq. 4),
+Global coordinates, one column per direction: (x, z) in the planar model (d = 2), (x, y, z) in
+the spatial one (d = 3); the vertical is always the last column.  Node k has row 2k (position
+r) and row 2k+1 (the true gradient r' = ∂r/∂x).  An element of length l sees e = [r_k, l r'_k, r_k+1, l r'_k+1] (Eq. 4),
 so with one r' per node the junction of bodies A and B keeps r and r' continuous (DESIGN §2.4)
 while l_A ≠ l_B; elements k < N_A belong to body A, the rest to body B.
 
@@ -51,6 +52,8 @@ P_SB = P_J + 3         # P[P_SB:P_SB + 3]: S̄_B (00, 01, 11) of body B, without
 P_GAMMA = P_J + 6      # γ = eᵀM̄⁻¹e of the body that holds the payload (mass structures)
 P_ZETA = P_J + 7       # P[P_ZETA:P_ZETA + 2]: ζ = eᵀZ_B, the payload row of Z (mass structures)
 P_TOP_ROW = P_J + 9    # P[P_TOP_ROW:P_TOP_ROW + 4]: the top-position row of M̄_A (mass structures)
+# the pinned bottom point's y (d = 3; its x and z are P_BX, P_BZ)
+P_BY = 29
 # media (DESIGN §2.6): water per I[I_WATER] (WATER_*); inertia per length of body B (with
 # added mass), water and air properties, payload volume and drag, line diameter
 (P_RHOA_B, P_RHOW, P_WCDN, P_WCDT, P_HW, P_AIR_RHO, P_ACDN, P_ACDT, P_PVOL, P_PAREA, P_PCD,
@@ -75,7 +78,17 @@ P_HSTAB = 62
 # and hands control back (STATUS_YIELD), and the caller takes the snap margin and sets 2
 # (Tether._slack_margin)
 P_SLACK_SEEN = 63
-NP_FLOAT = 64
+# the air's velocity (wind) and the water's (current), one entry a direction (d of them);
+# with P[P_CUR_N] > 0 the current is a depth table instead: rows (z, horizontal velocity:
+# d − 1 entries) at P[P_CUR_TAB + CUR_ROW × row], z increasing, piecewise linear in z and
+# held beyond its ends (_fluid_velocity)
+P_WIND = 64
+P_CUR = 67
+P_CUR_N = 70
+P_CUR_TAB = 72
+CUR_ROW = 3
+CUR_ROWS_MAX = 16
+NP_FLOAT = P_CUR_TAB + CUR_ROW * CUR_ROWS_MAX
 # int parameter slots
 I_NA, I_NB, I_AXIAL, I_BOTTOM, I_STEP, I_JA, I_WATER, I_INTEGRATOR, I_VFE = range(9)
 # 1 while the generalized-α state (q̈_n, a_n) belongs to (t, q, v); the caller clears it
@@ -145,38 +158,41 @@ W_TOP_R = 24           # W[W_TOP_R + c]: the top's position now (_top_motion fro
 W_TOP_V = W_TOP_R + TOP_V   # W[W_TOP_V + c]: its velocity (likewise)
 W_TOP_A = W_TOP_R + TOP_A   # W[W_TOP_A + c]: its acceleration (likewise)
 # junction scratch of _mass_solve (two bodies and a payload), direction c at + 3c (+ 2c for x_J)
-W_JA = 40              # W[W_JA + 3c : +2]: M̄_ji y_A, body A's interior coupled into the junction
-W_JB = 46              # W[W_JB + 3c : +2]: the same of body B; W[W_JB + 2 + 3c]: y_B at payload
-W_XJ = 52              # W[W_XJ + 2c : +2]: the junction's solution x_J (position, slope row)
-NW = 64                # the length of W
-# rows of the force kernel's scratch w (NW_ROWS, n), a column a node or an element:
-# w[ROW_Q:ROW_Q + 4]: the node arrays (x, z, x', z') of q (_node_arrays, from _element_forces
-# and _damping_limit); a direction c's position row is ROW_X + c, its slope row ROW_XS + c
+W_JA = 64              # W[W_JA + 3c : +2]: M̄_ji y_A, body A's interior coupled into the junction
+W_JB = 73              # W[W_JB + 3c : +2]: the same of body B; W[W_JB + 2 + 3c]: y_B at payload
+W_XJ = 82              # W[W_XJ + 2c : +2]: the junction's solution x_J (position, slope row)
+NW = 96                # the length of W
+# rows of the force kernel's scratch w (NW_ROWS, n), a column a node or an element.  The rows
+# are laid out for the dimension d (the row functions below: d a literal in the element
+# loops, so they fold to constants there); the ROW_* names are the planar model's (d = 2).
+# w[ROW_Q:ROW_Q + 2d]: the node arrays of q, positions then slopes (_node_arrays, from
+# _element_forces and _damping_limit); direction c's position row is c, its slope row d + c
 ROW_Q = 0
 ROW_X, ROW_Z, ROW_XS, ROW_ZS = ROW_Q, ROW_Q + 1, ROW_Q + 2, ROW_Q + 3
-# w[ROW_EL:ROW_EL + 7]: each element's rows (r0x, r0z, r1x, r1z, r3x, r3z, r2z) (_axial_rows,
-# _curvature_rows; gathered by _gather_rows, _gather_rows_ale); r2x = −r0x
+# w[2d:5d + 1]: each element's rows r0 (d), r1 (d), r3 (d), then r2 of the vertical
+# (_axial_rows, _curvature_rows; gathered by _gather_rows, _gather_rows_ale); r2 = −r0 on the
+# other directions.  d = 2: (r0x, r0z, r1x, r1z, r3x, r3z, r2z)
 ROW_EL = 4
 ROW_R0X, ROW_R0Z, ROW_R1X, ROW_R1Z, ROW_R3X, ROW_R3Z, ROW_R2Z = range(ROW_EL, ROW_EL + 7)
-# row of the force kernel's scratch w: each element's length measure s (_axial_lengths)
+# row 5d + 1: each element's length measure s (_axial_lengths)
 ROW_S = 11
-# w[ROW_V:ROW_V + 4]: the node arrays of v (_node_arrays from _element_forces, with ALE terms
-# or damping), rows as those of q
+# w[row_v(d):row_v(d) + 2d]: the node arrays of v (_node_arrays from _element_forces, with
+# ALE terms or damping), rows as those of q
 ROW_V = 16
 ROW_VX, ROW_VZ, ROW_VXS, ROW_VZS = ROW_V, ROW_V + 1, ROW_V + 2, ROW_V + 3
-# w[ROW_WET:ROW_WET + 2]: each element's wet part [a, b] of [0, 1] (_split_loads; read by
-# _split_mass and _ga_matrix)
+# w[row_wet(d):row_wet(d) + 2]: each element's wet part [a, b] of [0, 1] (_split_loads; read
+# by _split_mass and _ga_matrix)
 ROW_WET = 20
 ROW_WET_FROM, ROW_WET_TO = ROW_WET, ROW_WET + 1
-# w[ROW_ALE + 4c : +4]: the ALE rows of direction c, on node k's position and slope rows, then
-# node k + 1's (_ale_rows; gathered by _gather_rows_ale)
+# w[row_ale(d) + 4c : +4]: the ALE rows of direction c, on node k's position and slope rows,
+# then node k + 1's (_ale_rows; gathered by _gather_rows_ale)
 ROW_ALE = 22
 ROW_ALE_X, ROW_ALE_Z = ROW_ALE, ROW_ALE + 4
-# w[ROW_GRAD:ROW_GRAD + 6]: ∂s/∂e of each taut element on r0, a = l r'_0, b = l r'_1 of x, then
-# of z (∂s/∂r1 = −∂s/∂r0) (_length_gradients; read by _damping_mobility)
+# w[row_grad(d) + 3c : +3]: ∂s/∂e of each taut element on r0, a = l r'_0, b = l r'_1 of
+# direction c (∂s/∂r1 = −∂s/∂r0) (_length_gradients; read by _damping_mobility)
 ROW_GRAD = 30
 ROW_G_R0X, ROW_G_AX, ROW_G_BX, ROW_G_R0Z, ROW_G_AZ, ROW_G_BZ = range(ROW_GRAD, ROW_GRAD + 6)
-NW_ROWS = 36           # the rows of w
+NW_ROWS = 46           # the rows of w (d = 3's layout; d = 2 uses the first 36)
 # columns of the mass structures (n, M_COLS), set once by Tether's _mass_structures (M_BAND:
 # by _split_mass at every right-hand side across the water line):
 M_FAC = 0              # mass[:, M_FAC:M_FAC + 7]: each body's unit-length factors (_factor's band)
@@ -190,11 +206,51 @@ M_COLS = 15            # the columns of the mass structures
 # line diverge within 64 steps at half the step limit; every 4 holds it)
 DAMP_CFL = 1.0
 DAMP_EVERY = 4
+# the fluid a drag is taken against (_fluid_at)
+FLUID_AIR, FLUID_WATER = 0, 1
 # water: none; body B in water (VB-VFE); or the conventional split at the crossing (one body)
 WATER_NONE, WATER_BODY_B, WATER_SPLIT = 0, 1, 2
 # bending energy: ½ EI ∫ |r''|² dx (linear in e: (EI/l³) K̄_t e), or ½ EI ∫ κ² dx on the
 # material curvature κ = (r' × r'')/|r'|² (_curvature_rows)
 BENDING_LINEAR, BENDING_CURVATURE = 0, 1
+
+
+
+@njit(cache=True, **_FAST, inline="always")
+def row_el(d):
+    """The first element row of w (r0 of direction 0)."""
+    return 2 * d
+
+
+@njit(cache=True, **_FAST, inline="always")
+def row_s(d):
+    """The row of w of each element's length measure s."""
+    return 5 * d + 1
+
+
+@njit(cache=True, **_FAST, inline="always")
+def row_v(d):
+    """The first row of v's node arrays in w."""
+    return 14 + d
+
+
+@njit(cache=True, **_FAST, inline="always")
+def row_wet(d):
+    """The first of the two rows of each element's wet part in w."""
+    return 14 + 3 * d
+
+
+@njit(cache=True, **_FAST, inline="always")
+def row_ale(d):
+    """The first ALE row in w (4 a direction)."""
+    return 16 + 3 * d
+
+
+@njit(cache=True, **_FAST, inline="always")
+def row_grad(d):
+    """The first length-gradient row in w (3 a direction)."""
+    return 16 + 7 * d
+
 
 _M = np.array([[156.0, 22.0, 54.0, -13.0], [22.0, 4.0, 13.0, -3.0],
                [54.0, 13.0, 156.0, -22.0], [-13.0, -3.0, -22.0, 4.0]]) / 420.0
@@ -226,8 +282,8 @@ def _length_a(t, sch_t, sch_la, sch_alpha):
 
 @njit(cache=True, **_FAST, error_model="numpy")
 def _top_motion(t, tr_t, tr_c, out, off):
-    """Top position, velocity, acceleration (x, z) into out[off:off+2],
-    [off+TOP_V:off+TOP_V+2], [off+TOP_A:off+TOP_A+2], from cubic pieces
+    """Top position, velocity, acceleration (one entry a direction, d of them) into
+    out[off:off+d], [off+TOP_V:off+TOP_V+d], [off+TOP_A:off+TOP_A+d], from cubic pieces
     c0 + c1 τ + c2 τ² + c3 τ³.  Beyond the last break the top holds its last position at rest."""
     m = tr_t.shape[0]
     j = 0
@@ -238,7 +294,7 @@ def _top_motion(t, tr_t, tr_c, out, off):
     tau = tr_t[m - 1] - tr_t[m - 2] if held else t - tr_t[j]
     if held:
         j = m - 2
-    for c in range(2):
+    for c in range(tr_c.shape[2]):
         a0, a1, a2, a3 = tr_c[j, 0, c], tr_c[j, 1, c], tr_c[j, 2, c], tr_c[j, 3, c]
         out[off + c] = a0 + tau * (a1 + tau * (a2 + tau * a3))
         out[off + TOP_V + c] = 0.0 if held else a1 + tau * (2.0 * a2 + 3.0 * tau * a3)
@@ -304,46 +360,62 @@ def _factor(mband, band, r0, r1):
 
 @njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
 def _solve(band, x, r0, r1, s_in, s_even, s_odd):
-    """In place on the rows [r0, r1) (r0 even): x <- S_out M⁻¹ S_in x for both columns
-    (x, z), from the factors of that block in band (see _factor); S_in scales the odd
-    (slope) rows by s_in, S_out the even rows by s_even and the odd by s_odd (1.0: no
+    """In place on the rows [r0, r1) (r0 even): x <- S_out M⁻¹ S_in x for every column of x
+    (the directions), from the factors of that block in band (see _factor); S_in scales the
+    odd (slope) rows by s_in, S_out the even rows by s_even and the odd by s_odd (1.0: no
     scaling, exactly), so the scaling passes of the mass solve ride in the sweeps.  The last
-    three values ride in registers (unscaled) and the two columns are interleaved;
+    three values ride in registers (unscaled) and the columns are interleaved (the third,
+    y, under a test on the array's shape that the compiler takes out of the loop);
     contraction to FMA without reassociation keeps the recurrence at one FMA a term
     (generic loops 1.7 µs, with reassociating fastmath 0.9 µs, this 0.25 µs at N = 40)."""
+    three = x.shape[1] == 3
     a1 = x[r0, 0]
     b1 = x[r0, 1]
-    a2 = b2 = a3 = b3 = 0.0
+    c1 = x[r0, 2] if three else 0.0
+    a2 = b2 = a3 = b3 = c2 = c3 = 0.0
     x[r0, 0] = a1 * band[r0, 6]
     x[r0, 1] = b1 * band[r0, 6]
+    if three:
+        x[r0, 2] = c1 * band[r0, 6]
     for i in range(r0 + 1, r1):
         l1 = band[i, 3]
         l2 = band[i, 4]
         l3 = band[i, 5]
         sc = s_in if (i & 1) else 1.0
+        dinv = band[i, 6]
         ya = x[i, 0] * sc - l3 * a3 - l2 * a2 - l1 * a1
         yb = x[i, 1] * sc - l3 * b3 - l2 * b2 - l1 * b1
         a3, a2, a1 = a2, a1, ya
         b3, b2, b1 = b2, b1, yb
-        dinv = band[i, 6]
         x[i, 0] = ya * dinv
         x[i, 1] = yb * dinv
+        if three:
+            yc = x[i, 2] * sc - l3 * c3 - l2 * c2 - l1 * c1
+            c3, c2, c1 = c2, c1, yc
+            x[i, 2] = yc * dinv
     a1 = x[r1 - 1, 0]
     b1 = x[r1 - 1, 1]
-    a2 = b2 = a3 = b3 = 0.0
+    c1 = x[r1 - 1, 2] if three else 0.0
+    a2 = b2 = a3 = b3 = c2 = c3 = 0.0
     x[r1 - 1, 0] = a1 * s_odd
     x[r1 - 1, 1] = b1 * s_odd
+    if three:
+        x[r1 - 1, 2] = c1 * s_odd
     for i in range(r1 - 2, r0 - 1, -1):
         u1 = band[i, 0]
         u2 = band[i, 1]
         u3 = band[i, 2]
+        so = s_odd if (i & 1) else s_even
         ya = x[i, 0] - u3 * a3 - u2 * a2 - u1 * a1
         yb = x[i, 1] - u3 * b3 - u2 * b2 - u1 * b1
         a3, a2, a1 = a2, a1, ya
         b3, b2, b1 = b2, b1, yb
-        so = s_odd if (i & 1) else s_even
         x[i, 0] = ya * so
         x[i, 1] = yb * so
+        if three:
+            yc = x[i, 2] - u3 * c3 - u2 * c2 - u1 * c1
+            c3, c2, c1 = c2, c1, yc
+            x[i, 2] = yc * so
 
 
 @njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
@@ -358,24 +430,33 @@ def _forward(band, x, node0, count, step, s_in):
     """x <- D⁻¹ L⁻¹ S_in x on the rows of the nodes node0, node0 + step, … (count of them)
     of a block factored in that order (band as in _factor): a node's position row first
     going down the line (step 1), its gradient row first going up (step −1); S_in scales
-    the gradient rows by s_in.  Both columns, the last three values of the chain in
-    registers (see _solve), a node an iteration; step is compiled in (a literal), so the
-    row parities and the unscaled rows' factor 1 are fixed in the code."""
+    the gradient rows by s_in.  Every column (the third under a shape test, see _solve),
+    the last three values of the chain in registers (see _solve), a node an iteration; step
+    is compiled in (a literal), so the row parities and the unscaled rows' factor 1 are
+    fixed in the code."""
     step = literally(step)
+    three = x.shape[1] == 3
     o = 0 if step > 0 else 1                     # the first row's offset in its node
     s1 = 1.0 if step > 0 else s_in
     s2 = s_in if step > 0 else 1.0
-    a1 = a2 = a3 = b1 = b2 = b3 = 0.0
+    a1 = a2 = a3 = b1 = b2 = b3 = c1 = c2 = c3 = 0.0
     for k in range(count):
         i = 2 * (node0 + step * k) + o
         for i, sc in ((i, s1), (i + 1 - 2 * o, s2)):          # the node's two rows
-            ya = x[i, 0] * sc - band[i, 5] * a3 - band[i, 4] * a2 - band[i, 3] * a1
-            yb = x[i, 1] * sc - band[i, 5] * b3 - band[i, 4] * b2 - band[i, 3] * b1
+            l1 = band[i, 3]
+            l2 = band[i, 4]
+            l3 = band[i, 5]
+            d = band[i, 6]
+            ya = x[i, 0] * sc - l3 * a3 - l2 * a2 - l1 * a1
+            yb = x[i, 1] * sc - l3 * b3 - l2 * b2 - l1 * b1
             a3, a2, a1 = a2, a1, ya
             b3, b2, b1 = b2, b1, yb
-            d = band[i, 6]
             x[i, 0] = ya * d
             x[i, 1] = yb * d
+            if three:
+                yc = x[i, 2] * sc - l3 * c3 - l2 * c2 - l1 * c1
+                c3, c2, c1 = c2, c1, yc
+                x[i, 2] = yc * d
 
 
 @njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
@@ -386,6 +467,7 @@ def _backward(band, x, node0, count, step, s_even, s_odd, r, q, v):
     (gradient rows) is the VFE term of _vfe_velocity_terms (r = 0: none); step is
     compiled in (see _forward)."""
     step = literally(step)
+    three = x.shape[1] == 3
     up = step > 0                                # the first row of a node: its position row
     o = 0 if up else 1
     s1 = s_even if up else s_odd
@@ -393,17 +475,24 @@ def _backward(band, x, node0, count, step, s_even, s_odd, r, q, v):
     kv1 = r if up else 3.0 * r
     kv2 = 3.0 * r if up else r
     rr = r * r
-    a1 = a2 = a3 = b1 = b2 = b3 = 0.0
+    a1 = a2 = a3 = b1 = b2 = b3 = c1 = c2 = c3 = 0.0
     for k in range(count):
         i = 2 * (node0 + step * k) + o
         # the node's two rows: (row, S_out, ȳ's factor of v, whether ȳ has r² q)
         for i, so, kv, grad in ((i, s1, kv1, not up), (i + 1 - 2 * o, s2, kv2, up)):
-            ya = x[i, 0] - band[i, 2] * a3 - band[i, 1] * a2 - band[i, 0] * a1
-            yb = x[i, 1] - band[i, 2] * b3 - band[i, 1] * b2 - band[i, 0] * b1
+            u1 = band[i, 0]
+            u2 = band[i, 1]
+            u3 = band[i, 2]
+            ya = x[i, 0] - u3 * a3 - u2 * a2 - u1 * a1
+            yb = x[i, 1] - u3 * b3 - u2 * b2 - u1 * b1
             a3, a2, a1 = a2, a1, ya
             b3, b2, b1 = b2, b1, yb
             x[i, 0] = ya * so - (kv * v[i, 0] + rr * q[i, 0] if grad else kv * v[i, 0])
             x[i, 1] = yb * so - (kv * v[i, 1] + rr * q[i, 1] if grad else kv * v[i, 1])
+            if three:
+                yc = x[i, 2] - u3 * c3 - u2 * c2 - u1 * c1
+                c3, c2, c1 = c2, c1, yc
+                x[i, 2] = yc * so - (kv * v[i, 2] + rr * q[i, 2] if grad else kv * v[i, 2])
 
 
 @njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
@@ -417,6 +506,7 @@ def _mass_solve_twisted(a, P, I, W, mass, q, v, ra, rb):
     x_i = (1/l_i) D⁻¹ L⁻ᵀ (u − l_i D⁻¹ X D_j x_J) (backward, ȳ taken off in it); the Schur
     complement of the junction is that of _mass_solve."""
     n = a.shape[0]
+    nd = a.shape[1]
     ja = I[I_JA]
     la = W[W_LA]
     lb = W[W_LB]
@@ -431,7 +521,7 @@ def _mass_solve_twisted(a, P, I, W, mass, q, v, ra, rb):
     s11 = la * la * la * P[P_SA + 2] + lb * lb * lb * P[P_SB + 2]
     det = s00 * s11 - s01 * s01
     i0, i1, k0, k1 = ja - 2, ja - 1, ja + 2, ja + 3      # the rows next to the junction
-    for c in range(2):
+    for c in range(nd):
         ta0 = mass[i0, M_Z] * a[i0, c] + mass[i1, M_Z] * a[i1, c]
         ta1 = mass[i0, M_Z + 1] * a[i0, c] + mass[i1, M_Z + 1] * a[i1, c]
         tb0 = mass[k0, M_Z] * a[k0, c] + mass[k1, M_Z] * a[k1, c]
@@ -467,25 +557,25 @@ def _mass_solve(a, P, I, W, mass, q, v, ra, rb):
     r_i² q' on gradient rows, r_i = l̇_i / l_i; ra = rb = 0: none).  One body: no ȳ.
     Two bodies without a payload: _mass_solve_twisted (no Z, no final per-body loops)."""
     n = a.shape[0]
+    nd = a.shape[1]
     ja = I[I_JA]
     la = W[W_LA]
     lb = W[W_LB]
     pay = I[I_BOTTOM] == BOTTOM_PAYLOAD
     ib = 2 * (I[I_NA] + I[I_NB]) if pay else -1
-    a[0, 0] *= la                                  # prescribed: u_p = l a_p (see docstring)
-    a[0, 1] *= la
+    for c in range(nd):
+        a[0, c] *= la                              # prescribed: u_p = l a_p (see docstring)
     if ja < 0:                                     # one body: x = D⁻¹ (M̄ + μ e eᵀ)⁻¹ D⁻¹ a / l
         mu = P[P_MP] / la if pay else 0.0
         mu = mu / (1.0 + mu * P[P_GAMMA])
         il = 1.0 / la
         if ib >= 0 and mu != 0.0:
             _solve(mass, a, 0, n, il, 1.0, 1.0)
-            y0 = mu * a[ib, 0]
-            y1 = mu * a[ib, 1]
-            for i in range(n):
-                f = il * il if (i & 1) else il
-                a[i, 0] = (a[i, 0] - y0 * mass[i, M_W]) * f
-                a[i, 1] = (a[i, 1] - y1 * mass[i, M_W]) * f
+            for c in range(nd):
+                y = mu * a[ib, c]
+                for i in range(n):
+                    f = il * il if (i & 1) else il
+                    a[i, c] = (a[i, c] - y * mass[i, M_W]) * f
         else:
             _solve(mass, a, 0, n, il, il, il * il)
         return
@@ -507,7 +597,7 @@ def _mass_solve(a, P, I, W, mass, q, v, ra, rb):
     ca = P[P_RHOA]
     cb = P[P_RHOA_B]
     fa = 1.0 if I[I_NA] > 1 else 0.0              # row ja − 2 is the prescribed top
-    for c in range(2):
+    for c in range(nd):
         ya0 = fa * a[ja - 2, c]
         ya1 = a[ja - 1, c]
         yb0 = a[ja + 2, c]
@@ -527,7 +617,7 @@ def _mass_solve(a, P, I, W, mass, q, v, ra, rb):
     s01 = la * la * P[P_SA + 1] + lb * lb * sb01
     s11 = la * la * la * P[P_SA + 2] + lb * lb * lb * sb11
     det = s00 * s11 - s01 * s01
-    for c in range(2):
+    for c in range(nd):
         # r_J = b_J − D_jA Z_Aᵀ u_A − D_jB Z_B(t)ᵀ u_B,  Z_B(t)ᵀ u = Z_Bᵀ u − μ' ζᵀ (wᵀ u)
         oa = W_JA + 3 * c
         ob = W_JB + 3 * c
@@ -542,111 +632,120 @@ def _mass_solve(a, P, I, W, mass, q, v, ra, rb):
     # interiors: x_i = D⁻¹ [ y'_i / l_i − Z_i(t) D_j x_J ] with y'_i = y_i − μ' w (wᵀ-row of
     # y at ib) the payload's Sherman–Morrison term and Z_B(t) v = Z_B v − μ' w (ζ·v); one
     # pass a body for both columns, the slope rows scaled by 1/l_i and ȳ taken off in it
-    v0a = W[W_XJ]
-    v1a = la * W[W_XJ + 1]
-    v0b = W[W_XJ + 2]
-    v1b = la * W[W_XJ + 3]
-    for i in range(0, ja):
-        so = ila if (i & 1) else 1.0
-        a[i, 0] = ((a[i, 0] * ila - mass[i, M_Z] * v0a - mass[i, M_Z + 1] * v1a) * so
-                   - _ybar(q, v, i, 0, ra))
-        a[i, 1] = ((a[i, 1] * ila - mass[i, M_Z] * v0b - mass[i, M_Z + 1] * v1b) * so
-                   - _ybar(q, v, i, 1, ra))
-    v0a = W[W_XJ]
-    v1a = lb * W[W_XJ + 1]
-    v0b = W[W_XJ + 2]
-    v1b = lb * W[W_XJ + 3]
+    for c in range(nd):
+        v0 = W[W_XJ + 2 * c]
+        v1 = la * W[W_XJ + 1 + 2 * c]
+        for i in range(0, ja):
+            so = ila if (i & 1) else 1.0
+            a[i, c] = ((a[i, c] * ila - mass[i, M_Z] * v0 - mass[i, M_Z + 1] * v1) * so
+                       - _ybar(q, v, i, c, ra))
     # (μ' = 0, a payload of no mass: the same numbers as without the terms)
-    y0 = mu * a[ib, 0]
-    y1 = mu * a[ib, 1]
-    zva = mu * (z0 * v0a + z1 * v1a)
-    zvb = mu * (z0 * v0b + z1 * v1b)
-    for i in range(ja + 2, n):
-        so = ilb if (i & 1) else 1.0
-        wi = mass[i, M_W]
-        a[i, 0] = (((a[i, 0] - y0 * wi) * ilb - mass[i, M_Z] * v0a - mass[i, M_Z + 1] * v1a
-                    + zva * wi) * so - _ybar(q, v, i, 0, rb))
-        a[i, 1] = (((a[i, 1] - y1 * wi) * ilb - mass[i, M_Z] * v0b - mass[i, M_Z + 1] * v1b
-                    + zvb * wi) * so - _ybar(q, v, i, 1, rb))
-
-
-@njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy", inline="always")
-def _mean_length_sq(dx, dz, ax, az, bx, bz):
-    """s² = eᵀ K̄_l e of an element, K̄_l = (1/30)[[36,3,-36,3],[3,4,-3,-1],[-36,-3,36,-3],
-    [3,-1,-3,4]], from its chord Δ = (dx, dz) and end slopes a = l r'_0, b = l r'_1 (inlined
-    into the vectorised element loops)."""
-    return (36.0 * (dx * dx + dz * dz) - 6.0 * (dx * (ax + bx) + dz * (az + bz))
-            + 4.0 * (ax * ax + az * az + bx * bx + bz * bz)
-            - 2.0 * (ax * bx + az * bz)) * (1.0 / 30.0)
+    for c in range(nd):
+        v0 = W[W_XJ + 2 * c]
+        v1 = lb * W[W_XJ + 1 + 2 * c]
+        y = mu * a[ib, c]
+        zv = mu * (z0 * v0 + z1 * v1)
+        for i in range(ja + 2, n):
+            so = ilb if (i & 1) else 1.0
+            wi = mass[i, M_W]
+            a[i, c] = (((a[i, c] - y * wi) * ilb - mass[i, M_Z] * v0 - mass[i, M_Z + 1] * v1
+                        + zv * wi) * so - _ybar(q, v, i, c, rb))
 
 
 @njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
-def _axial_lengths(w, k0, k1, l, paper):
+def _axial_lengths(w, k0, k1, l, paper, d):
     """Each element's length measure s of the elements [k0, k1) of one body into
-    w[ROW_S, k], from the node arrays w[ROW_Q:ROW_Q + 4]: the mean length, s² = eᵀ K̄_l e with
-    K̄_l = (1/30)[[36,3,-36,3],[3,4,-3,-1],[-36,-3,36,-3],[3,-1,-3,4]], or the chord d of
-    Eq. (17) with paper: the squares blended, one square root (a root costs as much as the
-    rest of the element).  The first of the two loops of the axial pass (_axial_rows the
-    second): split so, each loop vectorises from fewer elements a body and with fewer alias
-    checks, and the damped pass takes s from its rate loop (_stretch_rate) instead."""
+    w[row_s(d), k], from the node arrays w[0:2d]: the mean length, s² = eᵀ K̄_l e with
+    K̄_l = (1/30)[[36,3,-36,3],[3,4,-3,-1],[-36,-3,36,-3],[3,-1,-3,4]] on every direction, or
+    the chord d of Eq. (17) with paper: the squares blended, one square root (a root costs as
+    much as the rest of the element).  The first of the loops of the axial pass
+    (_axial_rows the others): split so, each loop vectorises from fewer elements a body and
+    with fewer alias checks, and the damped pass takes s from its rate loop (_stretch_rate)
+    instead.  d (the dimension) is a literal: the loop over the directions is unrolled."""
+    d = literally(d)
+    rs = row_s(d)
     pf = 1.0 if paper else 0.0                   # a blend, not a branch: the loop vectorises
     for kk in range(k0, k1):
         k = np.uint64(kk)
         k1u = k + np.uint64(1)
-        dx = w[ROW_X, k1u] - w[ROW_X, k]
-        dz = w[ROW_Z, k1u] - w[ROW_Z, k]
-        ax = l * w[ROW_XS, k]
-        az = l * w[ROW_ZS, k]
-        bx = l * w[ROW_XS, k1u]
-        bz = l * w[ROW_ZS, k1u]
-        d2 = dx * dx + dz * dz
-        s2 = _mean_length_sq(dx, dz, ax, az, bx, bz)
-        w[ROW_S, k] = np.sqrt(pf * d2 + (1.0 - pf) * s2)
+        dd = dab = aabb = ab = -0.0              # -0.0 + x is x: the first term is not an add
+        for c in range(d):
+            dx = w[c, k1u] - w[c, k]
+            ax = l * w[d + c, k]
+            bx = l * w[d + c, k1u]
+            dd += dx * dx
+            dab += dx * (ax + bx)
+            aabb += ax * ax + bx * bx
+            ab += ax * bx
+        s2 = (36.0 * dd - 6.0 * dab + 4.0 * aabb - 2.0 * ab) * (1.0 / 30.0)
+        w[rs, k] = np.sqrt(pf * dd + (1.0 - pf) * s2)
 
 
 @njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
-def _axial_rows(w, k0, k1, l, ea, ei, mg, tension, nv, slack):
-    """Element rows of cax K̄_l e + cb K̄_t e + m g ∫S for the elements [k0, k1) of one body,
-    from the node arrays w[ROW_Q:ROW_Q + 4] = (x, z, x', z') and the length measures s in
-    w[ROW_S] (_axial_lengths or _stretch_rate) into w[ROW_EL:ROW_EL + 7] = (r0x, r0z, r1x, r1z,
-    r3x, r3z, r2z);
-    r2x = −r0x.  The axial force is N = EA (s − l)/l + nv (nv: the line's damping force,
+def _axial_rows(w, k0, k1, l, ea, ei, mg, tension, nv, slack, d):
+    """Element rows of cax K̄_l e + cb K̄_t e + m g ∫S (gravity on the vertical, the last
+    direction) for the elements [k0, k1) of one body, from the node arrays w[0:2d] and the
+    length measures s in w[row_s(d)] (_axial_lengths or _stretch_rate) into
+    w[2d:5d + 1] = (r0 (d), r1 (d), r3 (d), r2 of the vertical); r2 = −r0 on the other
+    directions.  The axial force is N = EA (s − l)/l + nv (nv: the line's damping force,
     _element_forces) and cax = N/s; with slack (1.0) an element carries N only while it is
     longer than its rest length and N > 0 (a line does not push); with 0.0 it is the paper's
-    elastic beam.  Unit-stride and branch-free, so the loop is vectorised (0.1 µs for 40
-    elements against 0.4–0.5 µs for the scalar loop over the (n, 2) state; the unsigned
-    index spares the wraparound select that keeps the compiler from it)."""
+    elastic beam.  Three kinds of loop, each unit-stride and branch-free so that it
+    vectorises (the unsigned index spares the wraparound select that keeps the compiler from
+    it): cax over the elements (in place of s), then the rows of each horizontal direction,
+    then those of the vertical.  d is a literal (bench/results_dimension.md: this split shape
+    keeps the planar pass's speed, and vectorises at d = 3 where one loop does not)."""
+    d = literally(d)
+    rs = row_s(d)
+    r0r = row_el(d)
+    r1r = r0r + d
+    r3r = r0r + 2 * d
+    r2r = r0r + 3 * d
     eal = ea / l
     cb = ei / (l * l * l)
     for kk in range(k0, k1):
         k = np.uint64(kk)
-        k1u = k + np.uint64(1)
-        dx = w[ROW_X, k1u] - w[ROW_X, k]
-        dz = w[ROW_Z, k1u] - w[ROW_Z, k]
-        ax = l * w[ROW_XS, k]
-        az = l * w[ROW_ZS, k]
-        bx = l * w[ROW_XS, k1u]
-        bz = l * w[ROW_ZS, k1u]
-        s = w[ROW_S, k]
+        s = w[rs, k]
         n = eal * (s - l) + nv
         taut = 1.0 if s > TAUT * l else 0.0
         n = slack * (taut * max(n, 0.0)) + (1.0 - slack) * n
-        cax = n / s                              # (EA/l)(s - l)/s without damping
         tension[k] = n
-        # r0 = A Δ + B (a + b), r1 = C Δ + D a + E b, r3 = C Δ + E a + D b; ∫S = [½, 1/12, ½, −1/12]
+        w[rs, k] = n / s                         # cax: (EA/l)(s - l)/s without damping
+    # r0 = A Δ + B (a + b), r1 = C Δ + D a + E b, r3 = C Δ + E a + D b; ∫S = [½, 1/12, ½, −1/12]
+    for c in range(d - 1):
+        for kk in range(k0, k1):
+            k = np.uint64(kk)
+            k1u = k + np.uint64(1)
+            cax = w[rs, k]
+            ca = -1.2 * cax - 12.0 * cb
+            cbb = 0.1 * cax + 6.0 * cb
+            cc = -0.1 * cax - 6.0 * cb
+            cd = (4.0 / 30.0) * cax + 4.0 * cb
+            ce = (-1.0 / 30.0) * cax + 2.0 * cb
+            dx = w[c, k1u] - w[c, k]
+            ax = l * w[d + c, k]
+            bx = l * w[d + c, k1u]
+            w[r0r + c, k] = ca * dx + cbb * (ax + bx)
+            w[r1r + c, k] = l * (cc * dx + cd * ax + ce * bx)
+            w[r3r + c, k] = l * (cc * dx + ce * ax + cd * bx)
+    c = d - 1
+    for kk in range(k0, k1):
+        k = np.uint64(kk)
+        k1u = k + np.uint64(1)
+        cax = w[rs, k]
         ca = -1.2 * cax - 12.0 * cb
         cbb = 0.1 * cax + 6.0 * cb
         cc = -0.1 * cax - 6.0 * cb
         cd = (4.0 / 30.0) * cax + 4.0 * cb
         ce = (-1.0 / 30.0) * cax + 2.0 * cb
-        w[ROW_R0X, k] = ca * dx + cbb * (ax + bx)
+        dz = w[c, k1u] - w[c, k]
+        az = l * w[d + c, k]
+        bz = l * w[d + c, k1u]
         r0z = ca * dz + cbb * (az + bz) + 0.5 * mg
-        w[ROW_R0Z, k] = r0z
-        w[ROW_R2Z, k] = r0z - mg
-        w[ROW_R1X, k] = l * (cc * dx + cd * ax + ce * bx)
-        w[ROW_R1Z, k] = l * (cc * dz + cd * az + ce * bz + mg * (1.0 / 12.0))
-        w[ROW_R3X, k] = l * (cc * dx + ce * ax + cd * bx)
-        w[ROW_R3Z, k] = l * (cc * dz + ce * az + cd * bz - mg * (1.0 / 12.0))
+        w[r0r + c, k] = r0z
+        w[r2r, k] = r0z - mg
+        w[r1r + c, k] = l * (cc * dz + cd * az + ce * bz + mg * (1.0 / 12.0))
+        w[r3r + c, k] = l * (cc * dz + ce * az + cd * bz - mg * (1.0 / 12.0))
 
 
 @njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
@@ -792,132 +891,159 @@ def _curvature_tangent(band, k, l, ei, bp, ex, ez):
                     band[ix, off - 1] += pp * h01 + ph * h03 + hp * h12 + hh * h23  # (x_a, z_b)
 
 
-@njit(cache=True, **_FAST, fastmath={"contract", "reassoc"}, error_model="numpy")
-def _stretch_rate(w, k0, k1, l, ld, paper, slack):
+@njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
+def _stretch_rate(w, k0, k1, l, ld, paper, slack, d):
     """Σ ṡ_k over the elements [k0, k1) of one body that carry axial force (with slack,
     those longer than TAUT × their rest length l; else all): ṡ the rate of the element's
     length measure s (the mean length √(eᵀK̄_l e), or the chord with paper), from the node
-    arrays of q in w[ROW_Q:ROW_Q + 4] and of v in w[ROW_V:ROW_V + 4];
-    ė = (v_k, l̇ r'_k + l v'_k, …); s into w[ROW_S, k] on the way (_axial_rows takes it from
-    there).  Unit-stride and branch-free; the sum vectorises only with reassociation
-    (0.93 µs for 40 elements without, 0.1 µs with)."""
+    arrays of q in w[0:2d] and of v in w[row_v(d):row_v(d) + 2d];
+    ė = (v_k, l̇ r'_k + l v'_k, …); s into w[row_s(d), k] on the way (_axial_rows takes it
+    from there).  Unit-stride and branch-free; each element's ṡ goes to the row of r2
+    (free until _axial_rows) and is summed in a loop of its own (_row_sum), so the order of
+    the sum does not depend on d (the planar line in the spatial model gives the planar
+    model's numbers to the bit).  d is a literal."""
+    d = literally(d)
+    rs = row_s(d)
+    rv = row_v(d)
+    rr = row_el(d) + 3 * d
     pf = 1.0 if paper else 0.0
-    rate = 0.0
     for kk in range(k0, k1):
         k = np.uint64(kk)
         k1u = k + np.uint64(1)
-        dx = w[ROW_X, k1u] - w[ROW_X, k]
-        dz = w[ROW_Z, k1u] - w[ROW_Z, k]
-        ax = l * w[ROW_XS, k]
-        az = l * w[ROW_ZS, k]
-        bx = l * w[ROW_XS, k1u]
-        bz = l * w[ROW_ZS, k1u]
-        ddx = w[ROW_VX, k1u] - w[ROW_VX, k]
-        ddz = w[ROW_VZ, k1u] - w[ROW_VZ, k]
-        dax = ld * w[ROW_XS, k] + l * w[ROW_VXS, k]
-        daz = ld * w[ROW_ZS, k] + l * w[ROW_VZS, k]
-        dbx = ld * w[ROW_XS, k1u] + l * w[ROW_VXS, k1u]
-        dbz = ld * w[ROW_ZS, k1u] + l * w[ROW_VZS, k1u]
-        d2 = dx * dx + dz * dz
-        s2 = _mean_length_sq(dx, dz, ax, az, bx, bz)
+        d2 = dab = aabb = ab = -0.0
+        dd = ddab = dabd = aadd = abd = -0.0
+        for c in range(d):
+            dx = w[c, k1u] - w[c, k]
+            ax = l * w[d + c, k]
+            bx = l * w[d + c, k1u]
+            ddx = w[rv + c, k1u] - w[rv + c, k]
+            dax = ld * w[d + c, k] + l * w[rv + d + c, k]
+            dbx = ld * w[d + c, k1u] + l * w[rv + d + c, k1u]
+            d2 += dx * dx
+            dab += dx * (ax + bx)
+            aabb += ax * ax + bx * bx
+            ab += ax * bx
+            dd += dx * ddx
+            ddab += ddx * (ax + bx) + dx * (dax + dbx)
+            aadd += ax * dax + bx * dbx
+            abd += dax * bx + ax * dbx
+        s2 = (36.0 * d2 - 6.0 * dab + 4.0 * aabb - 2.0 * ab) * (1.0 / 30.0)
         # s ṡ = ½ d(s²)/dt
-        dd = dx * ddx + dz * ddz
-        ds2 = (36.0 * dd - 3.0 * (ddx * (ax + bx) + ddz * (az + bz)
-                                  + dx * (dax + dbx) + dz * (daz + dbz))
-               + 4.0 * (ax * dax + az * daz + bx * dbx + bz * dbz)
-               - (dax * bx + daz * bz + ax * dbx + az * dbz)) * (1.0 / 30.0)
+        ds2 = (36.0 * dd - 3.0 * ddab + 4.0 * aadd - abd) * (1.0 / 30.0)
         s = np.sqrt(pf * d2 + (1.0 - pf) * s2)
-        w[ROW_S, k] = s                          # for _axial_rows
+        w[rs, k] = s                             # for _axial_rows
         on = 1.0 - slack * (0.0 if s > TAUT * l else 1.0)
-        rate += on * (pf * dd + (1.0 - pf) * ds2) / s
-    return rate
+        w[rr, k] = on * (pf * dd + (1.0 - pf) * ds2) / s
+    return _row_sum(w, rr, k0, k1)
+
+
+@njit(cache=True, **_FAST, fastmath={"contract", "reassoc"}, error_model="numpy")
+def _row_sum(w, row, k0, k1):
+    """Σ w[row, k0:k1] (vectorised: with reassociation; 0.93 µs for 40 elements summed in
+    order, 0.1 µs so)."""
+    out = 0.0
+    for kk in range(k0, k1):
+        out += w[row, np.uint64(kk)]
+    return out
 
 
 @njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
-def _length_gradients(w, k0, k1, l, paper, slack):
-    """∂s/∂e of each taut element of [k0, k1) (rows r0, a, r1, b of x, then of z; 0 for a
-    slack one) into w[ROW_GRAD:ROW_GRAD + 6], from the node arrays of q in w[ROW_Q:]: the
-    chord's (paper) or
-    the mean length's (K̄_l e)/s."""
+def _length_gradients(w, k0, k1, l, paper, slack, d):
+    """∂s/∂e of each taut element of [k0, k1) (rows r0, a, r1, b of each direction in turn;
+    0 for a slack one) into w[row_grad(d):row_grad(d) + 3d], from the node arrays of q in
+    w[0:2d]: the chord's (paper) or the mean length's (K̄_l e)/s.  d is a literal."""
+    d = literally(d)
+    rg = row_grad(d)
     pf = 1.0 if paper else 0.0
     mb = 1.0 - pf
     for kk in range(k0, k1):
         k = np.uint64(kk)
         k1u = k + np.uint64(1)
-        dx = w[ROW_X, k1u] - w[ROW_X, k]
-        dz = w[ROW_Z, k1u] - w[ROW_Z, k]
-        ax = l * w[ROW_XS, k]
-        az = l * w[ROW_ZS, k]
-        bx = l * w[ROW_XS, k1u]
-        bz = l * w[ROW_ZS, k1u]
-        d2 = dx * dx + dz * dz
-        s2 = _mean_length_sq(dx, dz, ax, az, bx, bz)
+        d2 = dab = aabb = ab = -0.0
+        for c in range(d):
+            dx = w[c, k1u] - w[c, k]
+            ax = l * w[d + c, k]
+            bx = l * w[d + c, k1u]
+            d2 += dx * dx
+            dab += dx * (ax + bx)
+            aabb += ax * ax + bx * bx
+            ab += ax * bx
+        s2 = (36.0 * d2 - 6.0 * dab + 4.0 * aabb - 2.0 * ab) * (1.0 / 30.0)
         s = np.sqrt(pf * d2 + mb * s2)
-        c = (1.0 - slack * (0.0 if s > TAUT * l else 1.0)) / s
-        w[ROW_G_R0X, k] = c * (-pf * dx + mb * (-36.0 * dx + 3.0 * (ax + bx)) * (1.0 / 30.0))
-        w[ROW_G_AX, k] = c * mb * (-3.0 * dx + 4.0 * ax - bx) * (1.0 / 30.0)
-        w[ROW_G_BX, k] = c * mb * (-3.0 * dx - ax + 4.0 * bx) * (1.0 / 30.0)
-        w[ROW_G_R0Z, k] = c * (-pf * dz + mb * (-36.0 * dz + 3.0 * (az + bz)) * (1.0 / 30.0))
-        w[ROW_G_AZ, k] = c * mb * (-3.0 * dz + 4.0 * az - bz) * (1.0 / 30.0)
-        w[ROW_G_BZ, k] = c * mb * (-3.0 * dz - az + 4.0 * bz) * (1.0 / 30.0)
+        cf = (1.0 - slack * (0.0 if s > TAUT * l else 1.0)) / s
+        for c in range(d):
+            dx = w[c, k1u] - w[c, k]
+            ax = l * w[d + c, k]
+            bx = l * w[d + c, k1u]
+            w[rg + 3 * c, k] = cf * (-pf * dx + mb * (-36.0 * dx + 3.0 * (ax + bx)) * (1.0 / 30.0))
+            w[rg + 3 * c + 1, k] = cf * mb * (-3.0 * dx + 4.0 * ax - bx) * (1.0 / 30.0)
+            w[rg + 3 * c + 2, k] = cf * mb * (-3.0 * dx - ax + 4.0 * bx) * (1.0 / 30.0)
 
 
 @njit(cache=True, **_FAST, fastmath={"contract", "reassoc"}, error_model="numpy")
-def _mobility_interior(w, k0, k1, l, m):
+def _mobility_interior(w, k0, k1, l, m, d):
     """Σ over the nodes k0+1 … k1−1 inside one body (element mass m, length l) of
     |g_pos|²/m_pos + |g_slope|²/m_slope, g the sum of the two elements' ∂s/∂q at the node
-    (w[ROW_GRAD:], _length_gradients); lumped masses 2 × 156/420 m and 2 × 4/420 m l².  Unit-stride
-    and branch-free: the loop is vectorised."""
+    (w[row_grad(d):], _length_gradients); lumped masses 2 × 156/420 m and 2 × 4/420 m l².
+    Unit-stride and branch-free: the loop is vectorised.  d is a literal."""
+    d = literally(d)
+    rg = row_grad(d)
     ip = 420.0 / (2.0 * 156.0 * m)
     isl = 420.0 / (2.0 * 4.0 * m * l * l)
     out = 0.0
     for kk in range(k0 + 1, k1):
         k = np.uint64(kk)
         p = k - np.uint64(1)
-        gx = w[ROW_G_R0X, p] - w[ROW_G_R0X, k]
-        gz = w[ROW_G_R0Z, p] - w[ROW_G_R0Z, k]
-        hx = l * (w[ROW_G_BX, p] + w[ROW_G_AX, k])
-        hz = l * (w[ROW_G_BZ, p] + w[ROW_G_AZ, k])
-        out += (gx * gx + gz * gz) * ip + (hx * hx + hz * hz) * isl
+        for c in range(d):
+            gx = w[rg + 3 * c, p] - w[rg + 3 * c, k]
+            hx = l * (w[rg + 3 * c + 2, p] + w[rg + 3 * c + 1, k])
+            out += gx * gx * ip + hx * hx * isl
     return out
 
 
 @njit(cache=True, **_FAST, error_model="numpy")
-def _damping_mobility(w, P, I, lens):
+def _damping_mobility(w, P, I, lens, d):
     """gᵀ M⁻¹ g (lumped M) of the line's damping, g = ∂S/∂q the gradient of the taut
-    elements' total length (from w[ROW_GRAD:], _length_gradients): the line's dashpot c/L acts at
-    the rate (c/L) gᵀM⁻¹g.  Along a straight or smoothly curved taut line g telescopes to the
-    payload's row (a rate 2ζω₁); where taut and slack elements alternate it does not, and
-    the dashpot becomes one of each taut element's light nodes (_element_forces limits it).
-    The top node is prescribed; the junction and the bottom node are taken on their own."""
+    elements' total length (from w[row_grad(d):], _length_gradients): the line's dashpot
+    c/L acts at the rate (c/L) gᵀM⁻¹g.  Along a straight or smoothly curved taut line g
+    telescopes to the payload's row (a rate 2ζω₁); where taut and slack elements alternate
+    it does not, and the dashpot becomes one of each taut element's light nodes
+    (_element_forces limits it).  The top node is prescribed; the junction and the bottom
+    node are taken on their own.  d is a literal."""
+    d = literally(d)
+    rg = row_grad(d)
     na = I[I_NA]
     ne = na + I[I_NB]
     la = lens[W_LA]
     ma = P[P_RHOA] * la
-    out = _mobility_interior(w, 0, na, la, ma)
+    out = _mobility_interior(w, 0, na, la, ma, d)
     if ne > na:
         lb = lens[W_LB]
         mb = P[P_RHOA_B] * lb
-        out += _mobility_interior(w, na, ne, lb, mb)
+        out += _mobility_interior(w, na, ne, lb, mb, d)
         # the junction: A's last element ends there, B's first starts there
         k, p = na, na - 1
-        gx = w[ROW_G_R0X, p] - w[ROW_G_R0X, k]
-        gz = w[ROW_G_R0Z, p] - w[ROW_G_R0Z, k]
-        hx = la * w[ROW_G_BX, p] + lb * w[ROW_G_AX, k]
-        hz = la * w[ROW_G_BZ, p] + lb * w[ROW_G_AZ, k]
-        out += ((gx * gx + gz * gz) * 420.0 / (156.0 * (ma + mb))
-                + (hx * hx + hz * hz) * 420.0 / (4.0 * (ma * la * la + mb * lb * lb)))
+        gg = hh = 0.0
+        for c in range(d):
+            gx = w[rg + 3 * c, p] - w[rg + 3 * c, k]
+            hx = la * w[rg + 3 * c + 2, p] + lb * w[rg + 3 * c + 1, k]
+            gg += gx * gx
+            hh += hx * hx
+        out += (gg * 420.0 / (156.0 * (ma + mb))
+                + hh * 420.0 / (4.0 * (ma * la * la + mb * lb * lb)))
         lend, mend = lb, mb
     else:
         lend, mend = la, ma
     # the bottom node: the last element's end (and the payload)
     p = ne - 1
     mass = mend * (156.0 / 420.0) + (P[P_MP] if I[I_BOTTOM] == BOTTOM_PAYLOAD else 0.0)
-    gx = w[ROW_G_R0X, p]
-    gz = w[ROW_G_R0Z, p]
-    hx = lend * w[ROW_G_BX, p]
-    hz = lend * w[ROW_G_BZ, p]
-    out += (gx * gx + gz * gz) / mass + (hx * hx + hz * hz) * 420.0 / (4.0 * mend * lend * lend)
+    gg = hh = 0.0
+    for c in range(d):
+        gx = w[rg + 3 * c, p]
+        hx = lend * w[rg + 3 * c + 2, p]
+        gg += gx * gx
+        hh += hx * hx
+    out += gg / mass + hh * 420.0 / (4.0 * mend * lend * lend)
     return out
 
 
@@ -930,15 +1056,10 @@ def _damping_limit(q, P, I, W, w, h):
     (P[P_HSTAB]; the step h in hand until that is known), so the damping does not change
     with the step a run takes.  Once a step, not once a right-hand side (the gradients and
     the mobility cost as much as the axial pass)."""
-    na = I[I_NA]
-    ne = na + I[I_NB]
-    paper = I[I_AXIAL] == AXIAL_PAPER
-    slack = 1.0 if I[I_SLACK] else 0.0
-    _node_arrays(q, w, ROW_Q, ne + 1)
-    _length_gradients(w, 0, na, W[W_LA], paper, slack)
-    if ne > na:
-        _length_gradients(w, na, ne, W[W_LB], paper, slack)
-    mob = _damping_mobility(w, P, I, W)
+    if q.shape[1] == 2:
+        mob = _damping_rate(q, P, I, W, w, 2)
+    else:
+        mob = _damping_rate(q, P, I, W, w, 3)
     if P[P_HSTAB] > 0.0:
         h = P[P_HSTAB]
     damp = P[P_DAMP]
@@ -947,49 +1068,82 @@ def _damping_limit(q, P, I, W, w, h):
     return damp
 
 
+@njit(cache=True, **_FAST, error_model="numpy")
+def _damping_rate(q, P, I, W, w, d):
+    """gᵀM⁻¹g of the state q (_damping_mobility), d a literal."""
+    d = literally(d)
+    na = I[I_NA]
+    ne = na + I[I_NB]
+    paper = I[I_AXIAL] == AXIAL_PAPER
+    slack = 1.0 if I[I_SLACK] else 0.0
+    _node_arrays(q, w, 0, ne + 1, d)
+    _length_gradients(w, 0, na, W[W_LA], paper, slack, d)
+    if ne > na:
+        _length_gradients(w, na, ne, W[W_LB], paper, slack, d)
+    return _damping_mobility(w, P, I, W, d)
+
+
 @njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
-def _gather_rows(f, w, ne):
+def _gather_rows(f, w, ne, d):
     """f <- −(Tᵀ-assembled element rows) of all ne elements (_axial_rows), every row of f
     written: node i takes element i's rows 0, 1 and element i − 1's rows 2, 3, so there is
-    no zeroing pass and no read-modify-write chain between neighbouring elements."""
-    f[0, 0] = -w[ROW_R0X, 0]
-    f[0, 1] = -w[ROW_R0Z, 0]
-    f[1, 0] = -w[ROW_R1X, 0]
-    f[1, 1] = -w[ROW_R1Z, 0]
+    no zeroing pass and no read-modify-write chain between neighbouring elements.  d is a
+    literal."""
+    d = literally(d)
+    r0r = row_el(d)
+    r1r = r0r + d
+    r3r = r0r + 2 * d
+    r2r = r0r + 3 * d
+    z = d - 1
+    for c in range(d):
+        f[0, c] = -w[r0r + c, 0]
+        f[1, c] = -w[r1r + c, 0]
     for ii in range(1, ne):
         i = np.uint64(ii)
         p = i - np.uint64(1)
-        f[2 * i, 0] = w[ROW_R0X, p] - w[ROW_R0X, i]
-        f[2 * i, 1] = w[ROW_R2Z, p] - w[ROW_R0Z, i]
-        f[2 * i + 1, 0] = -w[ROW_R3X, p] - w[ROW_R1X, i]
-        f[2 * i + 1, 1] = -w[ROW_R3Z, p] - w[ROW_R1Z, i]
-    f[2 * ne, 0] = w[ROW_R0X, ne - 1]
-    f[2 * ne, 1] = w[ROW_R2Z, ne - 1]
-    f[2 * ne + 1, 0] = -w[ROW_R3X, ne - 1]
-    f[2 * ne + 1, 1] = -w[ROW_R3Z, ne - 1]
+        for c in range(z):
+            f[2 * i, c] = w[r0r + c, p] - w[r0r + c, i]
+        f[2 * i, z] = w[r2r, p] - w[r0r + z, i]
+        for c in range(d):
+            f[2 * i + 1, c] = -w[r3r + c, p] - w[r1r + c, i]
+    e = ne - 1
+    for c in range(z):
+        f[2 * ne, c] = w[r0r + c, e]
+    f[2 * ne, z] = w[r2r, e]
+    for c in range(d):
+        f[2 * ne + 1, c] = -w[r3r + c, e]
 
 
 @njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
-def _gather_rows_ale(f, w, ne):
-    """_gather_rows with the ALE rows of _ale_rows (w[ROW_ALE:ROW_ALE + 8]) added in the same
-    pass."""
-    f[0, 0] = w[ROW_ALE_X, 0] - w[ROW_R0X, 0]
-    f[0, 1] = w[ROW_ALE_Z, 0] - w[ROW_R0Z, 0]
-    f[1, 0] = w[ROW_ALE_X + 1, 0] - w[ROW_R1X, 0]
-    f[1, 1] = w[ROW_ALE_Z + 1, 0] - w[ROW_R1Z, 0]
+def _gather_rows_ale(f, w, ne, d):
+    """_gather_rows with the ALE rows of _ale_rows (w[row_ale(d):row_ale(d) + 4d]) added in
+    the same pass.  d is a literal."""
+    d = literally(d)
+    r0r = row_el(d)
+    r1r = r0r + d
+    r3r = r0r + 2 * d
+    r2r = r0r + 3 * d
+    ra = row_ale(d)
+    z = d - 1
+    for c in range(d):
+        f[0, c] = w[ra + 4 * c, 0] - w[r0r + c, 0]
+        f[1, c] = w[ra + 4 * c + 1, 0] - w[r1r + c, 0]
     for ii in range(1, ne):
         i = np.uint64(ii)
         p = i - np.uint64(1)
-        f[2 * i, 0] = (w[ROW_R0X, p] - w[ROW_R0X, i]) + (w[ROW_ALE_X, i] + w[ROW_ALE_X + 2, p])
-        f[2 * i, 1] = (w[ROW_R2Z, p] - w[ROW_R0Z, i]) + (w[ROW_ALE_Z, i] + w[ROW_ALE_Z + 2, p])
-        f[2 * i + 1, 0] = ((-w[ROW_R3X, p] - w[ROW_R1X, i])
-                           + (w[ROW_ALE_X + 1, i] + w[ROW_ALE_X + 3, p]))
-        f[2 * i + 1, 1] = ((-w[ROW_R3Z, p] - w[ROW_R1Z, i])
-                           + (w[ROW_ALE_Z + 1, i] + w[ROW_ALE_Z + 3, p]))
-    f[2 * ne, 0] = w[ROW_R0X, ne - 1] + w[ROW_ALE_X + 2, ne - 1]
-    f[2 * ne, 1] = w[ROW_R2Z, ne - 1] + w[ROW_ALE_Z + 2, ne - 1]
-    f[2 * ne + 1, 0] = w[ROW_ALE_X + 3, ne - 1] - w[ROW_R3X, ne - 1]
-    f[2 * ne + 1, 1] = w[ROW_ALE_Z + 3, ne - 1] - w[ROW_R3Z, ne - 1]
+        for c in range(z):
+            f[2 * i, c] = ((w[r0r + c, p] - w[r0r + c, i])
+                           + (w[ra + 4 * c, i] + w[ra + 4 * c + 2, p]))
+        f[2 * i, z] = (w[r2r, p] - w[r0r + z, i]) + (w[ra + 4 * z, i] + w[ra + 4 * z + 2, p])
+        for c in range(d):
+            f[2 * i + 1, c] = ((-w[r3r + c, p] - w[r1r + c, i])
+                               + (w[ra + 4 * c + 1, i] + w[ra + 4 * c + 3, p]))
+    e = ne - 1
+    for c in range(z):
+        f[2 * ne, c] = w[r0r + c, e] + w[ra + 4 * c + 2, e]
+    f[2 * ne, z] = w[r2r, e] + w[ra + 4 * z + 2, e]
+    for c in range(d):
+        f[2 * ne + 1, c] = w[ra + 4 * c + 3, e] - w[r3r + c, e]
 
 
 @njit(cache=True, **_FAST, error_model="numpy")
@@ -1002,58 +1156,118 @@ def _dshape4(x):
     return -6 * x + 6 * x * x, 1 - 4 * x + 3 * x * x, 6 * x - 6 * x * x, -2 * x + 3 * x * x
 
 
+@njit(cache=True, **_FAST, error_model="numpy")
+def _fluid_at(P, fluid, z, c, nd):
+    """Direction c of the velocity of the fluid (FLUID_AIR: the wind, FLUID_WATER: the
+    current) at height z: uniform (P[P_WIND:], P[P_CUR:]), or from the current's depth table
+    (rows (z, horizontal velocity), piecewise linear in z, held beyond its ends; no vertical
+    part)."""
+    if fluid == FLUID_AIR:
+        return P[P_WIND + c]
+    m = int(P[P_CUR_N])
+    if m == 0:
+        return P[P_CUR + c]
+    if c == nd - 1:
+        return 0.0
+    t0 = P_CUR_TAB
+    if m == 1 or z <= P[t0]:
+        return P[t0 + 1 + c]
+    last = t0 + CUR_ROW * (m - 1)
+    if z >= P[last]:
+        return P[last + 1 + c]
+    j = t0
+    while P[j + CUR_ROW] < z:
+        j += CUR_ROW
+    u = (z - P[j]) / (P[j + CUR_ROW] - P[j])
+    return P[j + 1 + c] + u * (P[j + CUR_ROW + 1 + c] - P[j + 1 + c])
+
+
+@njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy", inline="always")
+def _element_rates(q, v, i0, l, ld, c):
+    """(e, ė) of direction c of the element whose first row is i0: e = T q,
+    ė = Ṫ q + T q̇ (0 beyond the columns of q: a planar model's y)."""
+    if c >= q.shape[1]:
+        return (0.0, 0.0, 0.0, 0.0), (0.0, 0.0, 0.0, 0.0)
+    e = (q[i0, c], l * q[i0 + 1, c], q[i0 + 2, c], l * q[i0 + 3, c])
+    ed = (v[i0, c], ld * q[i0 + 1, c] + l * v[i0 + 1, c], v[i0 + 2, c],
+          ld * q[i0 + 3, c] + l * v[i0 + 3, c])
+    return e, ed
+
+
 @njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
-def _drag_segment(q, v, k, l, ld, joff, xa, xb, rho, diameter, cdn, cdt, f):
-    """Morison drag per unit length, −½ρD C_dn |v_n| v_n − ½ρπD C_dt |v_t| v_t, on the part
-    ξ ∈ [xa, xb] of element k against still fluid, by 3-point Gauss quadrature; v is the
-    material's velocity S ė − c(ξ) S_ξ e (ė = Ṫ q + T q̇; c = (l̇/l)(j + ξ), j = k + joff the
-    element's index from its body's fixed end, as in _ale_rows): the nodes of a body whose
-    length changes slide along the material, and a drag on the mesh point's velocity would
-    pull on a line at rest (0.08 N, 2.5 % of a hovering pull, under 0.5 m waves)."""
+def _drag_segment(q, v, P, k, l, ld, joff, xa, xb, rho, cdn, cdt, fluid, f):
+    """Morison drag per unit length, −½ρD C_dn |u_n| u_n − ½ρπD C_dt |u_t| u_t, on the part
+    ξ ∈ [xa, xb] of element k, u = the material's velocity relative to the fluid (the wind or
+    the current, _fluid_at) split into its parts normal and tangential to the line, by
+    3-point Gauss quadrature; the material's velocity is S ė − c(ξ) S_ξ e
+    (ė = Ṫ q + T q̇; c = (l̇/l)(j + ξ), j = k + joff the element's index from its body's fixed
+    end, as in _ale_rows): the nodes of a body whose length changes slide along the
+    material, and a drag on the mesh point's velocity would pull on a line at rest (0.08 N,
+    2.5 % of a hovering pull, under 0.5 m waves).  Every direction of q: the columns a, b, c
+    are (x, z, −) in the planar model and (x, y, z) in the spatial one (the missing one
+    zero); the fluid's velocity at the height of each Gauss point with a depth table, else
+    once."""
+    nd = q.shape[1]
+    three = nd == 3
+    diameter = P[P_DIAM]
     cn = 0.5 * rho * diameter * cdn
     ct = 0.5 * rho * np.pi * diameter * cdt
+    table = fluid == FLUID_WATER and P[P_CUR_N] > 0.0
     i0 = 2 * k
-    qx = (q[i0, 0], l * q[i0 + 1, 0], q[i0 + 2, 0], l * q[i0 + 3, 0])
-    qz = (q[i0, 1], l * q[i0 + 1, 1], q[i0 + 2, 1], l * q[i0 + 3, 1])
-    vx = (v[i0, 0], ld * q[i0 + 1, 0] + l * v[i0 + 1, 0], v[i0 + 2, 0],
-          ld * q[i0 + 3, 0] + l * v[i0 + 3, 0])
-    vz = (v[i0, 1], ld * q[i0 + 1, 1] + l * v[i0 + 1, 1], v[i0 + 2, 1],
-          ld * q[i0 + 3, 1] + l * v[i0 + 3, 1])
+    ea, eda = _element_rates(q, v, i0, l, ld, 0)
+    eb, edb = _element_rates(q, v, i0, l, ld, 1)
+    ec, edc = _element_rates(q, v, i0, l, ld, 2)
+    ua = _fluid_at(P, fluid, 0.0, 0, nd)
+    ub = _fluid_at(P, fluid, 0.0, 1, nd)
+    uc = _fluid_at(P, fluid, 0.0, 2, nd) if three else 0.0
+    ez = ec if three else eb
     span = xb - xa
     for gp in range(3):
         x = xa + span * _GX[gp]
         s = _shape4(x)
-        d = _dshape4(x)
-        tx = tz = ux = uz = 0.0
-        for a in range(4):
-            tx += d[a] * qx[a]
-            tz += d[a] * qz[a]
-            ux += s[a] * vx[a]
-            uz += s[a] * vz[a]
+        sd = _dshape4(x)
         cm = (ld / l) * (k + joff + x)
-        ux -= cm * tx
-        uz -= cm * tz
-        tn = np.sqrt(tx * tx + tz * tz)
-        tx /= tn
-        tz /= tn
-        vt = ux * tx + uz * tz
-        nx = ux - vt * tx
-        nz = uz - vt * tz
-        vn = np.sqrt(nx * nx + nz * nz)
-        fx = -cn * vn * nx - ct * abs(vt) * vt * tx
-        fz = -cn * vn * nz - ct * abs(vt) * vt * tz
+        ta = sd[0] * ea[0] + sd[1] * ea[1] + sd[2] * ea[2] + sd[3] * ea[3]
+        tb = sd[0] * eb[0] + sd[1] * eb[1] + sd[2] * eb[2] + sd[3] * eb[3]
+        tc = sd[0] * ec[0] + sd[1] * ec[1] + sd[2] * ec[2] + sd[3] * ec[3]
+        va = s[0] * eda[0] + s[1] * eda[1] + s[2] * eda[2] + s[3] * eda[3] - cm * ta
+        vb = s[0] * edb[0] + s[1] * edb[1] + s[2] * edb[2] + s[3] * edb[3] - cm * tb
+        vc = s[0] * edc[0] + s[1] * edc[1] + s[2] * edc[2] + s[3] * edc[3] - cm * tc
+        if table:
+            zp = s[0] * ez[0] + s[1] * ez[1] + s[2] * ez[2] + s[3] * ez[3]
+            ua = _fluid_at(P, fluid, zp, 0, nd)
+            ub = _fluid_at(P, fluid, zp, 1, nd)
+            uc = _fluid_at(P, fluid, zp, 2, nd) if three else 0.0
+        va -= ua
+        vb -= ub
+        vc -= uc
+        tn = np.sqrt(ta * ta + tb * tb + tc * tc)
+        ta /= tn
+        tb /= tn
+        tc /= tn
+        vt = va * ta + vb * tb + vc * tc
+        na = va - vt * ta
+        nb = vb - vt * tb
+        nc = vc - vt * tc
+        vn = np.sqrt(na * na + nb * nb + nc * nc)
+        tt = ct * abs(vt) * vt
+        fa = -cn * vn * na - tt * ta
+        fb = -cn * vn * nb - tt * tb
+        fc = -cn * vn * nc - tt * tc
         wl = _GW[gp] * span * l
-        for a in range(4):
-            sa = wl * s[a] * (l if (a & 1) else 1.0)          # Tᵀ: slope rows × l
-            f[i0 + a, 0] += sa * fx
-            f[i0 + a, 1] += sa * fz
+        for r in range(4):
+            sa = wl * s[r] * (l if (r & 1) else 1.0)          # Tᵀ: slope rows × l
+            f[i0 + r, 0] += sa * fa
+            f[i0 + r, 1] += sa * fb
+            if three:
+                f[i0 + r, 2] += sa * fc
 
 
 @njit(cache=True, **_FAST, error_model="numpy")
-def _drag(q, v, k0, k1, l, ld, joff, rho, diameter, cdn, cdt, f):
+def _drag(q, v, P, k0, k1, l, ld, joff, rho, cdn, cdt, fluid, f):
     """Drag on the whole of the elements [k0, k1) (see _drag_segment)."""
     for k in range(k0, k1):
-        _drag_segment(q, v, k, l, ld, joff, 0.0, 1.0, rho, diameter, cdn, cdt, f)
+        _drag_segment(q, v, P, k, l, ld, joff, 0.0, 1.0, rho, cdn, cdt, fluid, f)
 
 
 @njit(cache=True, **_FAST, error_model="numpy")
@@ -1063,7 +1277,8 @@ def _submerged_interval(q, k, l, level):
     an element at most: an element dipping under the surface between two dry ends counts as
     dry."""
     i0 = 2 * k
-    e = (q[i0, 1] - level, l * q[i0 + 1, 1], q[i0 + 2, 1] - level, l * q[i0 + 3, 1])
+    z = q.shape[1] - 1
+    e = (q[i0, z] - level, l * q[i0 + 1, z], q[i0 + 2, z] - level, l * q[i0 + 3, z])
     if e[0] < 0.0 and e[2] < 0.0:
         return 0.0, 1.0
     if e[0] >= 0.0 and e[2] >= 0.0:
@@ -1089,10 +1304,11 @@ def _crossing_xi(q, k, l, level):
     operations where the bisection takes 52 steps, for the elements at the junction, which
     _medium_by_position looks at on every right-hand side."""
     i0 = 2 * k
-    e0 = q[i0, 1] - level
-    e1 = l * q[i0 + 1, 1]
-    e2 = q[i0 + 2, 1] - level
-    e3 = l * q[i0 + 3, 1]
+    z = q.shape[1] - 1
+    e0 = q[i0, z] - level
+    e1 = l * q[i0 + 1, z]
+    e2 = q[i0 + 2, z] - level
+    e3 = l * q[i0 + 3, z]
     if e0 < 0.0 and e2 < 0.0:
         return 0.0, 1.0
     if e0 >= 0.0 and e2 >= 0.0:
@@ -1110,19 +1326,20 @@ def _crossing_xi(q, k, l, level):
 
 @njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
 def _buoyancy_segment(q, k, l, xa, xb, c, f):
-    """c ∫_xa^xb S dξ on the z rows of element k (c: the upward force over the whole element;
-    4-point Gauss, exact for the cubic shape functions)."""
+    """c ∫_xa^xb S dξ on the vertical rows of element k (c: the upward force over the whole
+    element; 4-point Gauss, exact for the cubic shape functions)."""
     i0 = 2 * k
+    z = q.shape[1] - 1
     span = xb - xa
     if span <= 0.0:
         return
     for gp in range(4):
         s = _shape4(xa + span * _G4X[gp])
         w = c * span * _G4W[gp]
-        f[i0, 1] += w * s[0]
-        f[i0 + 1, 1] += w * l * s[1]
-        f[i0 + 2, 1] += w * s[2]
-        f[i0 + 3, 1] += w * l * s[3]
+        f[i0, z] += w * s[0]
+        f[i0 + 1, z] += w * l * s[1]
+        f[i0 + 2, z] += w * s[2]
+        f[i0 + 3, z] += w * l * s[3]
 
 
 @njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
@@ -1132,15 +1349,15 @@ def _split_element_loads(q, v, P, k, l, ld, joff, a, b, f):
     if b > a:
         _buoyancy_segment(q, k, l, a, b, P[P_RHOW] * np.pi * P[P_DIAM] ** 2 / 4.0 * P[P_G] * l,
                           f)
-        _drag_segment(q, v, k, l, ld, joff, a, b, P[P_RHOW], P[P_DIAM], P[P_WCDN], P[P_WCDT],
-                      f)
+        _drag_segment(q, v, P, k, l, ld, joff, a, b, P[P_RHOW], P[P_WCDN], P[P_WCDT],
+                      FLUID_WATER, f)
     if P[P_AIR_RHO] > 0.0:
         if a > 0.0:
-            _drag_segment(q, v, k, l, ld, joff, 0.0, a, P[P_AIR_RHO], P[P_DIAM], P[P_ACDN],
-                          P[P_ACDT], f)
+            _drag_segment(q, v, P, k, l, ld, joff, 0.0, a, P[P_AIR_RHO], P[P_ACDN],
+                          P[P_ACDT], FLUID_AIR, f)
         if b < 1.0:
-            _drag_segment(q, v, k, l, ld, joff, max(a, b), 1.0, P[P_AIR_RHO], P[P_DIAM],
-                          P[P_ACDN], P[P_ACDT], f)
+            _drag_segment(q, v, P, k, l, ld, joff, max(a, b), 1.0, P[P_AIR_RHO], P[P_ACDN],
+                          P[P_ACDT], FLUID_AIR, f)
 
 
 @njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
@@ -1165,8 +1382,8 @@ def _medium_by_position(q, v, P, I, lens, f):
         # off: the buoyancy folded into its weight and the water drag of _drag
         _buoyancy_segment(q, k, l, 0.0, 1.0, -P[P_RHOW] * np.pi * P[P_DIAM] ** 2 / 4.0
                           * P[P_G] * l, f)
-        _drag_segment(q, v, k, l, lens[W_LDB], -ne, 0.0, 1.0, -P[P_RHOW], P[P_DIAM],
-                      P[P_WCDN], P[P_WCDT], f)
+        _drag_segment(q, v, P, k, l, lens[W_LDB], -ne, 0.0, 1.0, -P[P_RHOW], P[P_WCDN],
+                      P[P_WCDT], FLUID_WATER, f)
         _split_element_loads(q, v, P, k, l, lens[W_LDB], -ne, a, b, f)
     for kk in range(na):                        # body A, up from the junction
         k = na - 1 - kk
@@ -1175,8 +1392,8 @@ def _medium_by_position(q, v, P, I, lens, f):
         if b <= a:
             break
         if rair > 0.0:                          # off: the air drag of _drag
-            _drag_segment(q, v, k, l, lens[W_LDA], 0, 0.0, 1.0, -rair, P[P_DIAM], P[P_ACDN],
-                          P[P_ACDT], f)
+            _drag_segment(q, v, P, k, l, lens[W_LDA], 0, 0.0, 1.0, -rair, P[P_ACDN],
+                          P[P_ACDT], FLUID_AIR, f)
         _split_element_loads(q, v, P, k, l, lens[W_LDA], 0, a, b, f)
 
 
@@ -1189,19 +1406,20 @@ def _split_loads(q, v, P, I, lens, f, w):
     ne = I[I_NA]
     l = lens[W_LA]
     h = P[P_HW]
+    rw = row_wet(q.shape[1])
     for k in range(ne):
         a, b = _submerged_interval(q, k, l, h)
-        w[ROW_WET_FROM, k] = a
-        w[ROW_WET_TO, k] = b
+        w[rw, k] = a
+        w[rw + 1, k] = b
         _split_element_loads(q, v, P, k, l, 0.0, 0, a, b, f)
 
 
 @njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
-def _split_mass(P, I, W, w, mass):
+def _split_mass(P, I, W, w, mass, nd):
     """Conventional reference: M(t) = Σ m Tᵀ (M̄ + C_a (ρ_w/ρ) ∫_a^b SᵀS dξ) T + payload, with
     the wet part [a, b] of each element from _split_loads; refactorised at every evaluation
     (the cost the VB-VFE split avoids).  Keeps the original top row in
-    W[W_TOP_ROW:W_TOP_ROW + 4]."""
+    W[W_TOP_ROW:W_TOP_ROW + 4].  nd: the dimension (the layout of w)."""
     ne = I[I_NA]
     n = 2 * (ne + 1)
     l = W[W_LA]
@@ -1211,9 +1429,10 @@ def _split_mass(P, I, W, w, mass):
     for i in range(n):
         for j in range(4):
             mb[i, j] = 0.0
+    rw = row_wet(nd)
     for k in range(ne):
-        a = w[ROW_WET_FROM, k]
-        b = w[ROW_WET_TO, k]
+        a = w[rw, k]
+        b = w[rw + 1, k]
         i0 = 2 * k
         for r in range(4):
             tr = l if (r & 1) else 1.0
@@ -1266,42 +1485,90 @@ def _payload_forces(q, v, P, I, f):
     φ the submerged fraction (smooth over the payload's size, a sphere of volume V) and
     ρ = φ ρ_w + (1 − φ) ρ_air."""
     ib = 2 * (I[I_NA] + I[I_NB])
+    nd = q.shape[1]
+    z = nd - 1
     phi = 0.0
     if I[I_WATER] != WATER_NONE:
         vol = P[P_PVOL]
         size = (6.0 * vol / np.pi) ** (1.0 / 3.0)
-        phi = submerged_fraction(P[P_HW] - q[ib, 1], size)
-        f[ib, 1] += P[P_RHOW] * vol * P[P_G] * phi
+        phi = submerged_fraction(P[P_HW] - q[ib, z], size)
+        f[ib, z] += P[P_RHOW] * vol * P[P_G] * phi
     rho = phi * P[P_RHOW] + (1.0 - phi) * P[P_AIR_RHO]
     c = 0.5 * rho * P[P_PCD] * P[P_PAREA]
     if c != 0.0:
-        speed = np.sqrt(v[ib, 0] ** 2 + v[ib, 1] ** 2)
-        f[ib, 0] -= c * speed * v[ib, 0]
-        f[ib, 1] -= c * speed * v[ib, 1]
+        # the velocity relative to the fluid around it: the current's and the wind's,
+        # weighted by their densities' shares of ρ (what the two parts of the drag add to)
+        wr = phi * P[P_RHOW] / rho if rho > 0.0 else 0.0
+        zp = q[ib, z]
+        sp = 0.0
+        for a in range(nd):
+            u = v[ib, a] - (wr * _fluid_at(P, FLUID_WATER, zp, a, nd)
+                            + (1.0 - wr) * _fluid_at(P, FLUID_AIR, zp, a, nd))
+            sp += u * u
+        speed = np.sqrt(sp)
+        for a in range(nd):
+            u = v[ib, a] - (wr * _fluid_at(P, FLUID_WATER, zp, a, nd)
+                            + (1.0 - wr) * _fluid_at(P, FLUID_AIR, zp, a, nd))
+            f[ib, a] -= c * speed * u
 
 
 @njit(cache=True, **_FAST, error_model="numpy")
-def _node_arrays(x, w, r0, nn):
-    """w[r0:r0+4, :nn] <- the node arrays (x, z, x', z') of the state rows x (n, 2)."""
+def _node_arrays(x, w, r0, nn, d):
+    """w[r0:r0 + 2d, :nn] <- the node arrays of the state rows x (n, d): the positions of
+    each direction, then its slopes.  d is a literal."""
+    d = literally(d)
     for ii in range(nn):
         i = np.uint64(ii)
-        w[r0, i] = x[2 * i, 0]
-        w[r0 + 1, i] = x[2 * i, 1]
-        w[r0 + 2, i] = x[2 * i + 1, 0]
-        w[r0 + 3, i] = x[2 * i + 1, 1]
+        for c in range(d):
+            w[r0 + c, i] = x[2 * i, c]
+            w[r0 + d + c, i] = x[2 * i + 1, c]
 
 
 @njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
 def _element_forces(q, v, P, I, lens, f, tension, w, ale):
-    """f <- generalised forces of the right-hand side (planar: columns x, z), without the
+    """f <- generalised forces of the right-hand side (one column a direction), without the
     VFE inertia terms (_vfe_velocity_terms); tension[k] <- axial tension of element k;
-    w (22, n) is scratch ((30, n) with ale).  Gravity (less buoyancy in water), axial
-    (Eq. 17 as printed, or the mean length s), bending, drag and the payload; with ale the
-    ALE terms too (_ale_rows).  The state is copied to node arrays, the element rows
-    computed in vectorised loops (_axial_rows, _ale_rows), then gathered into f per node in
-    one pass (_gather_rows, _gather_rows_ale); drag and the payload are added after.
+    w (NW_ROWS, n) is scratch.  Gravity (less buoyancy in water), axial (Eq. 17 as printed,
+    or the mean length s), bending, drag and the payload; with ale the ALE terms too
+    (_ale_rows).  The line's own forces come from _line_forces, compiled for the dimension
+    of q; drag and the payload are added after."""
+    if q.shape[1] == 2:
+        _line_forces(q, v, P, I, lens, f, tension, w, ale, 2)
+    else:
+        _line_forces(q, v, P, I, lens, f, tension, w, ale, 3)
+    na = I[I_NA]
+    ne = na + I[I_NB]
+    la = lens[W_LA]
+    water = I[I_WATER] == WATER_BODY_B
+    if I[I_WATER] == WATER_SPLIT:
+        _split_loads(q, v, P, I, lens, f, w)
+    elif P[P_AIR_RHO] > 0.0:
+        _drag(q, v, P, 0, na, la, lens[W_LDA], 0, P[P_AIR_RHO], P[P_ACDN], P[P_ACDT],
+              FLUID_AIR, f)
+    if ne > na:
+        lb = lens[W_LB]
+        if water:
+            _drag(q, v, P, na, ne, lb, lens[W_LDB], -ne, P[P_RHOW], P[P_WCDN], P[P_WCDT],
+                  FLUID_WATER, f)
+            _medium_by_position(q, v, P, I, lens, f)
+        elif P[P_AIR_RHO] > 0.0:
+            _drag(q, v, P, na, ne, lb, lens[W_LDB], -ne, P[P_AIR_RHO], P[P_ACDN], P[P_ACDT],
+                  FLUID_AIR, f)
+    if I[I_BOTTOM] == BOTTOM_PAYLOAD:
+        f[2 * ne, q.shape[1] - 1] -= P[P_MP] * P[P_G]
+        _payload_forces(q, v, P, I, f)
+
+
+@njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
+def _line_forces(q, v, P, I, lens, f, tension, w, ale, d):
+    """The line's own forces into f (every row written): gravity (less buoyancy in body B in
+    water), axial, bending, the line's damping and, with ale, the ALE terms.  The state is
+    copied to node arrays, the element rows computed in vectorised loops (_axial_rows,
+    _ale_rows), then gathered into f per node in one pass (_gather_rows, _gather_rows_ale).
     Straight-line calls, one per body: with a loop over the bodies around them the compiler
-    stops vectorising (0.67 µs -> 0.32 µs at N = 40)."""
+    stopped vectorising (0.67 µs -> 0.32 µs at N = 40).  d is a literal (2 or 3): every loop
+    over the directions is unrolled."""
+    d = literally(d)
     na = I[I_NA]
     ne = na + I[I_NB]
     rhoa = P[P_RHOA]
@@ -1313,9 +1580,9 @@ def _element_forces(q, v, P, I, lens, f, tension, w, ale):
     paper = I[I_AXIAL] == AXIAL_PAPER
     slack = 1.0 if I[I_SLACK] else 0.0
     damp = P[P_DAMP]
-    _node_arrays(q, w, ROW_Q, ne + 1)
+    _node_arrays(q, w, 0, ne + 1, d)
     if ale or damp > 0.0:                        # v's node arrays: ALE terms and damping
-        _node_arrays(v, w, ROW_V, ne + 1)
+        _node_arrays(v, w, row_v(d), ne + 1, d)
     water = I[I_WATER] == WATER_BODY_B
     la = lens[W_LA]
     nv = 0.0
@@ -1326,56 +1593,40 @@ def _element_forces(q, v, P, I, lens, f, tension, w, ale):
         # set the explicit step).  Over L, not over the taut length: one element taut in a
         # slack line is then damped by c/L, not as a dashpot c/l of its own (that is a
         # 4c/(ρA l²) rate, 20× above RK4's step on the snap)
-        rate = _stretch_rate(w, 0, na, la, lens[W_LDA], paper, slack)
+        rate = _stretch_rate(w, 0, na, la, lens[W_LDA], paper, slack, d)
         if ne > na:
-            rate += _stretch_rate(w, na, ne, lens[W_LB], lens[W_LDB], paper, slack)
+            rate += _stretch_rate(w, na, ne, lens[W_LB], lens[W_LDB], paper, slack, d)
         # an explicit step holds c to what it can take (_damping_limit, once a step)
         if lens[W_STEP] > 0.0:
             damp = lens[W_DAMP]
         nv = damp * rate / P[P_L]
     else:
-        _axial_lengths(w, 0, na, la, paper)
+        _axial_lengths(w, 0, na, la, paper, d)
         if ne > na:
-            _axial_lengths(w, na, ne, lens[W_LB], paper)
-    _axial_rows(w, 0, na, la, ea, eil, rhoa * la * g, tension, nv, slack)
-    if curv:
+            _axial_lengths(w, na, ne, lens[W_LB], paper, d)
+    _axial_rows(w, 0, na, la, ea, eil, rhoa * la * g, tension, nv, slack, d)
+    if d == 2 and curv:                          # planar only (Tether refuses it in 3D)
         _curvature_rows(w, 0, na, la, ei)
     if ne > na:
         lb = lens[W_LB]
         # body B in water: buoyancy ρ_w A g folded into its weight
         area = np.pi * P[P_DIAM] ** 2 / 4.0
         mgb = lb * g * (rhoa - (P[P_RHOW] * area if water else 0.0))
-        _axial_rows(w, na, ne, lb, ea, eil, mgb, tension, nv, slack)
-        if curv:
+        _axial_rows(w, na, ne, lb, ea, eil, mgb, tension, nv, slack, d)
+        if d == 2 and curv:
             _curvature_rows(w, na, ne, lb, ei)
     if ale:
         # a body at rest (l̇ = 0) gives r = 0: zero rows
         ma = rhoa * la
-        _ale_rows(w, 0, 0, na, 0, la, lens[W_LDA], ma)
-        _ale_rows(w, 1, 0, na, 0, la, lens[W_LDA], ma)
+        for c in range(d):
+            _ale_rows(w, c, 0, na, 0, la, lens[W_LDA], ma, d)
         if ne > na:
             mb = P[P_RHOA_B] * lens[W_LB]
-            _ale_rows(w, 0, na, ne, na - ne, lens[W_LB], lens[W_LDB], mb)
-            _ale_rows(w, 1, na, ne, na - ne, lens[W_LB], lens[W_LDB], mb)
-        _gather_rows_ale(f, w, ne)
+            for c in range(d):
+                _ale_rows(w, c, na, ne, na - ne, lens[W_LB], lens[W_LDB], mb, d)
+        _gather_rows_ale(f, w, ne, d)
     else:
-        _gather_rows(f, w, ne)
-    if I[I_WATER] == WATER_SPLIT:
-        _split_loads(q, v, P, I, lens, f, w)
-    elif P[P_AIR_RHO] > 0.0:
-        _drag(q, v, 0, na, la, lens[W_LDA], 0, P[P_AIR_RHO], P[P_DIAM], P[P_ACDN], P[P_ACDT], f)
-    if ne > na:
-        lb = lens[W_LB]
-        if water:
-            _drag(q, v, na, ne, lb, lens[W_LDB], -ne, P[P_RHOW], P[P_DIAM], P[P_WCDN], P[P_WCDT],
-                  f)
-            _medium_by_position(q, v, P, I, lens, f)
-        elif P[P_AIR_RHO] > 0.0:
-            _drag(q, v, na, ne, lb, lens[W_LDB], -ne, P[P_AIR_RHO], P[P_DIAM], P[P_ACDN],
-                  P[P_ACDT], f)
-    if I[I_BOTTOM] == BOTTOM_PAYLOAD:
-        f[2 * ne, 1] -= P[P_MP] * g
-        _payload_forces(q, v, P, I, f)
+        _gather_rows(f, w, ne, d)
 
 
 @njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
@@ -1392,7 +1643,7 @@ def _vfe_velocity_terms(q, v, P, I, lens, f, ra, rb):
     ja = 2 * na
     if ne > na and ra != rb:
         lb = lens[W_LB]
-        for c in range(2):
+        for c in range(q.shape[1]):
             d0 = (rb - ra) * v[ja, c]
             d1 = 3.0 * (rb - ra) * v[ja + 1, c] + (rb * rb - ra * ra) * q[ja + 1, c]
             d1 *= lb                               # D_J of body B
@@ -1402,21 +1653,21 @@ def _vfe_velocity_terms(q, v, P, I, lens, f, ra, rb):
     if I[I_BOTTOM] == BOTTOM_PAYLOAD:
         ib = 2 * ne
         r = rb if ne > na else ra                  # the body that holds the bottom
-        f[ib, 0] += P[P_MP] * (r * v[ib, 0])
-        f[ib, 1] += P[P_MP] * (r * v[ib, 1])
+        for c in range(q.shape[1]):
+            f[ib, c] += P[P_MP] * (r * v[ib, c])
 
 
 @njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
-def _ale_rows(w, c, k0, k1, j0, l, ld, m):
+def _ale_rows(w, c, k0, k1, j0, l, ld, m, d):
     """The terms that the material's kinetic energy adds to Eq. (16) when the nodes slide
     along the material (vfe: ale): the material velocity is v = S ė − c(ξ) S_ξ e with
     c = (l̇/l)(j + ξ), j the element's index counted from the body's fixed end (the top for
     A, the bottom for B, negative there).  T = ½ m ∫|v|² dξ gives, on the right-hand side,
     m (C1 − C1ᵀ) ė + m C2 e with C1 = ∫ c Sᵀ S_ξ, C2 = ∫ c² S_ξᵀ S_ξ (the terms in ṁ and Ċ1
     cancel for a constant α).
-    Here: the rows of direction c (x: 0, z: 1) of the elements [k0, k1) of one body into
-    w[ROW_ALE+4c:ROW_ALE+4c+4] (the slope rows already × l; gathered by _gather_rows_ale), from
-    the node arrays of q in w[ROW_Q:ROW_Q + 4] and of v in w[ROW_V:ROW_V + 4];
+    Here: the rows of direction c of the elements [k0, k1) of one body into
+    w[row_ale(d) + 4c:+4] (the slope rows already × l; gathered by _gather_rows_ale), from
+    the node arrays of q in w[0:2d] and of v in w[row_v(d):+2d] (d a literal);
     j = j0 + (k − k0).  Per element the matrices
     r (j CA0 + CA1) (antisymmetric: 6 entries, a..) and r² (j² CB0 + 2 j CB1 + CB2) (b..) are
     formed from their integer entries (420 × the matrices of element.CONV_A, CONV_B: the
@@ -1424,6 +1675,9 @@ def _ale_rows(w, c, k0, k1, j0, l, ld, m):
     product depends on e through (e0 − e2, e1, e3) only.  Unit-stride, branch-free: the loop
     is vectorised over the elements (one direction a call: with both in one loop the
     compiler gives up on the many runtime alias checks; 0.49 µs -> 0.15 µs for 20+20)."""
+    d = literally(d)
+    rv = row_v(d)
+    ra = row_ale(d) + 4 * c
     r = ld / l
     ca = m * r / 420.0                    # the matrices below are 420 × CA, 420 × CB
     cb = m * r * r / 420.0
@@ -1445,21 +1699,33 @@ def _ale_rows(w, c, k0, k1, j0, l, ld, m):
         b13 = cb * (-14.0 * jj - 14.0 * j - 6.0)
         b33 = cb * (56.0 * jj + 84.0 * j + 36.0)
         # e = (r_k, l r'_k, r_k+1, l r'_k+1), ė = (v_k, l̇ r'_k + l v'_k, …) of direction c
-        e1 = l * w[ROW_XS + c, k]
-        e3 = l * w[ROW_XS + c, k1u]
-        s = w[ROW_X + c, k] - w[ROW_X + c, k1u]
-        d0 = w[ROW_VX + c, k]
-        d1 = ld * w[ROW_XS + c, k] + l * w[ROW_VXS + c, k]
-        d2 = w[ROW_VX + c, k1u]
-        d3 = ld * w[ROW_XS + c, k1u] + l * w[ROW_VXS + c, k1u]
+        e1 = l * w[d + c, k]
+        e3 = l * w[d + c, k1u]
+        s = w[c, k] - w[c, k1u]
+        d0 = w[rv + c, k]
+        d1 = ld * w[d + c, k] + l * w[rv + d + c, k]
+        d2 = w[rv + c, k1u]
+        d3 = ld * w[d + c, k1u] + l * w[rv + d + c, k1u]
         g0 = a01 * d1 + a02 * d2 + a03 * d3 + (b00 * s + b01 * e1 + b03 * e3)
         g1 = -a01 * d0 + a12 * d2 + a13 * d3 + (b01 * s + b11 * e1 + b13 * e3)
         g2 = -a02 * d0 - a12 * d1 + a23 * d3 - (b00 * s + b01 * e1 + b03 * e3)
         g3 = -a03 * d0 - a13 * d1 - a23 * d2 + (b03 * s + b13 * e1 + b33 * e3)
-        w[ROW_ALE + 4 * c, k] = g0
-        w[ROW_ALE + 1 + 4 * c, k] = l * g1
-        w[ROW_ALE + 2 + 4 * c, k] = g2
-        w[ROW_ALE + 3 + 4 * c, k] = l * g3
+        w[ra, k] = g0
+        w[ra + 1, k] = l * g1
+        w[ra + 2, k] = g2
+        w[ra + 3, k] = l * g3
+
+
+@njit(cache=True, **_FAST, error_model="numpy")
+def _pin_bottom(q, v, P, ib):
+    """The pinned bottom node's position (P_BX, P_BY in 3D, P_BZ) and rest, on row ib."""
+    nd = q.shape[1]
+    q[ib, 0] = P[P_BX]
+    if nd == 3:
+        q[ib, 1] = P[P_BY]
+    q[ib, nd - 1] = P[P_BZ]
+    for c in range(nd):
+        v[ib, c] = 0.0
 
 
 @njit(cache=True, **_FAST, error_model="numpy")
@@ -1486,17 +1752,14 @@ def _accel(t, q, v, a, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work
         v[0, c] = W[W_TOP_V + c]
     pinned = I[I_BOTTOM] == BOTTOM_PINNED
     if pinned:
-        q[ib, 0] = P[P_BX]
-        q[ib, nd - 1] = P[P_BZ]
-        for c in range(nd):
-            v[ib, c] = 0.0
+        _pin_bottom(q, v, P, ib)
     # the VFE terms (a body of changing length; one body never changes): the ALE rows in
     # the force pass, ȳ in the mass solve's passes (see _vfe_velocity_terms)
     vfe = W[W_LDA] != 0.0 or W[W_LDB] != 0.0
     _element_forces(q, v, P, I, W, a, tension, work, vfe and I[I_VFE] == VFE_ALE)
     split = I[I_WATER] == WATER_SPLIT
     if split:
-        _split_mass(P, I, W, work, mass)
+        _split_mass(P, I, W, work, mass, nd)
     ra = rb = 0.0
     if vfe:
         ra = W[W_LDA] / W[W_LA]
@@ -1917,7 +2180,7 @@ def _energy(t, q, v, P, I, sch_t, sch_la, sch_alpha, W, out):
     ne = na + I[I_NB]
     nd = q.shape[1]
     ea, ei, rhoa, g = P[P_EA], P[P_EI], P[P_RHOA], P[P_G]
-    curv = I[I_BENDING] == BENDING_CURVATURE
+    curv = I[I_BENDING] == BENDING_CURVATURE and nd == 2     # planar only (Tether)
     ke = 0.0
     ua = 0.0
     ub = 0.0
@@ -2025,47 +2288,50 @@ def _split_mass_band(band, mass):
     last right-hand side assembled it (_split_mass: mass[:, M_BAND:M_BAND + 4], the scalar
     lower band with the prescribed rows' couplings removed, payload included), per direction."""
     n = mass.shape[0]
+    nd = band.shape[0] // n
     for i in range(n):
         for j in range(min(i, 3) + 1):
-            for c in range(2):
-                band[2 * i + c, 2 * j] += mass[i, M_BAND + j]
+            for c in range(nd):
+                band[nd * i + c, nd * j] += mass[i, M_BAND + j]
+
+
+@njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy", inline="always")
+def _kl_row(q, i0, l, a, c):
+    """(K̄_l e)[a] of direction c of the element whose first row is i0 (e = D q)."""
+    return (_KL[a, 0] * q[i0, c] + _KL[a, 1] * l * q[i0 + 1, c] + _KL[a, 2] * q[i0 + 2, c]
+            + _KL[a, 3] * l * q[i0 + 3, c])
 
 
 @njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
 def _ga_matrix(q, v, P, I, W, work, mass, bp, gp, band):
-    """band (2n, 8) <- the lower band of M̃ + β' K + γ' C (see above) at (q, v), with identity
-    rows and columns for the prescribed unknowns.  W[W_LA:W_LDB + 1] the body lengths and
-    rates; work and mass as the last right-hand side left them (the wet intervals, the split
-    mass)."""
-    nd = band.shape[0]
+    """band (d n, 4d) <- the lower band of M̃ + β' K + γ' C (see above) at (q, v), with
+    identity rows and columns for the prescribed unknowns; unknown d × row + direction.
+    W[W_LA:W_LDB + 1] the body lengths and rates; work and mass as the last right-hand side
+    left them (the wet intervals, the split mass)."""
+    nu = band.shape[0]
+    nd = q.shape[1]
+    bw = band.shape[1] - 1
     na = I[I_NA]
     ne = na + I[I_NB]
-    for i in range(nd):
-        for j in range(GA_BW + 1):
+    for i in range(nu):
+        for j in range(bw + 1):
             band[i, j] = 0.0
     ea = P[P_EA]
     ei = P[P_EI]
-    curv = I[I_BENDING] == BENDING_CURVATURE
+    curv = I[I_BENDING] == BENDING_CURVATURE and nd == 2
     water = I[I_WATER] == WATER_BODY_B
     split = I[I_WATER] == WATER_SPLIT
+    rw = row_wet(nd)
     for k in range(ne):
         l = W[W_LA] if k < na else W[W_LB]
         m = 0.0 if split else (P[P_RHOA] if k < na else P[P_RHOA_B]) * l
         i0 = 2 * k
         # e = D q per direction, u = K̄_l e, s² = Σ eᵀ K̄_l e
-        ex = (q[i0, 0], l * q[i0 + 1, 0], q[i0 + 2, 0], l * q[i0 + 3, 0])
-        ez = (q[i0, 1], l * q[i0 + 1, 1], q[i0 + 2, 1], l * q[i0 + 3, 1])
-        ux = (_KL[0, 0] * ex[0] + _KL[0, 1] * ex[1] + _KL[0, 2] * ex[2] + _KL[0, 3] * ex[3],
-              _KL[1, 0] * ex[0] + _KL[1, 1] * ex[1] + _KL[1, 2] * ex[2] + _KL[1, 3] * ex[3],
-              _KL[2, 0] * ex[0] + _KL[2, 1] * ex[1] + _KL[2, 2] * ex[2] + _KL[2, 3] * ex[3],
-              _KL[3, 0] * ex[0] + _KL[3, 1] * ex[1] + _KL[3, 2] * ex[2] + _KL[3, 3] * ex[3])
-        uz = (_KL[0, 0] * ez[0] + _KL[0, 1] * ez[1] + _KL[0, 2] * ez[2] + _KL[0, 3] * ez[3],
-              _KL[1, 0] * ez[0] + _KL[1, 1] * ez[1] + _KL[1, 2] * ez[2] + _KL[1, 3] * ez[3],
-              _KL[2, 0] * ez[0] + _KL[2, 1] * ez[1] + _KL[2, 2] * ez[2] + _KL[2, 3] * ez[3],
-              _KL[3, 0] * ez[0] + _KL[3, 1] * ez[1] + _KL[3, 2] * ez[2] + _KL[3, 3] * ez[3])
         s2 = 0.0
-        for a in range(4):
-            s2 += ex[a] * ux[a] + ez[a] * uz[a]
+        for c in range(nd):
+            for a in range(4):
+                da = l if (a & 1) else 1.0
+                s2 += da * q[i0 + a, c] * _kl_row(q, i0, l, a, c)
         s = np.sqrt(s2)
         geo = max(ea / l - ea / s, 0.0)            # compressive geometric stiffness left out
         rank = ea / (s * s * s)                    # (EA/l)(l/s³)
@@ -2073,64 +2339,65 @@ def _ga_matrix(q, v, P, I, W, work, mass, bp, gp, band):
             rank = 0.0                             # a slack element has no axial stiffness
         cb = 0.0 if curv else ei / (l * l * l)
         if curv:
+            ex = (q[i0, 0], l * q[i0 + 1, 0], q[i0 + 2, 0], l * q[i0 + 3, 0])
+            ez = (q[i0, 1], l * q[i0 + 1, 1], q[i0 + 2, 1], l * q[i0 + 3, 1])
             _curvature_tangent(band, k, l, ei, bp, ex, ez)
         # lumped drag damping: ρ C_dn D l |v| shared by the two nodes' positions
         wet = 1.0 if (water and k >= na) else 0.0
         if I[I_WATER] == WATER_SPLIT:
-            wet = max(work[ROW_WET_TO, k] - work[ROW_WET_FROM, k], 0.0)
+            wet = max(work[rw + 1, k] - work[rw, k], 0.0)
         cdn = wet * P[P_RHOW] * P[P_WCDN] + (1.0 - wet) * P[P_AIR_RHO] * P[P_ACDN]
         sp = 0.0
-        for c in range(2):
+        for c in range(nd):
             sp += (0.5 * (v[2 * k, c] + v[2 * k + 2, c])) ** 2
         cdrag = 0.5 * cdn * P[P_DIAM] * l * np.sqrt(sp)
         # K = (EA/l)[(1 − l/s) K̄_l ⊗ I + (l/s³) (K̄_l e)(K̄_l e)ᵀ] + (EI/l³) K̄_t ⊗ I, and with
         # e = D q the blocks are D (·) D: per pair (a, b) of the element's rows a scalar part
-        # S (mass, geometric, bending) on both directions and the rank-one part w wᵀ
+        # S (mass, geometric, bending) on every direction and the rank-one part w wᵀ
         sr = np.sqrt(bp * rank)
         for a in range(4):
             da = l if (a & 1) else 1.0
-            wxa = sr * da * ux[a]
-            wza = sr * da * uz[a]
-            ix = 4 * k + 2 * a
+            ix = nd * (i0 + a)
             for b in range(a + 1):
                 db = l if (b & 1) else 1.0
                 sab = da * db * (m * _M[a, b] + bp * (geo * _KL[a, b] + cb * _KT[a, b]))
-                wxb = sr * db * ux[b]
-                wzb = sr * db * uz[b]
-                off = 2 * (a - b)
-                band[ix, off] += sab + wxa * wxb                # (x, x)
-                band[ix + 1, off] += sab + wza * wzb            # (z, z)
-                band[ix + 1, off + 1] += wza * wxb              # (z_a, x_b)
-                if b < a:
-                    band[ix, off - 1] += wxa * wzb              # (x_a, z_b)
+                for c in range(nd):
+                    wa = sr * da * _kl_row(q, i0, l, a, c)
+                    for c2 in range(nd):
+                        if a == b and c2 > c:
+                            continue
+                        wb = sr * db * _kl_row(q, i0, l, b, c2)
+                        off = nd * (a - b) + c - c2
+                        band[ix + c, off] += (sab if c == c2 else 0.0) + wa * wb
             if (a & 1) == 0:                                    # drag on the positions
-                band[ix, 0] += gp * cdrag
-                band[ix + 1, 0] += gp * cdrag
+                for c in range(nd):
+                    band[ix + c, 0] += gp * cdrag
     if split:
         _split_mass_band(band, mass)
     if I[I_BOTTOM] == BOTTOM_PAYLOAD:
-        ib = 4 * ne
+        ib = nd * 2 * ne
         phi = 0.0
         if I[I_WATER] != WATER_NONE:
             vol = P[P_PVOL]
             size = (6.0 * vol / np.pi) ** (1.0 / 3.0)
-            phi = submerged_fraction(P[P_HW] - q[2 * ne, 1], size)
+            phi = submerged_fraction(P[P_HW] - q[2 * ne, nd - 1], size)
         rho = phi * P[P_RHOW] + (1.0 - phi) * P[P_AIR_RHO]
-        speed = np.sqrt(v[2 * ne, 0] ** 2 + v[2 * ne, 1] ** 2)
-        cp = rho * P[P_PCD] * P[P_PAREA] * speed
-        for c in range(2):
+        sp = 0.0
+        for c in range(nd):
+            sp += v[2 * ne, c] ** 2
+        cp = rho * P[P_PCD] * P[P_PAREA] * np.sqrt(sp)
+        for c in range(nd):
             band[ib + c, 0] += (0.0 if split else P[P_MP]) + gp * cp
-    _ga_prescribe(band, 0, nd)
-    _ga_prescribe(band, 1, nd)
-    if I[I_BOTTOM] == BOTTOM_PINNED:
-        _ga_prescribe(band, 4 * ne, nd)
-        _ga_prescribe(band, 4 * ne + 1, nd)
+    for c in range(nd):
+        _ga_prescribe(band, c, nu)
+        if I[I_BOTTOM] == BOTTOM_PINNED:
+            _ga_prescribe(band, nd * 2 * ne + c, nu)
 
 
 @njit(cache=True, **_FAST, error_model="numpy")
 def _ga_prescribe(band, p, nd):
     """Identity row and column p in the lower band."""
-    for j in range(1, GA_BW + 1):
+    for j in range(1, band.shape[1]):
         band[p, j] = 0.0
         if p + j < nd:
             band[p + j, j] = 0.0
@@ -2145,7 +2412,10 @@ def _band_ldl(band, fac):
     count of the band: row p + i holds 1/D_i in column 0 and L[i, i − j] in column j.
     Written out for the half-bandwidth 7 (t_j = L[i, i−j] D_i−j in registers, one division
     a row): 9 µs with loops over the band, 2.4 µs written out, at N = 40.
-    Returns False if a pivot is not positive (or not finite)."""
+    Returns False if a pivot is not positive (or not finite).  Another half-bandwidth (the
+    spatial model's 4d − 1 = 11): _band_ldl_loops."""
+    if band.shape[1] != GA_BW + 1:
+        return _band_ldl_loops(band, fac)
     nd = band.shape[0]
     p = GA_BW
     for i in range(p):
@@ -2188,15 +2458,61 @@ def _band_ldl(band, fac):
     return True
 
 
+@njit(cache=True, **_FAST, fastmath={"contract", "reassoc"}, error_model="numpy")
+def _band_ldl_loops(band, fac):
+    """_band_ldl for any half-bandwidth p = band.shape[1] − 1, in loops over the band (the
+    t_j ride in row r of fac until the row's L is formed)."""
+    nu = band.shape[0]
+    p = band.shape[1] - 1
+    for i in range(p):
+        for j in range(p + 1):
+            fac[i, j] = 0.0
+            fac[nu + p + i, j] = 0.0
+        fac[i, 0] = 1.0
+        fac[nu + p + i, 0] = 1.0
+    for i in range(nu):
+        r = i + p
+        for j in range(p, 0, -1):                 # t_j = L[i, i−j] D[i−j]
+            t = band[i, j]
+            for mm in range(j + 1, p + 1):
+                t -= fac[r, mm] * fac[r - j, mm - j]
+            fac[r, j] = t
+        dsum = band[i, 0]
+        for j in range(1, p + 1):
+            lj = fac[r, j] * fac[r - j, 0]
+            dsum -= lj * fac[r, j]
+            fac[r, j] = lj
+        if not (dsum > 0.0):
+            return False
+        fac[r, 0] = 1.0 / dsum
+    return True
+
+
 @njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
 def _band_solve(fac, x):
     """x <- (L D Lᵀ)⁻¹ x in place (factors of _band_ldl), x the (n, 2) array read as the
     interleaved vector.  Written out for the half-bandwidth 7: the last seven values ride in
     registers and the newest enters last, so a row waits on one FMA, not on memory
-    (3.4 µs -> 1 µs at N = 40)."""
-    p = GA_BW
+    (3.4 µs -> 1 µs at N = 40).  Another half-bandwidth: in loops over the band."""
+    p = fac.shape[1] - 1
     nd = fac.shape[0] - 2 * p
     xf = x.reshape(nd)
+    if p != GA_BW:
+        for i in range(nd):
+            r = i + p
+            s = xf[i]
+            for j in range(1, min(i, p) + 1):
+                s -= fac[r, j] * xf[i - j]
+            xf[i] = s
+        for i in range(nd):
+            xf[i] *= fac[i + p, 0]
+        for i in range(nd - 1, -1, -1):
+            r = i + p
+            s = xf[i]
+            for j in range(1, min(nd - 1 - i, p) + 1):
+                s -= fac[r + j, j] * xf[i + j]
+            xf[i] = s
+        return
     y1 = y2 = y3 = y4 = y5 = y6 = y7 = 0.0
     for i in range(nd):
         r = i + p
@@ -2222,14 +2538,15 @@ def _mass_product(P, I, W, mass, g, r):
     na = I[I_NA]
     ne = na + I[I_NB]
     n = g.shape[0]
+    nd = g.shape[1]
     for i in range(n):
-        r[i, 0] = 0.0
-        r[i, 1] = 0.0
+        for c in range(nd):
+            r[i, c] = 0.0
     if I[I_WATER] == WATER_SPLIT:             # the split band (payload in it)
         for i in range(n):
             for j in range(min(i, 3) + 1):
                 mij = mass[i, M_BAND + j]
-                for c in range(2):
+                for c in range(nd):
                     r[i, c] += mij * g[i - j, c]
                     if j > 0:
                         r[i - j, c] += mij * g[i, c]
@@ -2242,13 +2559,13 @@ def _mass_product(P, I, W, mass, g, r):
             da = l if (a & 1) else 1.0
             for b in range(4):
                 db = l if (b & 1) else 1.0
-                c = m * da * db * _M[a, b]
-                r[i0 + a, 0] += c * g[i0 + b, 0]
-                r[i0 + a, 1] += c * g[i0 + b, 1]
+                mc = m * da * db * _M[a, b]
+                for c in range(nd):
+                    r[i0 + a, c] += mc * g[i0 + b, c]
     if I[I_BOTTOM] == BOTTOM_PAYLOAD:
         ib = 2 * ne
-        r[ib, 0] += P[P_MP] * g[ib, 0]
-        r[ib, 1] += P[P_MP] * g[ib, 1]
+        for c in range(nd):
+            r[ib, c] += P[P_MP] * g[ib, c]
 
 
 @njit(cache=True, **_FAST, error_model="numpy")
@@ -2261,7 +2578,7 @@ def _ga_start(t, q, v, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work
            tension, react)
     W[W_GA_BP] = 0.0
     for i in range(q.shape[0]):
-        for c in range(2):
+        for c in range(q.shape[1]):
             ga[GA_A, i, c] = ga[GA_QDD, i, c]
 
 
@@ -2273,6 +2590,7 @@ def _ga_step(t, h, q, v, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, wo
     above P[P_GA_ERR] (the state is then as on entry).  Converged when the last correction moves no point of the line by more than
     P[P_GA_TOL] × L (a position by that, a gradient by that / l)."""
     n = q.shape[0]
+    nd = q.shape[1]
     am, af, gam, bet = ga_coefficients(P[P_RHOINF])
     bp = h * h * bet * (1.0 - af) / (1.0 - am)
     gp = h * gam * (1.0 - af) / (1.0 - am)
@@ -2288,7 +2606,7 @@ def _ga_step(t, h, q, v, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, wo
     bq = ga[GA_BQ]
     bv = ga[GA_BV]
     for i in range(n):
-        for c in range(2):
+        for c in range(nd):
             ga[GA_Q, i, c] = q[i, c]
             ga[GA_V, i, c] = v[i, c]
             # the part of a_n+1 that does not depend on x, into q and v
@@ -2305,7 +2623,7 @@ def _ga_step(t, h, q, v, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, wo
     have = W[W_GA_BP] > 0.0 and abs(bp / W[W_GA_BP] - 1.0) < GA_REUSE
     for it in range(GA_MAX_ITER):
         for i in range(n):
-            for c in range(2):
+            for c in range(nd):
                 q[i, c] = bq[i, c] + bp * x[i, c]
                 v[i, c] = bv[i, c] + gp * x[i, c]
         _accel(t1, q, v, g, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work,
@@ -2319,32 +2637,28 @@ def _ga_step(t, h, q, v, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, wo
             W[W_GA_FACTORED] += 1.0
             have = True
         for i in range(n):
-            for c in range(2):
+            for c in range(nd):
                 g[i, c] = x[i, c] - g[i, c]
         # prescribed rows: identity rows, so x takes the prescribed acceleration at once
-        gt0 = g[0, 0]
-        gt1 = g[0, 1]
-        g[0, 0] = 0.0
-        g[0, 1] = 0.0
-        gb0 = gb1 = 0.0
-        if pinned:
-            gb0 = g[ib, 0]
-            gb1 = g[ib, 1]
-            g[ib, 0] = 0.0
-            g[ib, 1] = 0.0
+        # (their residuals wait in the junction scratch of W, which only _mass_solve uses)
+        for c in range(nd):
+            W[W_JA + c] = g[0, c]
+            g[0, c] = 0.0
+            if pinned:
+                W[W_JA + 3 + c] = g[ib, c]
+                g[ib, c] = 0.0
         _mass_product(P, I, W, mass, g, r)
-        r[0, 0] = gt0
-        r[0, 1] = gt1
-        if pinned:
-            r[ib, 0] = gb0
-            r[ib, 1] = gb1
+        for c in range(nd):
+            r[0, c] = W[W_JA + c]
+            if pinned:
+                r[ib, c] = W[W_JA + 3 + c]
         _band_solve(fac, r)
         err = 0.0
         lim_a = tolx / W[W_LA]                    # the body lengths at t + h (_accel)
         lim_b = tolx / W[W_LB]
         for i in range(n):
             lim = (lim_a if i < ja else lim_b) if (i & 1) else tolx
-            for c in range(2):
+            for c in range(nd):
                 dx = r[i, c]
                 x[i, c] -= dx
                 e = abs(bp * dx) / lim
@@ -2369,31 +2683,28 @@ def _ga_step(t, h, q, v, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, wo
         # snapping taut) is rolled back and halved like one whose Newton fails
         est = 0.0
         for i in range(0, n, 2):
-            for c in range(2):
+            for c in range(nd):
                 est = max(est, abs(x[i, c] - qdd[i, c]))
         if not (abs(bet - 1.0 / 6.0) * h * h * est <= P[P_GA_ERR]):
             iters = -2
     if iters < 0:
         for i in range(n):
-            for c in range(2):
+            for c in range(nd):
                 q[i, c] = ga[GA_Q, i, c]
                 v[i, c] = ga[GA_V, i, c]
         return iters
     for i in range(n):
-        for c in range(2):
+        for c in range(nd):
             q[i, c] = bq[i, c] + bp * x[i, c]
             v[i, c] = bv[i, c] + gp * x[i, c]
             anew = ((1.0 - af) * x[i, c] + af * qdd[i, c] - am * an[i, c]) / (1.0 - am)
             an[i, c] = anew
             qdd[i, c] = x[i, c]
-    for c in range(2):                            # the prescribed rows exactly
+    for c in range(nd):                            # the prescribed rows exactly
         q[0, c] = W[W_TOP_R + c]
         v[0, c] = W[W_TOP_V + c]
     if pinned:
-        q[ib, 0] = P[P_BX]
-        q[ib, 1] = P[P_BZ]
-        v[ib, 0] = 0.0
-        v[ib, 1] = 0.0
+        _pin_bottom(q, v, P, ib)
     return iters
 
 
@@ -2436,7 +2747,7 @@ def _slide(q, v, I, la, lb, dalpha):
     na = I[I_NA]
     nb = I[I_NB]
     n = na + nb
-    for c in range(2):
+    for c in range(q.shape[1]):
         prev = 0.0                                   # r'' at the end of the element before
         for k in range(n + 1):
             ds = k * dalpha / na if k <= na else (na + nb - k) * dalpha / nb

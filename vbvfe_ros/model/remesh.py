@@ -15,7 +15,7 @@ from .tether import Tether
 
 
 def _element_dofs(tether, s, k):
-    """(ξ of s on element k, its length l and rate l̇ (n,), e and ė (n, 4, 2)): the coordinates
+    """(ξ of s on element k, its length l and rate l̇ (n,), e and ė (n, 4, d)): the coordinates
     with the slopes scaled by l (Eq. 4), and their rates with l̇ (the element grows at
     l̇ = α/N_A in A, −α/N_B in B)."""
     la, lb, alpha = tether.body_lengths()
@@ -33,7 +33,7 @@ def _element_dofs(tether, s, k):
 
 
 def field_at(tether, s):
-    """r, r', ṙ, ṙ' (each (len(s), 2)) of the current state at the material points s."""
+    """r, r', ṙ, ṙ' (each (len(s), d)) of the current state at the material points s."""
     s = np.asarray(s, dtype=float)
     nodes = tether.node_arclength()
     k = np.clip(np.searchsorted(nodes, s, side="right") - 1, 0, tether.n_elements - 1)
@@ -132,7 +132,7 @@ def _element_eval(tether, s, k):
 
 
 def material_field(tether, s):
-    """r, ∂r/∂s, ∂²r/∂s², the material velocity v and ∂v/∂s (each (len(s), 2)) of the current
+    """r, ∂r/∂s, ∂²r/∂s², the material velocity v and ∂v/∂s (each (len(s), d)) of the current
     state at the material points s.  Where s is an interior node, ∂²r/∂s² and ∂v/∂s (which
     jump there) are the means of the two elements' values."""
     s = np.asarray(s, dtype=float)
@@ -164,7 +164,7 @@ def map_state(old, new):
 
 def element_stretch(tether):
     """(material mid-points, rest lengths l, mean lengths s) of the tether's elements (s as the
-    axial force sees it: √(eᵀK̄_l e), _kernels._mean_length_sq)."""
+    axial force sees it: √(eᵀK̄_l e) summed over the directions, _kernels._axial_lengths)."""
     la, lb, _ = tether.body_lengths()
     l = np.r_[np.full(tether.n_a, la / tether.n_a),
               np.full(tether.n_b, lb / max(tether.n_b, 1))]
@@ -172,8 +172,9 @@ def element_stretch(tether):
     d = q[2::2] - q[0:-2:2]
     a = l[:, None] * q[1:-2:2]
     b = l[:, None] * q[3::2]
-    # the kernel's own formula (its Python body: elementwise on the arrays)
-    s2 = K._mean_length_sq.py_func(d[:, 0], d[:, 1], a[:, 0], a[:, 1], b[:, 0], b[:, 1])
+    # the kernel's formula: K̄_l = (1/30)[[36,3,-36,3],[3,4,-3,-1],[-36,-3,36,-3],[3,-1,-3,4]]
+    s2 = (36.0 * np.sum(d * d, axis=1) - 6.0 * np.sum(d * (a + b), axis=1)
+          + 4.0 * np.sum(a * a + b * b, axis=1) - 2.0 * np.sum(a * b, axis=1)) / 30.0
     nodes = tether.node_arclength()
     return 0.5 * (nodes[1:] + nodes[:-1]), l, np.sqrt(s2)
 

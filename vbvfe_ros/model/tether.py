@@ -1,9 +1,11 @@
 """The tether model: a VB-VFE-ANCF tether (bodies A and B) or a conventional ANCF tether.
 
-Pure numerics: plain numbers and arrays in, arrays out.  The planar model lives in the x–z plane
-(z up); arrays have one column per direction (x, z).  A state is (t, q, v) with q rows
+Pure numerics: plain numbers and arrays in, arrays out.  The model has d = 2 directions (the
+planar model in the x–z plane: columns (x, z)) or d = 3 (the spatial model: (x, y, z)), z up, the
+vertical always the last column (TetherParams.dimension).  A state is (t, q, v) with q (n, d) rows
 [r_0, r'_0, r_1, r'_1, …] from the top node to the bottom node (see ``_kernels``).
 """
+import dataclasses
 from dataclasses import dataclass
 import math
 
@@ -15,7 +17,8 @@ from scipy.interpolate import CubicSpline
 from . import _kernels as K
 from . import element
 
-from ..embedding import MODEL_DIM as ND  # directions of the planar model: x, z
+#: the model's dimensions: the planar model (x, z) and the spatial one (x, y, z)
+DIMENSIONS = (2, 3)
 
 AXIAL_FORMS = {"mean-length": K.AXIAL_MEAN_LENGTH, "paper": K.AXIAL_PAPER}
 #: bending energy: ½ EI ∫ |r''|² dx (linear in the coordinates) or ½ EI ∫ κ² dx on the material
@@ -57,14 +60,20 @@ class TetherParams:
 
     elements: (N_A, N_B) for VB-VFE, (N,) for the conventional ANCF (one body, α = 0).
     alpha: dL_A/dt in m/s, a number or a table [[t, alpha], ...] (piecewise constant).
-    top: a point (x, z) or a trajectory [[t, x, z], ...] (clamped cubic spline, at rest at the
-    ends, held after the last row).
+    dimension: 2 (the planar model, points (x, z)) or 3 (the spatial one, points (x, y, z)).
+    top: a point of `dimension` coordinates, or a trajectory [[t, *point], ...] (clamped cubic
+    spline, at rest at the ends, held after the last row).
     step: 'fixed' (Δt = dt), 'reanchored' (constant Δt* = dt / T_R(0), re-anchored every step,
     DESIGN §2.3), 'global' (the one time map t = T_R0 t*/(1 − α_s* t*) from t = 0) or
     'courant' (Δt = dt × the shortest element now / the shortest element at t = 0: a constant
     Courant number, what the air–water bodies use when elements move between them).
     water_level: z of the water surface, a number or a table [[t, z], ...] (piecewise linear,
     held beyond its ends); None: no water.
+    current: the water's velocity (m/s), a vector of `dimension` entries, or a depth table
+    [[z, u], ...] (d = 2) / [[z, u, v], ...] (d = 3) of the horizontal velocity, piecewise
+    linear in z and held beyond its ends (at most 16 rows); None: still water.
+    wind: the air's velocity (m/s), a vector of `dimension` entries; None: still air.  Both
+    act through the drag of the line and the payload (on the velocity relative to the fluid).
     """
     length: float
     diameter: float
@@ -78,6 +87,7 @@ class TetherParams:
     axial: str = "mean-length"
     bending: str = "linear"           # "curvature": on the material curvature (BENDING_FORMS)
     top: object = (0.0, 0.0)
+    dimension: int = 2
     bottom: str = "free"
     bottom_point: tuple | None = None
     payload_mass: float = 0.0
@@ -95,6 +105,8 @@ class TetherParams:
     air_density: float = 0.0          # 0: no air drag
     air_drag_normal: float = 1.2
     air_drag_tangential: float = 0.0
+    current: object = None
+    wind: object = None
     payload_volume: float = 0.0
     payload_drag_area: float = 0.0
     payload_drag_coefficient: float = 1.0
@@ -174,14 +186,21 @@ def _alpha_schedule(p, la0):
     return t, la, a
 
 
-def trajectory_pieces(top):
-    """(breaks, coefficients (m-1, 4, ND)) of the top motion, ascending powers of τ = t - t_j."""
+def trajectory_pieces(top, dimension=2):
+    """(breaks, coefficients (m-1, 4, dimension)) of the top motion, ascending powers of
+    τ = t - t_j: a point of `dimension` coordinates, or rows [t, *point]."""
     top = np.asarray(top, dtype=float)
+    nd = int(dimension)
     if top.ndim == 1:
-        c = np.zeros((1, 4, ND))
+        if top.shape != (nd,):
+            raise ValueError(f"top: a point of {nd} coordinates, got {top.tolist()}")
+        c = np.zeros((1, 4, nd))
         c[0, 0, :] = top
         return np.array([0.0, 1.0]), c
-    spline = CubicSpline(top[:, 0], top[:, 1:1 + ND], bc_type="clamped", axis=0)
+    if top.ndim != 2 or top.shape[1] != 1 + nd:
+        names = "x, z" if nd == 2 else "x, y, z"
+        raise ValueError(f"top: rows [t, {names}] ({1 + nd} entries), got shape {top.shape}")
+    spline = CubicSpline(top[:, 0], top[:, 1:1 + nd], bc_type="clamped", axis=0)
     c = np.ascontiguousarray(np.transpose(spline.c[::-1], (1, 0, 2)))
     return top[:, 0].copy(), c
 
@@ -205,6 +224,12 @@ class Tether:
             raise ValueError(f"elements must be (N,) or (N_A, N_B), got {p.elements}")
         if min(els) < 1:
             raise ValueError(f"every body needs at least one element, got {p.elements}")
+        if p.dimension not in DIMENSIONS:
+            raise ValueError(f"dimension must be 2 or 3, got {p.dimension!r}")
+        nd = self.dimension = int(p.dimension)
+        if nd == 3 and p.bending == "curvature":
+            raise ValueError("bending: curvature is planar (dimension 2) only; the spatial "
+                             "model bends linearly")
         self.n_a, self.n_b = na, nb
         self.n_elements = na + nb
         self.n_nodes = na + nb + 1
@@ -220,7 +245,11 @@ class Tether:
         P[K.P_L] = p.length
         P[K.P_MP] = p.payload_mass if p.bottom == "payload" else 0.0
         if p.bottom == "pinned":
-            P[K.P_BX], P[K.P_BZ] = p.bottom_point
+            point = np.asarray(p.bottom_point, dtype=float)
+            if point.shape != (nd,):
+                raise ValueError(f"bottom_point: {nd} coordinates, got {point.tolist()}")
+            P[K.P_BX], P[K.P_BZ] = point[0], point[-1]
+            P[K.P_BY] = point[1] if nd == 3 else 0.0
         P[K.P_TRF] = math.sqrt(p.density / p.youngs_modulus)
         P[K.P_DT0] = p.dt
         P[K.P_LA0] = la0
@@ -240,6 +269,8 @@ class Tether:
         P[K.P_WCDN], P[K.P_WCDT] = p.water_drag_normal, p.water_drag_tangential
         P[K.P_AIR_RHO] = p.air_density
         P[K.P_ACDN], P[K.P_ACDT] = p.air_drag_normal, p.air_drag_tangential
+        self.set_wind(p.wind)
+        self.set_current(p.current)
         P[K.P_PVOL] = p.payload_volume if p.bottom == "payload" else 0.0
         P[K.P_PAREA] = p.payload_drag_area if p.bottom == "payload" else 0.0
         P[K.P_PCD] = p.payload_drag_coefficient
@@ -273,22 +304,24 @@ class Tether:
         self.set_top(p.top)
 
         self.t = 0.0
-        self.q = np.zeros((n, ND))
-        self.v = np.zeros((n, ND))
+        self.q = np.zeros((n, nd))
+        self.v = np.zeros((n, nd))
         self.W = np.zeros(K.NW)
         self.work = np.zeros((K.NW_ROWS, n))   # scratch of the force kernel
         self.mass = _mass_structures(self)
         self.tension = np.zeros(self.n_elements)
-        self.react = np.zeros(ND)
-        self._scratch = [np.zeros((n, ND)) for _ in range(5)]
+        self.react = np.zeros(nd)
+        self._scratch = [np.zeros((n, nd)) for _ in range(5)]
         # generalized-α: (q̈_n, a_n, …) and Newton's band and factors; they belong to the
         # state (_ga_t, _ga_q, _ga_v) the kernel left (any other change of t, q or v starts
         # them afresh, and the energy guard's count too)
-        self._ga = np.zeros((9, n, ND))
-        self._band = np.zeros((ND * n, K.GA_BW + 1))
-        self._fac = np.zeros((ND * n + 2 * K.GA_BW, K.GA_BW + 1))
+        # (the band's half-bandwidth 4d − 1: an element couples the 4d unknowns of its nodes)
+        bw = 4 * nd - 1
+        self._ga = np.zeros((9, n, nd))
+        self._band = np.zeros((nd * n, bw + 1))
+        self._fac = np.zeros((nd * n + 2 * bw, bw + 1))
         self._ga_t = None
-        self._scratch_sample = Samples.empty(1, self.n_nodes, self.n_elements)   # step_to's
+        self._scratch_sample = Samples.empty(1, self.n_nodes, self.n_elements, nd)   # step_to's
         self._scratch_t = np.zeros(1)
         self._ga_q = np.zeros_like(self.q)
         self._ga_v = np.zeros_like(self.v)
@@ -303,8 +336,8 @@ class Tether:
 
     # --- inputs -------------------------------------------------------------------------
     def set_top(self, top):
-        """A fixed point (x, z) or a trajectory [[t, x, z], ...]."""
-        self.tr_t, self.tr_c = trajectory_pieces(top)
+        """A fixed point ((x, z), or (x, y, z) in 3D) or a trajectory [[t, *point], ...]."""
+        self.tr_t, self.tr_c = trajectory_pieces(top, self.params.dimension)
         if hasattr(self, "W"):
             self.W[K.W_E_SET] = 0.0       # the energy guard counts afresh from the next step
 
@@ -317,6 +350,42 @@ class Tether:
             tab = np.asarray(level, dtype=float).reshape(-1, 2)
             self.lv_t, self.lv_z = tab[:, 0].copy(), tab[:, 1].copy()
         self.P[K.P_HW] = self.water_level_at(getattr(self, "t", 0.0))
+
+    def set_wind(self, wind):
+        """The air's velocity from now on (a vector of `dimension` entries; None: still)."""
+        nd = self.params.dimension
+        u = np.zeros(nd) if wind is None else np.asarray(wind, dtype=float)
+        if u.shape != (nd,) or not np.all(np.isfinite(u)):
+            raise ValueError(f"wind: {nd} finite entries (m/s), got {np.asarray(wind).tolist()}")
+        self.P[K.P_WIND:K.P_WIND + 3] = 0.0
+        self.P[K.P_WIND:K.P_WIND + nd] = u
+
+    def set_current(self, current):
+        """The water's velocity from now on: a vector of `dimension` entries, a depth table
+        [[z, horizontal velocity (d − 1 entries)], ...] with z increasing, or None (still)."""
+        nd = self.params.dimension
+        P = self.P
+        P[K.P_CUR:K.P_CUR + 3] = 0.0
+        P[K.P_CUR_N] = 0.0
+        if current is None:
+            return
+        c = np.asarray(current, dtype=float)
+        if not np.all(np.isfinite(c)):
+            raise ValueError(f"current: finite entries, got {c.tolist()}")
+        if c.ndim == 1:
+            if c.shape != (nd,):
+                raise ValueError(f"current: {nd} entries (m/s), got {c.tolist()}")
+            P[K.P_CUR:K.P_CUR + nd] = c
+            return
+        if (c.ndim != 2 or c.shape[1] != nd or not 1 <= len(c) <= K.CUR_ROWS_MAX
+                or np.any(np.diff(c[:, 0]) <= 0.0)):
+            raise ValueError(f"current: a depth table of 1 to {K.CUR_ROWS_MAX} rows [z, "
+                             f"{'u' if nd == 2 else 'u, v'}] with z increasing, got "
+                             f"{c.tolist()}")
+        tab = np.zeros((len(c), K.CUR_ROW))
+        tab[:, :nd] = c
+        P[K.P_CUR_TAB:K.P_CUR_TAB + tab.size] = tab.ravel()
+        P[K.P_CUR_N] = len(c)
 
     def water_level_at(self, t):
         return float(np.interp(t, self.lv_t, self.lv_z))
@@ -372,9 +441,50 @@ class Tether:
 
     def top_motion(self, t):
         out = np.zeros(12)
+        nd = self.dimension
         K._top_motion(t, self.tr_t, self.tr_c, out, 0)
-        return (out[0:2].copy(), out[K.TOP_V:K.TOP_V + 2].copy(),
-                out[K.TOP_A:K.TOP_A + 2].copy())
+        return (out[0:nd].copy(), out[K.TOP_V:K.TOP_V + nd].copy(),
+                out[K.TOP_A:K.TOP_A + nd].copy())
+
+    def lifted(self):
+        """This planar tether as a spatial one (dimension 3) in the same state: every model
+        array gets a y column of zeros (between x and z), the top motion, the bottom point,
+        the wind and the current likewise; everything that evolves (time, step rules, the
+        guards, generalized-α's state, the energy count) carries over, so the run goes on
+        without a jump in shape, velocity or force (the spatial model on a planar state is
+        the planar model's sums: test_3d)."""
+        if self.dimension == 3:
+            return self
+        p = self.params
+
+        def up(a):
+            a = np.asarray(a, dtype=float)
+            return np.insert(a, a.shape[-1] - 1, 0.0, axis=-1)
+
+        top = np.asarray(p.top, dtype=float)
+        top = up(top) if top.ndim == 1 else np.insert(top, 2, 0.0, axis=1)
+        current = p.current
+        if current is not None:
+            c = np.asarray(current, dtype=float)
+            current = up(c) if c.ndim == 1 else np.column_stack((c, np.zeros(len(c))))
+        new = Tether(dataclasses.replace(
+            p, dimension=3, top=top, current=current,
+            wind=None if p.wind is None else up(p.wind),
+            bottom_point=None if p.bottom_point is None else up(p.bottom_point)))
+        for name in ("P", "I", "W", "mass"):
+            np.copyto(getattr(new, name), getattr(self, name))
+        new.P[K.P_BY] = 0.0
+        new.W[K.W_GA_BP] = 0.0            # Newton's matrix anew (the band is d n wide now)
+        for name in ("sch_t", "sch_la", "sch_alpha", "lv_t", "lv_z", "tr_t"):
+            setattr(new, name, getattr(self, name).copy())
+        new.tr_c = np.ascontiguousarray(up(self.tr_c))
+        for name in ("q", "v", "react", "_ga_q", "_ga_v", "_ga"):
+            np.copyto(getattr(new, name), up(getattr(self, name)))
+        np.copyto(new.tension, self.tension)
+        for name in ("t", "_ga_t", "status", "failure", "steps_taken", "courant_dt",
+                     "courant_length", "_next_check"):
+            setattr(new, name, getattr(self, name))
+        return new
 
     # --- geometry -----------------------------------------------------------------------
     def body_lengths(self, t=None):
@@ -405,7 +515,7 @@ class Tether:
         return self.q[1::2]
 
     def set_shape(self, r, dr, v=None):
-        """Set node positions r (n_nodes, 2), gradients dr = ∂r/∂x and velocities (optional)."""
+        """Set node positions r (n_nodes, d), gradients dr = ∂r/∂x and velocities (optional)."""
         self.q[0::2] = r
         self.q[1::2] = dr
         self.v[:] = 0.0 if v is None else v
@@ -423,7 +533,7 @@ class Tether:
         """Step through the given times (> now, increasing); return the samples as arrays.
         On divergence or a vanished body, stops and returns the samples reached so far."""
         ts = np.ascontiguousarray(sample_times, dtype=float)
-        out = Samples.empty(len(ts), self.n_nodes, self.n_elements)
+        out = Samples.empty(len(ts), self.n_nodes, self.n_elements, self.dimension)
         done = self._step(ts, out)
         out.t = ts
         out.bodies[:] = (self.n_a, self.n_b)
@@ -438,7 +548,7 @@ class Tether:
 
     def empty_samples(self):
         """No sample, in this tether's shape."""
-        return Samples.empty(0, self.n_nodes, self.n_elements)
+        return Samples.empty(0, self.n_nodes, self.n_elements, self.dimension)
 
     @property
     def implicit(self):
@@ -599,8 +709,16 @@ class Tether:
     def _power_iteration(self, iterations):
         a0 = self.accel()
         q0 = self.q.copy()
+        # the start: the planar model's random field on x and z; the spatial model's y its
+        # own, except on a planar state, whose out-of-plane modes (transverse only) are below
+        # its in-plane axial ones: there the spatial model then gives the planar model's
+        # estimate (60 iterations leave it ~1 % from ω_max, and the damping's limit is taken
+        # at it)
         rng = np.random.default_rng(0)
-        x = rng.standard_normal(q0.shape)
+        x = np.zeros_like(q0)
+        x[:, [0, -1]] = rng.standard_normal((q0.shape[0], 2))
+        if self.dimension == 3 and (np.any(q0[:, 1] != 0.0) or np.any(self.v[:, 1] != 0.0)):
+            x[:, 1] = rng.standard_normal(q0.shape[0])
         lam = 0.0
         for _ in range(iterations):
             x /= np.linalg.norm(x)
@@ -724,8 +842,9 @@ def _mass_structures(tether):
 
 @dataclass
 class Samples:
-    """Output rows: t (ns,), positions and gradients (ns, n_nodes, 2), tension (ns, n_el),
-    top_force (ns, 2): force of the tether on the top support, boundary (ns, 6):
+    """Output rows: t (ns,), positions and gradients (ns, n_nodes, d), tension (ns, n_el),
+    top_force (ns, d): force of the tether on the top support (model coordinates: (x, z) in
+    the planar model, (x, y, z) in the spatial one), boundary (ns, 6):
     [L_A, L_B, alpha, sigma_star, dt, junction_offset] (junction_offset: the junction's height
     above the water line, m; 0 with one body or without water)."""
     t: np.ndarray
@@ -739,9 +858,9 @@ class Samples:
     BOUNDARY_LABELS = ("L_A", "L_B", "alpha", "sigma_star", "dt", "junction_offset")
 
     @classmethod
-    def empty(cls, ns, nn, ne):
-        return cls(np.zeros(ns), np.zeros((ns, nn, ND)), np.zeros((ns, nn, ND)),
-                   np.zeros((ns, ne)), np.zeros((ns, ND)), np.zeros((ns, 6)),
+    def empty(cls, ns, nn, ne, nd=2):
+        return cls(np.zeros(ns), np.zeros((ns, nn, nd)), np.zeros((ns, nn, nd)),
+                   np.zeros((ns, ne)), np.zeros((ns, nd)), np.zeros((ns, 6)),
                    np.zeros((ns, 2), dtype=np.int64))
 
     def head(self, n):

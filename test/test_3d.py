@@ -1,0 +1,251 @@
+"""The spatial model (dimension 3): a planar line in it moves as the planar model, and closed
+forms of steady motions out of any plane (the conical pendulum, a payload in a current, a line
+dragged sideways)."""
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+from scipy.optimize import brentq
+
+from vbvfe_ros.model import Tether, TetherParams, axial_damping
+
+G = 9.81
+# a fluorocarbon line, 1 mm
+LINE = dict(diameter=1e-3, density=1780.0, youngs_modulus=2e9)
+AREA = math.pi * 1e-3 ** 2 / 4
+EA = 2e9 * AREA
+
+
+def _straight(t, angle, azimuth=0.0, stretch=0.0, spin=0.0):
+    """The line straight from the top at `angle` from the downward vertical, toward
+    `azimuth` about z (3D), stretched by `stretch`, in a rigid rotation at `spin` rad/s
+    about the vertical through the origin (3D)."""
+    s = t.node_arclength() * (1.0 + stretch)
+    if t.dimension == 3:
+        u = np.array([math.sin(angle) * math.cos(azimuth), math.sin(angle) * math.sin(azimuth),
+                      -math.cos(angle)])
+    else:
+        u = np.array([math.sin(angle), -math.cos(angle)])
+    top, _, _ = t.top_motion(t.t)
+    r = top + s[:, None] * u
+    dr = np.tile((1.0 + stretch) * u, (len(s), 1))
+    v = np.zeros_like(t.v)
+    if spin:
+        v[0::2, 0], v[0::2, 1] = -spin * r[:, 1], spin * r[:, 0]
+        v[1::2, 0], v[1::2, 1] = -spin * dr[:, 1], spin * dr[:, 0]
+    t.set_shape(r, dr, v)
+
+
+def _at_stable_step(params, start):
+    """A tether of params at 0.8 × RK4's stability limit of its initial state (start(t) sets
+    it)."""
+    t = Tether(params)
+    start(t)
+    t = Tether(dataclasses.replace(params, dt=t.stable_step(0.8)))
+    start(t)
+    return t
+
+
+def _lift(a):
+    """Planar model arrays (..., 2) as spatial ones (x, 0, z)."""
+    return np.stack([a[..., 0], np.zeros_like(a[..., 0]), a[..., 1]], axis=-1)
+
+
+def _planar_and_spatial(case):
+    """The same planar scene in the planar and the spatial model, 0.3 s at 100 Hz."""
+    out = []
+    for nd in (2, 3):
+        p = dict(LINE, length=10.0, **{"dt": 1e-5, **case})
+        p["dimension"] = nd
+        p["top"] = [[0, 0, 0], [1, 1.0, 0.5]] if nd == 2 else [[0, 0, 0, 0], [1, 1.0, 0, 0.5]]
+        if p.get("bottom_point") is not None and nd == 3:
+            x, z = p["bottom_point"]
+            p["bottom_point"] = (x, 0.0, z)
+        t = Tether(TetherParams(**p))
+        if p.get("bottom") == "pinned":
+            top, _, _ = t.top_motion(0.0)
+            end = np.asarray(p["bottom_point"])
+            u = t.node_arclength() / 10.0
+            t.set_shape(top + np.outer(u, end - top), np.tile((end - top) / 10.0, (len(u), 1)))
+        else:
+            _straight(t, math.radians(30.0))
+        out.append((t, t.run(0.3, 100)))
+    return out
+
+
+PLANAR_CASES = {
+    "ANCF, payload, damping, RK4": dict(elements=(20,), bottom="payload", payload_mass=0.5,
+                                        damping=3.0),
+    "VB-VFE in water, drag, Verlet": dict(
+        elements=(10, 10), alpha=0.1, bottom="payload", payload_mass=0.5, water_level=-5.0,
+        payload_volume=1e-4, payload_drag_area=1e-3, integrator="verlet", air_density=1.2),
+    "ANCF split at the water line, RK4": dict(elements=(20,), bottom="payload",
+                                              payload_mass=0.5, water_level=-5.0,
+                                              payload_volume=1e-4),
+    "VB-VFE in water, generalized-alpha": dict(
+        elements=(10, 10), alpha=0.1, bottom="payload", payload_mass=0.5, water_level=-5.0,
+        integrator="generalized-alpha", dt=2e-3),
+    "pinned elastic beam, RK4": dict(
+        elements=(12, 8), alpha=-0.1, bottom="pinned", bottom_point=(6.0, -8.0),
+        compression=True),
+    "paper's axial force and VFE terms, payload, RK4": dict(
+        elements=(8, 12), alpha=0.2, bottom="payload", payload_mass=0.5, axial="paper",
+        vfe="paper"),
+}
+
+
+@pytest.mark.parametrize("case", PLANAR_CASES, ids=list(PLANAR_CASES))
+def test_a_planar_line_in_the_spatial_model_moves_as_the_planar_model(case):
+    """A line in the x-z plane, driven in it, is the planar model's line in the spatial one:
+    the same positions and top force to 1e-9 of L (they are the same sums: round-off), and
+    no out-of-plane motion at all."""
+    (t2, s2), (t3, s3) = _planar_and_spatial(PLANAR_CASES[case])
+    assert t2.status == t3.status == "ok", (t2.failure, t3.failure)
+    assert len(s2) == len(s3) == 31
+    assert np.all(s3.positions[..., 1] == 0.0) and np.all(s3.top_force[:, 1] == 0.0)
+    assert np.abs(_lift(s2.positions) - s3.positions).max() <= 1e-9 * 10.0
+    scale = np.abs(s2.top_force).max()
+    assert np.abs(_lift(s2.top_force) - s3.top_force).max() <= 1e-9 * scale
+    assert np.abs(s2.tension - s3.tension).max() <= 1e-9 * scale
+
+
+def _circle(radius, omega, t_end):
+    """Rows [t, x, y, z] of a top on a horizontal circle about the origin at omega, from
+    t = -1 s (the clamped spline's rest at its ends falls outside the run)."""
+    t = np.arange(-1.0, t_end + 1.0, 0.01)
+    return np.column_stack((t, radius * np.cos(omega * t), radius * np.sin(omega * t),
+                            np.zeros_like(t)))
+
+
+def test_the_steady_conical_pendulum():
+    """A heavy payload on a light line under a top driven in a horizontal circle (radius R₀,
+    Ω) circles with it on a cone: the line's angle θ from the vertical has
+    tan θ = Ω² R / g, R = R₀ + L' sin θ the payload's radius (L' the stretched length).
+    Started on the cone (stretched by the pull, in the rigid rotation), it stays there: the
+    angle of the bottom element within 0.5 % of the closed form over 10 s (3 turns), the
+    radius likewise, and the payload moves at Ω R.  The line (5.6 g against 1 kg) shifts the
+    cone by ~ its mass ratio: 0.3 %."""
+    length, mp, r0, omega = 2.0, 1.0, 0.5, 2.0
+    ea = EA
+
+    def cone(theta):
+        tension = mp * G / math.cos(theta)
+        lp = length * (1.0 + tension / ea)
+        return math.tan(theta) - omega ** 2 * (r0 + lp * math.sin(theta)) / G
+
+    theta = brentq(cone, 1e-6, 1.5)
+    strain = mp * G / math.cos(theta) / ea
+    radius = r0 + length * (1.0 + strain) * math.sin(theta)
+    p = TetherParams(length=length, elements=(10,), dt=1e-4, dimension=3, bottom="payload",
+                     payload_mass=mp, top=_circle(r0, omega, 10.0),
+                     damping=axial_damping(0.05, ea, length, LINE["density"] * AREA, mp),
+                     **LINE)
+    t = _at_stable_step(p, lambda t: _straight(t, theta, stretch=strain, spin=omega))
+    s = t.run(10.0, 20)
+    assert t.status == "ok", t.failure
+    tip = s.positions[:, -1]
+    slope = s.gradients[:, -1]
+    angle = np.arctan2(np.hypot(slope[:, 0], slope[:, 1]), -slope[:, 2])
+    assert np.abs(angle / theta - 1.0).max() < 5e-3
+    assert np.abs(np.hypot(tip[:, 0], tip[:, 1]) / radius - 1.0).max() < 5e-3
+    # the payload on its circle, in phase with the top (the same azimuth)
+    azimuth = np.arctan2(tip[:, 1], tip[:, 0])
+    assert np.abs(np.angle(np.exp(1j * (azimuth - omega * s.t)))).max() < 5e-3
+    # the pull on the drone: the payload's weight and centripetal force along the line
+    pull = np.linalg.norm(s.top_force, axis=1)
+    closed = mp * math.hypot(G, omega ** 2 * radius)
+    assert np.abs(pull / closed - 1.0).max() < 1e-2
+
+
+def _in_current(current, top_velocity=None, dimension=3, duration=25.0):
+    """A 1 kg payload (0.2 l, drag area 0.01 m²) on 2 m of line, all under water, the line's
+    own drag off, its axial mode damped (ζ = 0.05); the current (m/s, model coordinates) or
+    the top moving at top_velocity."""
+    nd = dimension
+    if top_velocity is None:
+        top = (0.0,) * nd
+    else:
+        tt = np.arange(0.0, duration + 1.0, 0.01)        # on at speed past the run's end
+        ramp = np.clip(tt / 2.0, 0.0, 1.0)
+        dist = np.where(tt < 2.0, tt * ramp / 2.0, tt - 1.0)       # ∫ of the ramped speed
+        top = np.column_stack([tt] + [dist * c for c in top_velocity])
+    p = TetherParams(length=2.0, elements=(8,), dt=1e-4, dimension=nd, bottom="payload",
+                     payload_mass=1.0, payload_volume=2e-4, payload_drag_area=0.01,
+                     payload_drag_coefficient=1.0, water_level=1.0, water_drag_normal=0.0,
+                     water_drag_tangential=0.0, current=current, top=top,
+                     damping=axial_damping(0.05, EA, 2.0, LINE["density"] * AREA, 1.0), **LINE)
+    t = _at_stable_step(p, lambda t: _straight(t, 0.0))
+    s = t.run(duration, 10)
+    assert t.status == "ok", t.failure
+    return s
+
+
+def test_a_payload_in_a_uniform_current_leans_as_drag_over_net_weight():
+    """The steady deflection of a payload in a current across the plane (along y), the line's
+    drag off: at the payload the line pulls against its drag ½ ρ C_d A U² and its weight
+    less buoyancy, so the line's end slope leans at tan θ = drag / net weight, downstream.
+    Within 0.5 % after the swing has died out (the drag damps it)."""
+    u = 0.5
+    s = _in_current((0.0, u, 0.0))
+    drag = 0.5 * 1025.0 * 1.0 * 0.01 * u ** 2
+    net = (1.0 - 1025.0 * 2e-4) * G
+    slope = s.gradients[-20:, -1]
+    tan = np.hypot(slope[:, 0], slope[:, 1]) / -slope[:, 2]
+    assert np.abs(tan / (drag / net) - 1.0).max() < 5e-3
+    assert np.all(slope[:, 1] > 0.0) and np.abs(slope[:, 0]).max() < 1e-9   # downstream: +y
+
+
+def test_a_current_drags_as_the_top_moving_against_it():
+    """Drag acts on the velocity relative to the water: a payload under a top moving at
+    −U through still water leans as one under a fixed top in the current U (the same
+    steady slope to 0.1 %), and a line dragged along +y and along −y leans by the same
+    angle to either side, as one dragged along x in the planar model (the drag has no
+    preferred direction)."""
+    u = 0.4
+    # the end slope over the last 5 s (a slight swing is left: ±0.1 %)
+    fixed = _in_current((0.0, u, 0.0)).gradients[-50:, -1]
+    moving = _in_current(None, top_velocity=(0.0, -u, 0.0)).gradients[-50:, -1]
+    back = _in_current(None, top_velocity=(0.0, u, 0.0)).gradients[-50:, -1]
+    planar = _in_current(None, top_velocity=(u, 0.0), dimension=2).gradients[-50:, -1]
+    np.testing.assert_allclose(moving.mean(axis=0), fixed.mean(axis=0), rtol=0,
+                               atol=1e-3 * np.linalg.norm(fixed[-1]))
+    np.testing.assert_allclose(back * [1, -1, 1], moving, rtol=0, atol=1e-9)
+    np.testing.assert_allclose(np.column_stack((planar[:, 0], 0 * planar[:, 0], planar[:, 1])),
+                               back[:, [1, 0, 2]], rtol=0, atol=1e-9)
+
+
+@pytest.mark.parametrize("integrator", ["rk4", "verlet", "generalized-alpha"])
+def test_a_planar_run_lifted_to_the_spatial_model_goes_on_without_a_jump(integrator):
+    """What the live node does on its first input out of the plane: the planar tether's
+    state, step rules, guards and generalized-α's state carried into the spatial model
+    (Tether.lifted) run on as the planar run, to 1e-9 of L, and the force on the top goes on
+    likewise; the lifted tether then takes a top motion out of the plane."""
+    case = dict(PLANAR_CASES["VB-VFE in water, drag, Verlet"], integrator=integrator)
+    if integrator == "generalized-alpha":
+        case["dt"] = 2e-3
+    p = TetherParams(**dict(LINE, length=10.0, **{"dt": 1e-5, **case}),
+                     top=[[0, 0, 0], [1, 1.0, 0.5]])
+    whole = Tether(p)
+    _straight(whole, math.radians(30.0))
+    ref = whole.run(0.3, 100)
+    part = Tether(p)
+    _straight(part, math.radians(30.0))
+    first = part.run(0.15, 100)
+    lifted = part.lifted()
+    assert lifted.dimension == 3 and part.dimension == 2
+    rest = lifted.advance(0.15 + np.arange(1, 16) / 100.0)
+    assert lifted.status == "ok", lifted.failure
+    # generalized-α factors Newton's matrix afresh at the lift (the planar run reuses its
+    # own): its iterates then differ within Newton's tolerance, 1e-10 L a step (1.2e-9 L
+    # after 15 steps), not by round-off, and the pull by EA/l × that (4.5e-8 of it)
+    ga = integrator == "generalized-alpha"
+    got = np.concatenate((_lift(first.positions), rest.positions))
+    assert np.abs(got - _lift(ref.positions)).max() <= (1e-8 if ga else 1e-9) * 10.0
+    force = np.concatenate((_lift(first.top_force), rest.top_force))
+    assert (np.abs(force - _lift(ref.top_force)).max()
+            <= (1e-6 if ga else 1e-9) * np.abs(ref.top_force).max())
+    lifted.set_top([[0.3, 1.0, 0.0, 0.5], [0.8, 1.0, 0.4, 0.5]])
+    out = lifted.advance(0.3 + np.arange(1, 51) / 100.0)
+    assert lifted.status == "ok", lifted.failure
+    assert out.positions[-1, 1, 1] > 0.01 and abs(out.top_force[-1, 1]) > 1e-3
