@@ -1,6 +1,7 @@
-"""Where the planar model sits in the world (vbvfe_ros.embedding): its columns (x, z) are the
-world's x and z, y is 0 in every output and must be 0 in a scenario's points.  The world
-axes are written out here as numbers (0 = x, 1 = y, 2 = z), not taken from the module."""
+"""Where the model sits in the world (vbvfe_ros.embedding): the planar model's columns (x, z)
+are the world's x and z, y is 0 in every output of it; the spatial model's columns (x, y, z)
+are the world's.  The world axes are written out here as numbers (0 = x, 1 = y, 2 = z), not
+taken from the module."""
 import numpy as np
 import pytest
 import yaml
@@ -11,6 +12,7 @@ from vbvfe_ros.io import pose_track, read_messages, tether_arrays
 from vbvfe_ros.node.core import SimCore, quaternion_rotate
 from vbvfe_ros.node.params import configure
 from vbvfe_ros.scenario import ScenarioError, load_scenario, parse_scenario
+from vbvfe_ros.scene import model_dimension
 from vbvfe_ros.simulation import Simulation
 
 MODEL1 = "config/scenarios/model1_vbvfe_alpha0.2.yaml"
@@ -30,13 +32,69 @@ def test_model_columns_are_world_x_and_z_and_a_planar_point_goes_there_and_back(
     assert E.vertical(np.array([3.0, 4.0])) == 4.0
     assert np.array_equal(E.height(w), a[..., 1])
     assert np.array_equal(E.in_plane(a[..., 0], a[..., 1]), a)
+    assert np.array_equal(E.horizontal_part(a), a[..., :1])
+    assert np.array_equal(E.horizontal_norm(a), np.abs(a[..., 0]))
+    assert np.array_equal(E.join(a[..., :1], a[..., 1]), a)
+    assert E.dimension(a) == 2 and E.MODEL_DIM == 2             # model.tether's ND today
     with pytest.raises(ValueError):
-        E.to_world(w)                      # a world array is not a model array
+        E.to_world(rng.normal(size=(3, 4)))        # neither a planar nor a spatial model array
     with pytest.raises(ValueError):
-        E.to_model(a)
+        E.to_model(a)                              # a model array is not a world array
+    with pytest.raises(ValueError):
+        E.to_model(w, 4)
 
 
-def test_a_point_off_the_plane_is_flagged_and_a_scenario_with_one_is_refused():
+def test_the_spatial_model_is_the_world_itself():
+    """d = 3: every function is the identity on the columns (x, y, z), the vertical the
+    last; the planar functions' results are the spatial ones' with y = 0."""
+    rng = np.random.default_rng(11)
+    a = rng.normal(size=(4, 5, 3))
+    w = E.to_world(a)
+    assert np.array_equal(w, a) and w is not a                      # a copy, to the bit
+    assert np.array_equal(E.to_model(w, 3), a) and np.array_equal(E.to_model(w, dim=2),
+                                                                   a[..., [0, 2]])
+    assert E.model_point([1.5, -0.25, -2.0], 3) == (1.5, -0.25, -2.0)
+    assert E.model_point([1.5, -0.25, -2.0]) == (1.5, -2.0)
+    assert np.array_equal(E.vertical(a), a[..., 2]) and E.vertical(np.array([1.0, 2.0, 3.0])) == 3
+    assert np.array_equal(E.horizontal(a), a[..., 0])
+    assert np.array_equal(E.horizontal_part(a), a[..., :2])
+    assert np.allclose(E.horizontal_norm(a), np.hypot(a[..., 0], a[..., 1]), rtol=0, atol=0)
+    assert E.horizontal_norm([3.0, -4.0, 7.0]) == 5.0
+    assert np.array_equal(E.join(a[..., :2], a[..., 2]), a)
+    assert E.join([1.0, 2.0], 3.0).tolist() == [1.0, 2.0, 3.0]
+    assert E.join(np.array([[1.0, 2.0]]), [3.0, 4.0]).tolist() == [[1.0, 2.0, 3.0],
+                                                                    [1.0, 2.0, 4.0]]
+    assert E.dimension(a) == 3
+    assert np.array_equal(E.height(w), a[..., 2])
+    planar = rng.normal(size=(6, 2))
+    assert np.array_equal(E.to_model(E.to_world(planar), 3),
+                          np.column_stack((planar[:, 0], np.zeros(6), planar[:, 1])))
+
+
+def test_tangent_quaternions_turn_x_onto_the_tangent_in_3d_and_are_the_planar_ones_in_the_plane():
+    rng = np.random.default_rng(5)
+    g = rng.normal(size=(200, 3)) * rng.choice([1e-3, 1.0, 1e3], size=(200, 1))
+    g = np.r_[g, [[1, 0, 0], [-1, 0, 0], [0, 1, 0], [0, -1, 0], [0, 0, 1], [0, 0, -1],
+                  [-1, 1e-9, 0], [-1, 0, 1e-12], [2, 3, 0]]]
+    q = E.tangent_quaternions(g)
+    assert q.shape == (len(g), 4)
+    assert np.allclose(np.linalg.norm(q, axis=1), 1.0, rtol=0, atol=1e-15)
+    for k in range(len(g)):
+        x_axis = quaternion_rotate(tuple(q[k]), (1.0, 0.0, 0.0))
+        assert np.allclose(x_axis, g[k] / np.linalg.norm(g[k]), rtol=0, atol=1e-12), g[k]
+    # the planar model's tangents (x, z) and the same in 3D (x, 0, z): the same bits, and a
+    # rotation about y alone, by atan2(-z, x)
+    planar = rng.normal(size=(500, 2))
+    planar = np.r_[planar, [[1, 0], [-1, 0], [0, 1], [0, -1], [-1, -0.0], [1, -0.0]]]
+    q2, q3 = E.tangent_quaternions(planar), E.tangent_quaternions(E.to_world(planar))
+    assert q2.tobytes() == q3.tobytes()
+    phi = np.arctan2(-planar[:, 1], planar[:, 0])
+    assert np.array_equal(q2[:, 1], np.sin(phi / 2)) and np.array_equal(q2[:, 3], np.cos(phi / 2))
+    assert np.all(q2[:, [0, 2]] == 0.0)
+    assert E.tangent_quaternions(np.zeros(3)).tolist() == [0.0, 0.0, 0.0, 1.0]
+
+
+def test_a_point_off_the_plane_is_flagged_and_makes_the_scene_spatial_unless_it_is_planar():
     assert E.is_planar([[1.0, 0.0, 2.0], [-3.0, -0.0, 4.0]])
     assert not E.is_planar([1.0, 1e-12, 2.0])
     assert E.is_planar([1.0, 1e-12, 2.0], tol=1e-9)
@@ -44,12 +102,17 @@ def test_a_point_off_the_plane_is_flagged_and_a_scenario_with_one_is_refused():
     assert E.to_model([1.0, 0.7, 2.0]).tolist() == [1.0, 2.0]      # an input's y is dropped
 
     scenario = load_scenario(MODEL1).to_dict()
+    assert model_dimension(parse_scenario(scenario)) == 2
     scenario["top"] = {"fixed": [0.0, 0.25, 3.0]}
-    with pytest.raises(ScenarioError, match=r"top\.fixed\[1\].*y must be 0 \(got 0\.25\)"):
+    assert model_dimension(parse_scenario(scenario, source="test")) == 3
+    scenario["method"]["dimension"] = 2
+    with pytest.raises(ScenarioError, match=r"^top\.fixed\[1\]: planar model "
+                                            r"\(method\.dimension: 2\): y must be 0 "
+                                            r"\(got 0\.25\)$"):
         parse_scenario(scenario, source="test")
     scenario["top"] = {"trajectory": [[0.0, 0.0, 0.0, 3.0], [1.0, 0.5, -0.5, 3.0]]}
     with pytest.raises(ScenarioError,
-                       match=r"top\.trajectory\[1\]\[2\].*y must be 0 \(got -0\.5\)"):
+                       match=r"^top\.trajectory\[1\]\[2\]: .*y must be 0 \(got -0\.5\)$"):
         parse_scenario(scenario, source="test")
     scenario["top"] = {"trajectory": [[0.0, 0.0, 0.0, 3.0], [1.0, 0.5, 0.0, 3.0]]}
     top = parse_scenario(scenario, source="test").top.trajectory

@@ -259,6 +259,16 @@ ROUND_TRIP_CASES = [
                   air={"density": 1.225, "drag_normal": 1.0, "drag_tangential": 0.001}),
     scenario_dict(top={"fixed": [0, 0, 5]}, bottom={"type": "payload", "mass": 0.5},
                   water={"level": [[0, 0.0], [2.0, 0.5], [4.0, -0.25]]}),
+    # the spatial keys: points off the x-z plane, an azimuth, a current, a depth table, wind
+    scenario_dict(top={"trajectory": [[0, 0, 0, 5], [1, 1, -2, 5]]},
+                  initial__azimuth_deg=-45, method__dimension=3,
+                  water={"level": 0.0, "current": [0.5, -0.25, 0.0]},
+                  air={"wind": [4, 3, 0]}),
+    scenario_dict(top={"fixed": [0, 0.5, 5]}, bottom={"type": "payload", "mass": 0.5},
+                  water={"level": 0.0, "current": [[-10, 0.1, 0.0], [-2, 0.4, 0.3], [0, 0.6, 0]]},
+                  air={"density": 1.225, "wind": [0, 0, 0]}),
+    scenario_dict(bottom={"type": "pinned", "point": [1, 2, -3]}, initial=DELETE,
+                  method__dimension="auto"),
 ]
 
 
@@ -296,7 +306,7 @@ def test_to_dict_leaves_out_what_does_not_apply():
     d = parse_scenario(ROUND_TRIP_CASES[2]).to_dict()
     assert "initial_length_a" not in d["method"] and "alpha" not in d["method"]
     assert d["bottom"] == {"type": "free"}
-    assert d["initial"] == {"shape": "straight", "angle_deg": 30.0}
+    assert d["initial"] == {"shape": "straight", "angle_deg": 30.0, "azimuth_deg": 0.0}
     assert "water" not in d and "air" not in d
 
 
@@ -393,12 +403,96 @@ BAD = {
                              "required"),
     "pinned at the top": (scenario_dict(bottom={"type": "pinned", "point": [0, 0, 0]}),
                           "bottom.point", "differ"),
-    "nonzero y in top.fixed": (scenario_dict(top={"fixed": [0, 0.5, 0]}), "top.fixed[1]",
-                               "planar model: y must be 0"),
-    "nonzero y in bottom.point": (scenario_dict(bottom={"type": "pinned", "point": [1, 2, 0]}),
-                                  "bottom.point[1]", "planar model: y must be 0"),
-    "nonzero y in trajectory": (scenario_dict(top={"trajectory": [[0, 0, 0, 0], [1, 0, 1, 0]]}),
-                                "top.trajectory[1][2]", "planar model: y must be 0"),
+    # the planar model (method.dimension: 2) refuses what leaves the x-z plane
+    "nonzero y in top.fixed": (scenario_dict(top={"fixed": [0, 0.5, 0]}, method__dimension=2),
+                               "top.fixed[1]", "planar model (method.dimension: 2): y must be 0"),
+    "nonzero y in bottom.point": (scenario_dict(bottom={"type": "pinned", "point": [1, 2, 0]},
+                                                initial=DELETE, method__dimension=2),
+                                  "bottom.point[1]", "planar model (method.dimension: 2): y"),
+    "nonzero y in trajectory": (scenario_dict(top={"trajectory": [[0, 0, 0, 0], [1, 0, 1, 0]]},
+                                              method__dimension=2),
+                                "top.trajectory[1][2]", "planar model (method.dimension: 2): y"),
+    "azimuth off the plane": (scenario_dict(initial__azimuth_deg=90, method__dimension=2),
+                              "initial.azimuth_deg", "must be 0 or ±180 (got 90.0): at "
+                                                     "initial.angle_deg 30"),
+    "current across the plane": (scenario_dict(water={"level": 0, "current": [0.5, 0.1, 0]},
+                                               method__dimension=2),
+                                 "water.current[1]", "the y component must be 0 (got 0.1)"),
+    "current table across the plane": (
+        scenario_dict(water={"level": 0, "current": [[-5, 0.2, 0], [0, 0.5, -0.1]]},
+                      method__dimension=2),
+        "water.current[1][2]", "the y component must be 0 (got -0.1)"),
+    "wind across the plane": (scenario_dict(air={"wind": [3, -2, 0]}, method__dimension=2),
+                              "air.wind[1]", "the y component must be 0 (got -2.0)"),
+    # method.dimension
+    "dimension 4": (scenario_dict(method__dimension=4), "method.dimension",
+                    "must be one of: auto, 2, 3 (got 4)"),
+    "dimension as a string": (scenario_dict(method__dimension="3"), "method.dimension",
+                              "auto, 2, 3 (got '3')"),
+    "dimension as a float": (scenario_dict(method__dimension=3.0), "method.dimension",
+                             "auto, 2, 3 (got 3.0)"),
+    "dimension as a bool": (scenario_dict(method__dimension=True), "method.dimension",
+                            "auto, 2, 3 (got true)"),
+    "dimension as a word": (scenario_dict(method__dimension="spatial"), "method.dimension",
+                            "auto, 2, 3"),
+    # initial.azimuth_deg
+    "azimuth out of range": (scenario_dict(initial__azimuth_deg=400), "initial.azimuth_deg",
+                             "<= 360"),
+    "azimuth as a string": (scenario_dict(initial__azimuth_deg="90"), "initial.azimuth_deg",
+                            "without quotes"),
+    "azimuth with a pinned end": (scenario_dict(bottom={"type": "pinned", "point": [1, 0, -9]},
+                                                initial={"azimuth_deg": 90}),
+                                  "initial.azimuth_deg", "bottom.point"),
+    "azimuth on the equilibrium": (scenario_dict(initial={"shape": "equilibrium",
+                                                          "azimuth_deg": 90}),
+                                   "initial.azimuth_deg", "not used by shape equilibrium"),
+    # water.current
+    "current of two numbers": (scenario_dict(water={"level": 0, "current": [1, 0]}),
+                               "water.current", "3 numbers [u, v, w]"),
+    "current as a number": (scenario_dict(water={"level": 0, "current": 0.5}),
+                            "water.current", "[u, v, w] or a depth table [[z, u, v], ...]"),
+    "empty current": (scenario_dict(water={"level": 0, "current": []}), "water.current",
+                      "depth table"),
+    "current with a string": (scenario_dict(water={"level": 0, "current": [1, "0", 0]}),
+                              "water.current[1]", "without quotes"),
+    "current with nan": (scenario_dict(water={"level": 0, "current": [1, 0, float("nan")]}),
+                         "water.current[2]", "finite"),
+    "current with a bool": (scenario_dict(water={"level": 0, "current": [True, 0, 0]}),
+                            "water.current[0]", "must be a number"),
+    "current too fast": (scenario_dict(water={"level": 0, "current": [12, 12, 0]}),
+                         "water.current", "a speed of 16.97 m/s: at most 15 m/s"),
+    "current table row too short": (
+        scenario_dict(water={"level": 0, "current": [[-5, 0.2, 0], [0, 0.5]]}),
+        "water.current[1]", "3 numbers [z, u, v]"),
+    "current table with a number for a row": (
+        scenario_dict(water={"level": 0, "current": [[-5, 0.2, 0], 0.5]}),
+        "water.current[1]", "3 numbers [z, u, v]"),
+    "current table depths not increasing": (
+        scenario_dict(water={"level": 0, "current": [[-5, 0.2, 0], [-5, 0.5, 0]]}),
+        "water.current[1][0]", "strictly increasing (got -5.0 after -5.0)"),
+    "current table depths decreasing": (
+        scenario_dict(water={"level": 0, "current": [[0, 0.2, 0], [-5, 0.5, 0]]}),
+        "water.current[1][0]", "strictly increasing"),
+    "current table with inf": (
+        scenario_dict(water={"level": 0, "current": [[-5, 0.2, 0], [float("inf"), 0.5, 0]]}),
+        "water.current[1][0]", "finite"),
+    "current table too fast": (scenario_dict(water={"level": 0, "current": [[0, 0, -20]]}),
+                               "water.current[0]", "at most 15 m/s"),
+    "current outside water": (scenario_dict(air={"current": [1, 0, 0]}), "air.current",
+                              "unknown key"),
+    # air.wind
+    "wind of four numbers": (scenario_dict(air={"wind": [1, 0, 0, 0]}), "air.wind",
+                             "3 numbers [u, v, w]"),
+    "wind as a string": (scenario_dict(air={"wind": "5 m/s"}), "air.wind", "3 numbers"),
+    "wind with a string": (scenario_dict(air={"wind": [5, 0, "0"]}), "air.wind[2]",
+                           "without quotes"),
+    "wind with nan": (scenario_dict(air={"wind": [float("nan"), 0, 0]}), "air.wind[0]",
+                      "finite"),
+    "wind too fast": (scenario_dict(air={"wind": [0, 0, 150]}), "air.wind",
+                      "a speed of 150 m/s: at most 100 m/s"),
+    "wind at the top level": (scenario_dict(wind=[5, 0, 0]), "wind", "unknown key"),
+    "wind in the water": (scenario_dict(water={"level": 0, "wind": [5, 0, 0]}), "water.wind",
+                          "unknown key"),
     "short point": (scenario_dict(top={"fixed": [0, 0]}), "top.fixed", "3 numbers"),
     "fixed and trajectory": (scenario_dict(top={"fixed": [0, 0, 0],
                                                 "trajectory": [[0, 0, 0, 0], [1, 0, 0, 0]]}),
@@ -494,6 +588,7 @@ def test_bad_input_names_the_key(case):
     assert err.key == key
     assert str(err).startswith(f"{key}: ")
     assert fragment in err.message
+    assert "\n" not in str(err)
 
 
 @pytest.mark.parametrize("text, key, fragment", [
@@ -508,6 +603,11 @@ def test_bad_input_names_the_key(case):
      "strictly increasing"),
     (BASE_YAML + "water: {level: [[0, 0.0], [1, 0.5m]]}\n", "water.level[1][1]", "string"),
     (BASE_YAML + "bottom: {type: payload, mass: 1, volume: -1e-4}\n", "bottom.volume", ">= 0"),
+    (BASE_YAML + "water: {level: 0, current: [0.5, 0, 0m]}\n", "water.current[2]", "string"),
+    (BASE_YAML + "water:\n  level: 0\n  current:\n    - [-5, 0.2, 0]\n    - [-5, .nan, 0]\n",
+     "water.current[1][1]", "finite"),
+    (BASE_YAML + "air: {wind: [3, 0, .inf]}\n", "air.wind[2]", "finite"),
+    (BASE_YAML + "  dimension: three\n", "method.dimension", "auto, 2, 3"),
 ])
 def test_bad_yaml_values_name_the_key(tmp_path, text, key, fragment):
     path = write(tmp_path, text)

@@ -26,11 +26,12 @@ from typing import Optional, Union
 import numpy as np
 import yaml
 
-from .embedding import AXIS_NAMES, OUT_OF_PLANE, is_planar
+from .embedding import AXIS_NAMES, OUT_OF_PLANE
 
 __all__ = [
     "AirSpec", "BottomSpec", "InitialSpec", "MethodSpec", "OutputSpec", "Scenario",
-    "ScenarioError", "TetherSpec", "TopSpec", "WaterSpec", "load_scenario", "parse_scenario",
+    "ScenarioError", "TetherSpec", "TopSpec", "WaterSpec", "first_off_plane", "load_scenario",
+    "parse_scenario",
 ]
 
 FORMULATIONS = ("vb-vfe", "ancf")
@@ -40,6 +41,8 @@ TIME_MAPS = ("reanchored", "global")
 INTEGRATORS = ("rk4", "verlet", "generalized-alpha")
 BOTTOM_TYPES = ("free", "pinned", "payload")
 INITIAL_SHAPES = ("straight", "sine", "equilibrium")
+#: method.dimension: the model's (auto: the scene's, see first_off_plane)
+DIMENSIONS = ("auto", 2, 3)
 
 
 #: the water-line tracker's defaults (method.alpha_max, m/s; method.alpha_slew, m/s²): they
@@ -91,6 +94,15 @@ class _ArrayFields:
 
 def _drop_none(d: dict) -> dict:
     return {k: v for k, v in d.items() if v is not None}
+
+
+def _sin_cos_deg(deg: float) -> tuple:
+    """(sin, cos) of an angle in degrees, exact at the multiples of 90°."""
+    quarter, rest = divmod(float(deg), 90.0)
+    if rest == 0.0:
+        return ((0.0, 1.0), (1.0, 0.0), (0.0, -1.0), (-1.0, 0.0))[int(quarter) % 4]
+    rad = math.radians(deg)
+    return (math.sin(rad), math.cos(rad))
 
 
 @dataclass(frozen=True)
@@ -161,9 +173,28 @@ class BottomSpec:
 
 @dataclass(frozen=True)
 class InitialSpec:
+    """``angle_deg`` and ``azimuth_deg`` (straight with a free or payload bottom) are None
+    elsewhere; ``azimuth_deg`` left as None beside an angle is 0 (the x–z plane)."""
     shape: str = "straight"
     angle_deg: Optional[float] = 0.0    # straight with a free or payload bottom only
     amplitude: Optional[float] = None   # sine only, m
+    azimuth_deg: Optional[float] = None  # straight with a free or payload bottom only
+
+    def __post_init__(self):
+        # the azimuth goes with the angle: 0 where an angle is given, None where it is not
+        if self.azimuth_deg is None and self.angle_deg is not None:
+            object.__setattr__(self, "azimuth_deg", 0.0)
+
+    @property
+    def direction(self) -> Optional[tuple]:
+        """The world direction (x, y, z) of the straight shape with a free or payload bottom
+        from its top, (sin θ cos φ, sin θ sin φ, −cos θ), or None for the other shapes; exact
+        where θ or φ is a multiple of 90°."""
+        if self.angle_deg is None:
+            return None
+        sin_t, cos_t = _sin_cos_deg(self.angle_deg)
+        sin_p, cos_p = _sin_cos_deg(self.azimuth_deg or 0.0)
+        return (sin_t * cos_p, sin_t * sin_p, -cos_t)
 
     def to_dict(self) -> dict:
         return _drop_none(dataclasses.asdict(self))
@@ -186,6 +217,7 @@ class MethodSpec(_ArrayFields):
     track_time: Optional[float] = None    # time constant of the tracker, s ("track" only)
     rho_inf: Optional[float] = None       # spectral radius ρ∞ (generalized-alpha only)
     newton_tol: Optional[float] = None    # Newton's tolerance × L (generalized-alpha only)
+    dimension: Union[str, int] = "auto"   # the model's: auto (the scene's), 2 or 3
 
     def alpha_schedule(self):
         """(t, L_A, alpha) at each breakpoint of the piecewise-constant alpha, as three float
@@ -222,6 +254,7 @@ class MethodSpec(_ArrayFields):
             "rho_inf": self.rho_inf if implicit else None,
             "newton_tol": self.newton_tol if implicit else None,
             "vfe": self.vfe if vbvfe else None,
+            "dimension": self.dimension,
         })
 
 
@@ -235,14 +268,17 @@ class OutputSpec:
 
 @dataclass(frozen=True, eq=False)
 class WaterSpec(_ArrayFields):
-    """Still water below z = level.  With water, body A is the part of the tether in air and
+    """Water below z = level.  With water, body A is the part of the tether in air and
     body B the part in water.  ``level`` is one number or a read-only table of rows (t, z),
-    piecewise linear in t and held beyond its last row."""
+    piecewise linear in t and held beyond its last row.  ``current``: None (still water), the
+    water's velocity (u, v, w) in world axes, or a read-only depth table of rows (z, u, v),
+    z strictly increasing, piecewise linear in z and held beyond its ends."""
     level: Union[float, np.ndarray]  # m, z of the still water surface, or rows (t, z)
     density: float = 1025.0         # kg/m^3
     drag_normal: float = 1.2        # Morison normal drag coefficient C_dn
     drag_tangential: float = 0.008  # tangential (skin) drag coefficient C_dt
     added_mass: float = 1.0         # added-mass coefficient C_a
+    current: Union[None, tuple, np.ndarray] = None   # m/s: (u, v, w), or rows (z, u, v)
 
     def level_at(self, t: float) -> float:
         """The water level (m) at time t."""
@@ -250,22 +286,46 @@ class WaterSpec(_ArrayFields):
             return float(np.interp(t, self.level[:, 0], self.level[:, 1]))
         return float(self.level)
 
+    def current_at(self, z: float) -> tuple:
+        """The water's velocity (u, v, w) in m/s, world axes, at height z (0 without a
+        current; a depth table has no vertical part)."""
+        if self.current is None:
+            return (0.0, 0.0, 0.0)
+        if isinstance(self.current, np.ndarray):
+            tab = self.current
+            return (float(np.interp(z, tab[:, 0], tab[:, 1])),
+                    float(np.interp(z, tab[:, 0], tab[:, 2])), 0.0)
+        return tuple(self.current)
+
     def to_dict(self) -> dict:
         d = dataclasses.asdict(self)
         if isinstance(self.level, np.ndarray):
             d["level"] = self.level.tolist()
+        if self.current is None:
+            del d["current"]
+        elif isinstance(self.current, np.ndarray):
+            d["current"] = self.current.tolist()
+        else:
+            d["current"] = list(self.current)
         return d
 
 
 @dataclass(frozen=True)
 class AirSpec:
-    """Still air: drag on the part of the tether (and the payload) above the water."""
+    """Air: drag on the part of the tether (and the payload) above the water, relative to the
+    wind (u, v, w) in world axes, m/s (None: still air)."""
     density: float = 1.2            # kg/m^3
     drag_normal: float = 1.2        # normal drag coefficient
     drag_tangential: float = 0.0    # tangential drag coefficient
+    wind: Optional[tuple] = None    # m/s, (u, v, w), uniform
 
     def to_dict(self) -> dict:
-        return dataclasses.asdict(self)
+        d = dataclasses.asdict(self)
+        if self.wind is None:
+            del d["wind"]
+        else:
+            d["wind"] = list(self.wind)
+        return d
 
 
 @dataclass(frozen=True)
@@ -420,24 +480,34 @@ def _choice(node: Mapping, key: str, path: str, choices, default=_REQUIRED) -> s
     return value
 
 
-def _planar(point, where: str, first: int = 0) -> None:
-    """A world point [x, y, z] (entries first, first + 1, first + 2 of the row at `where`) in
-    the planar model's plane (embedding), else the error at its out-of-plane entry."""
-    if not is_planar(point):
-        raise ScenarioError(f"{where}[{first + OUT_OF_PLANE}]",
-                            f"planar model: {AXIS_NAMES[OUT_OF_PLANE]} must be 0 "
-                            f"(got {float(point[OUT_OF_PLANE])!r})")
-
-
 def _point(node: Mapping, key: str, path: str, default=_REQUIRED) -> tuple:
-    """[x, y, z] of finite numbers with y = 0, as a tuple of floats."""
+    """[x, y, z] of finite numbers, as a tuple of floats."""
     where = _join(path, key)
     value = _get(node, key, path, default)
     if not _is_sequence(value) or len(value) != 3:
         raise ScenarioError(where, f"must be a list of 3 numbers [x, y, z] (got {_show(value)})")
-    point = tuple(_number(c, f"{where}[{i}]") for i, c in enumerate(value))
-    _planar(point, where)
-    return point
+    return tuple(_number(c, f"{where}[{i}]") for i, c in enumerate(value))
+
+
+def _vector(value, where: str, names: str, max_norm: float, what: str) -> tuple:
+    """A list of 3 finite numbers (named `names`, e.g. "u, v, w") of length at most
+    max_norm, as a tuple of floats."""
+    if not _is_sequence(value) or len(value) != 3:
+        raise ScenarioError(where, f"must be a list of 3 numbers [{names}] (got {_show(value)})")
+    vector = tuple(_number(c, f"{where}[{i}]") for i, c in enumerate(value))
+    _check_speed(vector, where, max_norm, what)
+    return vector
+
+
+def _check_speed(vector, where: str, max_norm: float, what: str) -> None:
+    speed = math.hypot(*vector)
+    if speed > max_norm:
+        raise ScenarioError(where, f"a speed of {speed:.4g} m/s: at most {max_norm:g} m/s, "
+                                   f"{what} (got {_show_list(vector)})")
+
+
+def _show_list(values) -> str:
+    return "[" + ", ".join(f"{v!r}" for v in values) + "]"
 
 
 def _time_table(value, where: str, columns: str, min_rows: int) -> np.ndarray:
@@ -496,8 +566,6 @@ def _parse_top(root: Mapping) -> TopSpec:
     if "trajectory" in node:
         where = _join(path, "trajectory")
         table = _time_table(node["trajectory"], where, "t, x, y, z", min_rows=2)
-        for i, row in enumerate(table):
-            _planar(row[1:], f"{where}[{i}]", first=1)
         return TopSpec(fixed=None, trajectory=table)
     return TopSpec(fixed=_point(node, "fixed", path, default=[0.0, 0.0, 0.0]), trajectory=None)
 
@@ -529,34 +597,36 @@ def _parse_bottom(root: Mapping, top: TopSpec) -> BottomSpec:
 def _parse_initial(root: Mapping, gravity: float, top: TopSpec,
                    bottom: BottomSpec) -> InitialSpec:
     path = "initial"
-    node = _section(root, path, "", ("shape", "angle_deg", "amplitude"))
+    node = _section(root, path, "", ("shape", "angle_deg", "azimuth_deg", "amplitude"))
     shape = _choice(node, "shape", path, INITIAL_SHAPES, default="straight")
     where = _join(path, "shape")
     straight_with_angle = shape == "straight" and bottom.type != "pinned"
-    if "angle_deg" in node and not straight_with_angle:
-        why = ("the straight tether runs from the top to bottom.point"
-               if shape == "straight" else f"not used by shape {shape}")
-        raise ScenarioError(_join(path, "angle_deg"), f"not allowed here: {why}")
+    for key in ("angle_deg", "azimuth_deg"):
+        if key in node and not straight_with_angle:
+            why = ("the straight tether runs from the top to bottom.point"
+                   if shape == "straight" else f"not used by shape {shape}")
+            raise ScenarioError(_join(path, key), f"not allowed here: {why}")
     if "amplitude" in node and shape != "sine":
         raise ScenarioError(_join(path, "amplitude"), "only allowed with initial.shape: sine")
-    angle = amplitude = None
+    angle = azimuth = amplitude = None
     if straight_with_angle:
         angle = _float(node, "angle_deg", path, default=0.0, ge=-180.0, le=180.0)
+        azimuth = _float(node, "azimuth_deg", path, default=0.0, ge=-360.0, le=360.0)
     elif shape == "sine":
         if bottom.type != "pinned":
             raise ScenarioError(where, "sine needs bottom.type: pinned "
                                        f"(a beam between two pinned ends; got {bottom.type})")
-        x0, _, z0 = top.start
-        x1, _, z1 = bottom.point
-        if z0 != z1 or x0 == x1:
+        x0, y0, z0 = top.start
+        x1, y1, z1 = bottom.point
+        if z0 != z1:
             raise ScenarioError(where, "sine deflects along z, so the top and bottom.point must "
-                                       f"be at the same height and apart in x (top {[x0, z0]}, "
-                                       f"bottom {[x1, z1]} as [x, z])")
+                                       f"be at the same height and apart horizontally (top "
+                                       f"{[x0, y0, z0]}, bottom {[x1, y1, z1]})")
         amplitude = _float(node, "amplitude", path, default=0.1)
     elif shape == "equilibrium" and gravity == 0.0 and bottom.type != "pinned":
         raise ScenarioError(where, "equilibrium is a static solve: it needs gravity > 0 "
                                    "or bottom.type: pinned")
-    return InitialSpec(shape=shape, angle_deg=angle, amplitude=amplitude)
+    return InitialSpec(shape=shape, angle_deg=angle, amplitude=amplitude, azimuth_deg=azimuth)
 
 
 def _parse_method(root: Mapping, duration: float, tether: TetherSpec) -> MethodSpec:
@@ -564,7 +634,7 @@ def _parse_method(root: Mapping, duration: float, tether: TetherSpec) -> MethodS
     node = _section(root, path, "", ("formulation", "elements", "initial_length_a", "alpha",
                                      "axial", "dimensionless", "time_map", "integrator", "dt",
                                      "alpha_max", "alpha_slew", "track_time", "vfe",
-                                     "rho_inf", "newton_tol"),
+                                     "rho_inf", "newton_tol", "dimension"),
                     required=True)
     formulation = _choice(node, "formulation", path, FORMULATIONS, default="vb-vfe")
     vbvfe = formulation == "vb-vfe"
@@ -652,7 +722,19 @@ def _parse_method(root: Mapping, duration: float, tether: TetherSpec) -> MethodS
         alpha_slew=alpha_slew,
         track_time=track_time,
         vfe=_choice(node, "vfe", path, ("ale", "paper"), default="ale"),
+        dimension=_dimension(node, path),
     )
+
+
+def _dimension(node: Mapping, path: str) -> Union[str, int]:
+    value = _get(node, "dimension", path, "auto")
+    if isinstance(value, str) and value in DIMENSIONS:
+        return value
+    if (isinstance(value, numbers.Integral) and not isinstance(value, (bool, np.bool_))
+            and value in DIMENSIONS):
+        return int(value)
+    raise ScenarioError(_join(path, "dimension"), "must be one of: "
+                        f"{', '.join(str(d) for d in DIMENSIONS)} (got {_show(value)})")
 
 
 def _parse_output(root: Mapping) -> OutputSpec:
@@ -665,7 +747,7 @@ def _parse_water(root: Mapping, method: MethodSpec) -> Optional[WaterSpec]:
     if path not in root:
         return None
     node = _section(root, path, "", ("level", "density", "drag_normal", "drag_tangential",
-                                     "added_mass"))
+                                     "added_mass", "current"))
     level = _get(node, "level", path, _REQUIRED)
     where = _join(path, "level")
     if _is_sequence(level):
@@ -678,19 +760,113 @@ def _parse_water(root: Mapping, method: MethodSpec) -> Optional[WaterSpec]:
         drag_normal=_float(node, "drag_normal", path, default=1.2, ge=0.0),
         drag_tangential=_float(node, "drag_tangential", path, default=0.008, ge=0.0),
         added_mass=_float(node, "added_mass", path, default=1.0, ge=0.0),
+        current=_current(node, path),
     )
+
+
+#: the largest speed of a water current and of the wind (m/s), docs/scenario.md "Limits"
+MAX_CURRENT = 15.0
+MAX_WIND = 100.0
+_CURRENT_SPAN = "above the fastest tidal currents (about 10 m/s)"
+_WIND_SPAN = "above the sustained wind of the strongest tropical cyclones (about 90 m/s)"
+
+
+def _current(node: Mapping, path: str):
+    """water.current: None, [u, v, w] (a tuple), or a depth table [[z, u, v], ...] (a
+    read-only float64 array, z strictly increasing)."""
+    if "current" not in node:
+        return None
+    where = _join(path, "current")
+    value = node["current"]
+    if not _is_sequence(value) or len(value) == 0:
+        raise ScenarioError(where, "must be a list of 3 numbers [u, v, w] or a depth table "
+                                   f"[[z, u, v], ...] (got {_show(value)})")
+    if not any(_is_sequence(row) for row in value):
+        return _vector(value, where, "u, v, w", MAX_CURRENT, _CURRENT_SPAN)
+    rows = []
+    for i, row in enumerate(value):
+        at = f"{where}[{i}]"
+        if not _is_sequence(row) or len(row) != 3:
+            raise ScenarioError(at, f"must be a list of 3 numbers [z, u, v] (a row of the "
+                                    f"depth table) (got {_show(row)})")
+        rows.append([_number(c, f"{at}[{j}]") for j, c in enumerate(row)])
+        _check_speed(rows[-1][1:], at, MAX_CURRENT, _CURRENT_SPAN)
+        if i and rows[i][0] <= rows[i - 1][0]:
+            raise ScenarioError(f"{at}[0]", "depths z must be strictly increasing "
+                                f"(got {rows[i][0]!r} after {rows[i - 1][0]!r})")
+    table = np.array(rows, dtype=np.float64)
+    table.setflags(write=False)
+    return table
 
 
 def _parse_air(root: Mapping) -> Optional[AirSpec]:
     path = "air"
     if path not in root:
         return None
-    node = _section(root, path, "", ("density", "drag_normal", "drag_tangential"))
+    node = _section(root, path, "", ("density", "drag_normal", "drag_tangential", "wind"))
+    wind = None
+    if "wind" in node:
+        wind = _vector(node["wind"], _join(path, "wind"), "u, v, w", MAX_WIND, _WIND_SPAN)
     return AirSpec(
         density=_float(node, "density", path, default=1.2, ge=0.0),
         drag_normal=_float(node, "drag_normal", path, default=1.2, ge=0.0),
         drag_tangential=_float(node, "drag_tangential", path, default=0.0, ge=0.0),
+        wind=wind,
     )
+
+
+# --------------------------------------------------------------------------- the x–z plane
+
+def first_off_plane(scenario) -> Optional[tuple]:
+    """The first entry of a scenario that leaves the planar model's x–z plane, as
+    (dotted key with indices, what it is, its value), or None if the scene is planar: a
+    point's or a trajectory row's y, the straight initial shape's direction (an azimuth off
+    0 and ±180 with an angle off 0 and ±180), a current's or the wind's y component.  What
+    method.dimension: auto decides by (scene.model_dimension) and dimension: 2 refuses."""
+    y, name = OUT_OF_PLANE, AXIS_NAMES[OUT_OF_PLANE]
+    component = f"the {name} component"
+    top = scenario.top
+    if top.fixed is not None and top.fixed[y] != 0.0:
+        return (f"top.fixed[{y}]", name, top.fixed[y])
+    if top.trajectory is not None:
+        for i, row in enumerate(top.trajectory):
+            if row[1 + y] != 0.0:
+                return (f"top.trajectory[{i}][{1 + y}]", name, float(row[1 + y]))
+    bottom = scenario.bottom
+    if bottom.point is not None and bottom.point[y] != 0.0:
+        return (f"bottom.point[{y}]", name, bottom.point[y])
+    initial = scenario.initial
+    direction = initial.direction
+    if direction is not None and direction[y] != 0.0:
+        return ("initial.azimuth_deg", "the azimuth", initial.azimuth_deg)
+    water = getattr(scenario, "water", None)
+    current = None if water is None else water.current
+    if isinstance(current, np.ndarray):
+        for i, row in enumerate(current):
+            if row[1 + y] != 0.0:
+                return (f"water.current[{i}][{1 + y}]", component, float(row[1 + y]))
+    elif current is not None and current[y] != 0.0:
+        return (f"water.current[{y}]", component, current[y])
+    air = getattr(scenario, "air", None)
+    if air is not None and air.wind is not None and air.wind[y] != 0.0:
+        return (f"air.wind[{y}]", component, air.wind[y])
+    return None
+
+
+def _check_planar(scenario: "Scenario") -> None:
+    """method.dimension: 2: every entry in the x–z plane, else the error at the first one
+    that is not."""
+    off = first_off_plane(scenario)
+    if off is None:
+        return
+    key, what, value = off
+    if what == "the azimuth":
+        message = (f"planar model (method.dimension: 2): must be 0 or ±180 (got {value!r}): "
+                   f"at initial.angle_deg {scenario.initial.angle_deg:g} the straight line "
+                   "would start out of the x–z plane")
+    else:
+        message = f"planar model (method.dimension: 2): {what} must be 0 (got {value!r})"
+    raise ScenarioError(key, message)
 
 
 # --------------------------------------------------------------------------- physical limits
@@ -811,9 +987,12 @@ def _parse(root: Mapping, source: str) -> Scenario:
                                             "section")
     air = _parse_air(root)
     _check_limits(duration, gravity, tether, bottom, method)
-    return Scenario(duration=duration, gravity=gravity, tether=tether, top=top, bottom=bottom,
-                    initial=initial, method=method, output=output, source=source,
-                    water=water, air=air)
+    scenario = Scenario(duration=duration, gravity=gravity, tether=tether, top=top,
+                        bottom=bottom, initial=initial, method=method, output=output,
+                        source=source, water=water, air=air)
+    if method.dimension == 2:
+        _check_planar(scenario)
+    return scenario
 
 
 class _Loader(yaml.SafeLoader):

@@ -1,4 +1,9 @@
-"""Scenario -> the smallest model the scene needs: a Tether with its initial state."""
+"""Scenario -> the smallest model the scene needs: a Tether with its initial state.
+
+The scene is in world coordinates (x, y, z, z up); the model in its own, planar (x, z) or
+spatial (x, y, z) as model_dimension picks, converted through embedding.  TetherParams gets
+``dimension``, ``current`` and ``wind`` only when they differ from the planar model in still
+water and still air (so a model without those fields runs every planar scene as before)."""
 import dataclasses
 
 import numpy as np
@@ -6,7 +11,7 @@ import numpy as np
 from .embedding import model_point, to_model, vertical
 from .model import Tether, TetherParams, axial_damping, initial, solve_equilibrium
 from .model.tracking import WaterLineTracker, crossing_arclength
-from .scenario import ScenarioError
+from .scenario import ScenarioError, first_off_plane
 
 #: a tracking scenario starts with two bodies when both parts are this many elements long
 BIRTH = 1.5
@@ -52,14 +57,87 @@ def _damping(scenario):
                          tether.density * area, bottom.mass or 0.0, bottom.type)
 
 
+def model_dimension(scenario) -> int:
+    """The model's dimension for a scenario: method.dimension if 2 or 3; with auto (or
+    without the key) 2 when the whole scene lies in the x–z plane (every point and trajectory
+    row at y = 0, the straight initial shape's azimuth 0 or ±180 or its angle 0 or ±180, no y
+    component in the current or the wind: scenario.first_off_plane), else 3."""
+    dim = getattr(scenario.method, "dimension", "auto")
+    if dim in (2, 3):
+        return int(dim)
+    return 2 if first_off_plane(scenario) is None else 3
+
+
+def model_current(scenario, dim):
+    """water.current in model coordinates for a model of dimension dim, or None without one
+    (or an all-zero one): a uniform (u, v, w) as a tuple of dim floats ((u, w) or (u, v, w));
+    a depth table [[z, u, v], ...] as a tuple of rows (z, u) (dim 2) or (z, u, v) (dim 3), z
+    the height (m) and the rest the horizontal velocity (m/s)."""
+    water = getattr(scenario, "water", None)
+    current = None if water is None else water.current
+    if current is None:
+        return None
+    if isinstance(current, np.ndarray) and current.ndim == 2:
+        rows = np.asarray(current, dtype=float)
+        if not np.any(rows[:, 1:]):
+            return None
+        cols = [0, 1] if dim == 2 else [0, 1, 2]             # z, u (, v): world x, y
+        return tuple(tuple(float(c) for c in row) for row in rows[:, cols])
+    if not np.any(np.asarray(current, dtype=float)):
+        return None
+    return model_point(current, dim)
+
+
+def model_wind(scenario, dim):
+    """air.wind in model coordinates, a tuple of dim floats, or None without one (or an
+    all-zero one)."""
+    air = getattr(scenario, "air", None)
+    wind = None if air is None else air.wind
+    if wind is None or not np.any(np.asarray(wind, dtype=float)):
+        return None
+    return model_point(wind, dim)
+
+
+_MODEL_FIELDS = frozenset(f.name for f in dataclasses.fields(TetherParams))
+
+
+def _spatial(scenario, dim):
+    """The TetherParams keywords of a scene beyond the planar one in still water and air:
+    dimension (3 only), current, wind.  A model without the field gets a ScenarioError at
+    the key that asks for it."""
+    out = {}
+    if dim == 3:
+        out["dimension"] = 3
+    current, wind = model_current(scenario, dim), model_wind(scenario, dim)
+    if current is not None:
+        out["current"] = current
+    if wind is not None:
+        out["wind"] = wind
+    for name in out:
+        if name in _MODEL_FIELDS:
+            continue
+        if name == "dimension":
+            off = first_off_plane(scenario)
+            lacking = ("the spatial model (dimension 3), which this build of the model does "
+                       "not have")
+            if off is None:                      # method.dimension: 3 on a planar scene
+                raise ScenarioError("method.dimension", f"3 needs {lacking}; use auto or 2")
+            raise ScenarioError(off[0], f"the scene leaves the x–z plane here and needs "
+                                f"{lacking}; keep the scene in the x–z plane")
+        key = {"current": "water.current", "wind": "air.wind"}[name]
+        raise ScenarioError(key, f"this build of the model takes no {name}; leave it out")
+    return out
+
+
 def tether_params(scenario) -> TetherParams:
     m = scenario.method
     tether = scenario.tether
+    dim = model_dimension(scenario)
     if scenario.top.trajectory is not None:
         tr = np.asarray(scenario.top.trajectory, dtype=float)
-        top = np.column_stack((tr[:, 0], to_model(tr[:, 1:])))     # [t, x, z] rows
+        top = np.column_stack((tr[:, 0], to_model(tr[:, 1:], dim)))   # [t, *point] rows
     else:
-        top = model_point(scenario.top.fixed)
+        top = model_point(scenario.top.fixed, dim)
     vbvfe = m.formulation == "vb-vfe"
     if vbvfe and m.dimensionless:
         # with tracking, elements move between the bodies: the step keeps its Courant number
@@ -80,11 +158,11 @@ def tether_params(scenario) -> TetherParams:
         length_a=m.initial_length_a if vbvfe else None,
         alpha=_alpha(m) if vbvfe else 0.0,
         axial=m.axial, top=top, bottom=scenario.bottom.type,
-        bottom_point=(model_point(scenario.bottom.point) if scenario.bottom.point is not None
-                      else None),
+        bottom_point=(model_point(scenario.bottom.point, dim)
+                      if scenario.bottom.point is not None else None),
         payload_mass=scenario.bottom.mass or 0.0, step=step,
         compression=tether.compression, bending=tether.bending, damping=_damping(scenario),
-        **_media(scenario))
+        **_media(scenario), **_spatial(scenario, dim))
 
 
 def _media(scenario):
@@ -161,7 +239,8 @@ def _initial_topology(params, scenario):
     n = sum(params.elements)
     one = dataclasses.replace(params, elements=(n,), length_a=None, alpha=0.0)
     guess = Tether(one)
-    initial.straight(guess, scenario.initial.angle_deg or 0.0)
+    initial.straight(guess, scenario.initial.angle_deg or 0.0,
+                     scenario.initial.azimuth_deg or 0.0)
     sc = crossing_arclength(guess, guess.water_level_at(0.0))
     if min(sc, params.length - sc) >= BIRTH * params.length / n:
         return params if params.length_a is not None else dataclasses.replace(params, length_a=sc)
@@ -198,7 +277,8 @@ def _initial_state(tether, scenario):
         if pinned:
             initial.between_ends(tether)
         else:
-            initial.straight(tether, scenario.initial.angle_deg or 0.0)
+            initial.straight(tether, scenario.initial.angle_deg or 0.0,
+                             scenario.initial.azimuth_deg or 0.0)
     elif shape == "equilibrium":
         if pinned:
             initial.catenary(tether)
