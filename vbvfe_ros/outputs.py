@@ -21,8 +21,10 @@ TOPICS = {
 
 
 def sample_messages(samples: Samples, i: int, top_position, frame_id=FRAME_ID):
-    """[(topic, type, cdr bytes)] of sample i, in world coordinates (embedding.to_world);
-    top_position (the model's, as from top_motion) is the top as applied."""
+    """[(topic, type, cdr bytes)] of sample i, in world coordinates (embedding.to_world) from
+    the model's, planar (x, z) or spatial (x, y, z) as the samples' last axis says: positions
+    and gradients (samples, nodes, d), top_force (samples, d); top_position (the model's d
+    entries, as from top_motion) is the top as applied."""
     stamp = int(round(samples.t[i] * 1e9))
     return [
         ("/tether/nodes", TOPICS["/tether/nodes"],

@@ -1,5 +1,6 @@
 """vbvfe-sim: the headless runner.  Reads a scenario file, steps the model and writes the tether
-topics to an MCAP file (ROS 2 profile), the same topics the live node publishes."""
+topics to an MCAP file (ROS 2 profile), the same topics the live node publishes, in world
+coordinates whichever model runs the scene (planar or spatial: outputs, embedding)."""
 import argparse
 import contextlib
 import json
@@ -13,6 +14,7 @@ from . import __version__
 from .io import McapRecorder
 from .outputs import sample_messages
 from .scenario import ScenarioError, load_scenario
+from .scene import model_dimension
 from .simulation import Simulation
 
 #: samples stepped per call into the compiled loop (bounded memory, a crash loses little)
@@ -59,10 +61,11 @@ class StopSignals:
 
 def run_scenario(scenario, out, progress=None, stop=None):
     """Simulate `scenario` and record it to `out` (a path or a binary stream).
-    Returns a summary dict (status, samples, steps, wall time, real-time factor, and where
-    and why a run that did not finish stopped).  `stop`: the StopSignals installed for
-    SIGINT and SIGTERM, if any; an Interrupted before the first sample propagates (nothing
-    is recorded then), one later ends the run with status "interrupted"."""
+    Returns a summary dict (status, samples, steps, wall time, real-time factor, the model's
+    dimension, and where and why a run that did not finish stopped).  `stop`: the
+    StopSignals installed for SIGINT and SIGTERM, if any; an Interrupted before the first
+    sample propagates (nothing is recorded then), one later ends the run with status
+    "interrupted"."""
     stop = stop or StopSignals()
     wall0 = time.perf_counter()
     with stop.interruptible():
@@ -109,6 +112,7 @@ def run_scenario(scenario, out, progress=None, stop=None):
             "steps": sim.steps_taken, "wall_s": time.perf_counter() - wall0,
             "step_wall_s": step_wall,
             "real_time_factor": sim.t / step_wall if step_wall > 0 else float("inf"),
+            "dimension": model_dimension(scenario),
             "version": __version__,
         }
         if signum is not None:

@@ -46,23 +46,32 @@ def _pilot_plots(result, out, files):
     scenario = result["scenario"]
     nodes = result["nodes_3d"]
 
-    fig, ax = plt.subplots(figsize=(6, 5))
+    spatial = bool(np.any(out_of_plane(nodes) != 0.0))       # y recorded: a top view too
+    fig, axes = plt.subplots(1, 2 if spatial else 1, figsize=(11 if spatial else 6, 5),
+                             squeeze=False)
     picks = np.unique(np.linspace(0, len(t) - 1, min(11, len(t))).astype(int))
     cmap = plt.get_cmap("viridis")
     norm = matplotlib.colors.Normalize(t[0], t[-1] if t[-1] > t[0] else t[0] + 1.0)
-    for i in picks:
-        ax.plot(nodes[i, :, 0], nodes[i, :, 2], color=cmap(norm(t[i])), lw=1.2)
-        ax.plot(nodes[i, -1, 0], nodes[i, -1, 2], "o", ms=3, color=cmap(norm(t[i])))
+    views = [(axes[0, 0], 2, "z")] + ([(axes[0, 1], 1, "y")] if spatial else [])
+    for ax, c, name in views:
+        for i in picks:
+            ax.plot(nodes[i, :, 0], nodes[i, :, c], color=cmap(norm(t[i])), lw=1.2)
+            ax.plot(nodes[i, -1, 0], nodes[i, -1, c], "o", ms=3, color=cmap(norm(t[i])))
+        ax.set_aspect("equal", adjustable="datalim")
+        ax.set_xlabel("x (m)")
+        ax.set_ylabel(f"{name} (m)")
+    ax = axes[0, 0]
     if scenario.water is not None:
         ax.axhline(scenario.water.level_at(t[-1]), color="C0", ls=":", label="water line")
         ax.legend(loc="best")
-    fig.colorbar(matplotlib.cm.ScalarMappable(norm=norm, cmap=cmap), ax=ax, label="t (s)")
-    ax.set_aspect("equal", adjustable="datalim")
-    ax.set_xlabel("x (m)")
-    ax.set_ylabel("z (m)")
+    fig.colorbar(matplotlib.cm.ScalarMappable(norm=norm, cmap=cmap), ax=axes[0, -1],
+                 label="t (s)")
     ax.set_title(f"the line at {len(picks)} instants (dot: the bottom end)")
+    if spatial:
+        axes[0, 1].set_title("seen from above")
     _save(fig, out, "snapshots.png", files,
-          "the line in the x–z plane at evenly spaced times (colour: t), the water line dotted")
+          "the line in the x–z plane at evenly spaced times (colour: t), the water line dotted"
+          + ("; beside it, seen from above (x–y)" if spatial else ""))
 
     force = result["top_force_3d"]
     fig, ax = plt.subplots(figsize=(7, 3.8))

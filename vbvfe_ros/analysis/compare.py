@@ -1,4 +1,8 @@
-"""Re-simulate a recording's inputs with a fine conventional ANCF reference and compare."""
+"""Re-simulate a recording's inputs with a fine conventional ANCF reference and compare.
+
+The recording is in world coordinates (x, y, z); the reference runs the recording's model
+(planar or spatial, scene.model_dimension) and is compared in the world too: ε* is the 3D
+distance between the recorded and the reference's material points."""
 import dataclasses
 import json
 import time
@@ -6,13 +10,13 @@ import warnings
 
 import numpy as np
 
-from ..embedding import to_model
+from ..embedding import OUT_OF_PLANE, to_model, to_world
 from ..io import McapRecorder, pose_track, read_metadata, tether_arrays
 from ..io.reader import mcap_file
 from ..outputs import sample_messages
 from ..model.remesh import field_at
 from ..scenario import parse_scenario
-from ..scene import build_tether
+from ..scene import build_tether, model_dimension
 from .pilot import pilot_quantities, sample_bodies
 
 
@@ -33,14 +37,31 @@ def reference_rule(scenario, first_step=None, elements=None):
 
 
 def _reference_scenario(scenario, top, elements, dt):
+    """The conventional reference of a scenario, in the recording's model dimension (a
+    planar recording's top table loses its y: the planar model dropped it)."""
+    dim = model_dimension(scenario)
     method = dataclasses.replace(scenario.method, formulation="ancf", elements=(elements,),
                                  initial_length_a=None, alpha=0.0, dt=dt, dimensionless=False,
                                  alpha_max=None, track_time=None, integrator="rk4",
-                                 rho_inf=None)
+                                 rho_inf=None, dimension=dim)
     d = dataclasses.replace(scenario, method=method).to_dict()
     if top is not None:
+        top = np.array(top, dtype=float)
+        if dim == 2:
+            top[:, 1 + OUT_OF_PLANE] = 0.0
         d["top"] = {"trajectory": top.tolist()}
     return parse_scenario(d, source="reference")
+
+
+def world_distances(nodes, reference):
+    """Distances (m) between recorded world points nodes (…, 3) and a model's points
+    reference (…, d), d = 2 or 3 (embedding.to_world): the 3D distance either way."""
+    return np.linalg.norm(np.asarray(nodes, dtype=float) - to_world(reference), axis=-1)
+
+
+def eps_star(nodes, reference, length):
+    """ε* (Eq. 25, % of L) of every node: the world distance to the reference / L."""
+    return 100.0 * world_distances(nodes, reference) / length
 
 
 def _top_from_recording(path, t_end):
@@ -106,12 +127,13 @@ def analyse_recording(path, reference_elements=None, reference_dt=None, progress
                              rec["counts"], scenario.tether.length,
                              scenario.water.level_at if scenario.water is not None else None)
     sigma = boundary[:, 3]
+    dim = model_dimension(scenario)
     result = {
         "t": t, "sigma_star": sigma, "alpha": boundary[:, 2], "L_A": boundary[:, 0],
-        "boundary": boundary,
-        "nodes": to_model(rec["nodes"]), "nodes_3d": rec["nodes"],
+        "boundary": boundary, "dimension": dim,
+        "nodes": to_model(rec["nodes"], dim), "nodes_3d": rec["nodes"],
         "top_force_3d": rec["top_force"], "tension": rec["tension"],
-        "top_force": to_model(rec["top_force"]), "scenario": scenario, "pilot": pilot,
+        "top_force": to_model(rec["top_force"], dim), "scenario": scenario, "pilot": pilot,
     }
     summary = {
         "sigma_star_max": float(np.nanmax(sigma)) if np.any(np.isfinite(sigma)) else None,
@@ -131,8 +153,8 @@ def analyse_recording(path, reference_elements=None, reference_dt=None, progress
 def _compare_with_reference(path, scenario, result, reference_elements, reference_dt, progress,
                             save_reference):
     """ε* of every sample against the conventional reference re-simulated from the
-    recording's inputs, and the top force's error."""
-    t, nodes, force = result["t"], result["nodes"], result["top_force"]
+    recording's inputs, and the top force's error, both in the world (3D distances)."""
+    t, nodes, force = result["t"], result["nodes_3d"], result["top_force_3d"]
     step = result["boundary"][1, 4] if len(t) > 1 else None
     n_ref, dt_ref = reference_rule(scenario, step, reference_elements)
     dt_ref = reference_dt or dt_ref
@@ -155,9 +177,9 @@ def _compare_with_reference(path, scenario, result, reference_elements, referenc
         # and the element counts of /tether/bodies (which change with the topology)
         s = result["pilot"]["s_nodes"][i]
         r_ref = field_at(ref, s)[0]
-        d = np.linalg.norm(nodes[i] - r_ref, axis=1)
-        eps_tip.append(100.0 * d[-1] / length)
-        eps_worst.append(100.0 * d.max() / length)
+        eps = eps_star(nodes[i], r_ref, length)
+        eps_tip.append(eps[-1])
+        eps_worst.append(eps.max())
         ref_force.append(out.top_force[0])
         ref_tip.append(r_ref[-1])
         if progress:
@@ -174,7 +196,7 @@ def _compare_with_reference(path, scenario, result, reference_elements, referenc
             "eps_star_max": float(np.max(eps_tip)),
             "eps_star_final": float(eps_tip[-1]),
             "eps_star_worst_node_max": float(np.max(eps_worst)),
-            "top_force_error_max": float(np.max(np.linalg.norm(force - ref_force, axis=1))),
+            "top_force_error_max": float(np.max(world_distances(force, ref_force))),
             "reference_elements": int(n_ref),
             "reference_dt": float(dt_ref),
         },

@@ -6,7 +6,9 @@ from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
 
+from ..embedding import to_world
 from ..model import Tether, TetherParams, straight
+from .compare import eps_star
 
 #: the paper's model I: its elastic beam (compression: true).  With a tether's default, a line
 #: that goes slack, the free end's elements flip between slack and taut on the last bit: one
@@ -71,7 +73,7 @@ def run_sweep(alphas, times, axial="mean-length", dt=1e-5, workers=None, vfe="al
     ref_tip = results[0][0]
     points = []
     for a, (tip, sigma) in zip(alphas, results[1:]):
-        eps = 100.0 * np.linalg.norm(tip - ref_tip, axis=1) / MODEL_ONE["length"]
+        eps = eps_star(to_world(tip), ref_tip, MODEL_ONE["length"])     # 3D distances
         trf = math.sqrt(MODEL_ONE["density"] / MODEL_ONE["youngs_modulus"])
         for ti, e, s in zip(times, eps, sigma):
             # α_s* and α_s* t* of Figs. 11 and 12 (the shorter body: B for α > 0, A for α < 0)
