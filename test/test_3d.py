@@ -3,6 +3,7 @@ forms of steady motions out of any plane (the conical pendulum, a payload in a c
 dragged sideways)."""
 import dataclasses
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -249,3 +250,39 @@ def test_a_planar_run_lifted_to_the_spatial_model_goes_on_without_a_jump(integra
     out = lifted.advance(0.3 + np.arange(1, 51) / 100.0)
     assert lifted.status == "ok", lifted.failure
     assert out.positions[-1, 1, 1] > 0.01 and abs(out.top_force[-1, 1]) > 1e-3
+
+
+SCENARIOS = sorted(p.name for p in (Path(__file__).parent.parent / "config" / "scenarios")
+                   .glob("*.yaml"))
+
+
+@pytest.mark.parametrize("name", SCENARIOS)
+def test_every_shipped_scenario_with_dimension_3_is_its_planar_run(name):
+    """Each shipped (planar) scenario run with method.dimension: 3 for its first 0.25 s
+    reproduces the planar run to 1e-9 of L in the world's positions, with no out-of-plane
+    motion, and the top force to 1e-9 of its largest or 1e-12 EA (it is the sum of element
+    forces of that size less the inertia of the top row: the paper's light lines pull with
+    0.017 N, and their sums' round-off is 9e-11 N); through the scene layer, the topology
+    (tracking's births and moves) and every integrator the scenarios use."""
+    from vbvfe_ros.embedding import to_world
+    from vbvfe_ros.scenario import load_scenario, parse_scenario
+    from vbvfe_ros.simulation import Simulation
+    d = load_scenario(Path(__file__).parent.parent / "config" / "scenarios" / name).to_dict()
+    d["duration"] = 0.25
+    rate = d["output"]["rate"]
+    times = np.arange(1, int(round(0.25 * rate)) + 1) / rate
+    runs = {}
+    for dim in (2, 3):
+        d["method"]["dimension"] = dim
+        sim = Simulation(parse_scenario(d))
+        assert sim.dimension == dim
+        out = sim.advance(times)
+        assert sim.status == "ok", (name, dim, sim.tether.failure)
+        runs[dim] = out
+    s2, s3 = runs[2], runs[3]
+    length = d["tether"]["length"]
+    assert np.all(s3.positions[..., 1] == 0.0) and np.all(s3.top_force[:, 1] == 0.0)
+    assert np.abs(to_world(s2.positions) - s3.positions).max() <= 1e-9 * length
+    ea = d["tether"]["youngs_modulus"] * math.pi * d["tether"]["diameter"] ** 2 / 4.0
+    tol = max(1e-9 * np.abs(s2.top_force).max(), 1e-12 * ea)
+    assert np.abs(to_world(s2.top_force) - s3.top_force).max() <= tol

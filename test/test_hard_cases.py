@@ -99,7 +99,7 @@ SNAP_TIMES = (1.8, 1.9, 2.0, 2.1, 2.2, 2.3)
 PEAK_WINDOW = 0.05
 
 
-def _snap_run(integrator, dt, rate):
+def _snap_run(integrator, dt, rate, perturb=0.0):
     """The snap (conventional ANCF 40), stepped sample by sample at `rate`: (simulation,
     samples, the peak pull's PEAK_WINDOW mean, the impulse over SNAP_WINDOW, the payload's
     vertical velocity at SNAP_TIMES).  The pull's mean over any window comes from the
@@ -107,9 +107,11 @@ def _snap_run(integrator, dt, rate):
     (W their weight): the exact mean, not a quadrature of sampled pulls.  Sampled pulls carry
     the line's axial waves above any sample rate: the 50 ms mean of 1 kHz samples put the
     fine RK4 runs at Δt = 5e-6 and 1e-5 2.2 % apart, generalized-α's 2 ms run 4.6 % off
-    them, where the momentum puts them 0.1 % apart and within 0.6 %."""
+    them, where the momentum puts them 0.1 % apart and within 0.6 %.  perturb: the initial
+    positions below the top × (1 + perturb) (a round-off's change, see snap_reference)."""
     sim = Simulation(parse_scenario(_scene(SNAP, 3.0, integrator=integrator, dt=dt,
                                            rate=rate, ancf=True)))
+    sim.tether.q[2:] *= 1.0 + perturb
     n = int(round(3.0 * rate))
     times = np.arange(n + 1) / rate
     momentum = np.zeros((n + 1, 2))
@@ -135,16 +137,30 @@ def _snap_run(integrator, dt, rate):
             payload[at])
 
 
+#: relative changes of the initial state at round-off (snap_reference)
+ROUND_OFF = (-1e-15, 0.0, 1e-15)
+
+
 @pytest.fixture(scope="module")
 def snap_reference():
     """The snap with RK4 at Δt = 5e-6 (1/46 of its automatic step), 1 kHz samples: (peak
-    pull, impulse, payload velocities).  Refined until it stops moving: at 1e-5 the peak pull
-    is within 0.5 % of it (measured 0.1 %)."""
+    pull, impulse, payload velocities), each the mean of three runs whose initial states
+    differ at round-off (ROUND_OFF).  The peak pull is that sensitive: elements flip between
+    slack and taut on round-off as the line snaps, and the same run at Δt = 1e-5 gives
+    96.31–96.74 N for changes of 1e-15–1e-14 (the kernels' sums in another order moved it
+    from 96.58 to 96.06 N).  Refined until it stops moving: at 1e-5 the three runs' mean
+    peak pull is within 0.5 % of it, and each run's within 1 % of its mean."""
     refs = {}
     for dt in (5e-6, 1e-5):
-        sim, _, peak, impulse, velocity = _snap_run("rk4", dt, 1000)
-        assert sim.status == "ok", sim.tether.failure
-        refs[dt] = peak, impulse, velocity
+        runs = []
+        for eps in ROUND_OFF:
+            sim, _, peak, impulse, velocity = _snap_run("rk4", dt, 1000, perturb=eps)
+            assert sim.status == "ok", sim.tether.failure
+            runs.append((peak, impulse, velocity))
+        peaks = np.array([r[0] for r in runs])
+        assert np.abs(peaks / peaks.mean() - 1).max() < 1e-2, peaks
+        refs[dt] = (peaks.mean(), np.mean([r[1] for r in runs]),
+                    np.mean([r[2] for r in runs], axis=0))
     assert abs(refs[1e-5][0] / refs[5e-6][0] - 1) < 5e-3, (refs[1e-5][0], refs[5e-6][0])
     return refs[5e-6]
 

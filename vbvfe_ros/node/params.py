@@ -214,7 +214,10 @@ def scenario_mapping(values):
             "method.formulation": v["method.formulation"],
             "method.elements": v["method.elements"],
             "method.axial": v["method.axial"], "method.integrator": v["method.integrator"],
-            "method.dt": v["method.dt"], "output.rate": v["publish_rate"]}
+            "method.dt": v["method.dt"], "output.rate": v["publish_rate"],
+            # the node's model is planar until it takes the drone's y (it refuses a y ≠ 0
+            # top here, naming the key)
+            "method.dimension": 2}
     if v["method.integrator"] == "generalized-alpha":
         flat["method.rho_inf"] = v["method.rho_inf"]
         flat["method.newton_tol"] = v["method.newton_tol"]
