@@ -108,6 +108,15 @@ class Simulation:
         self.tether.tr_t = np.ascontiguousarray(breaks, dtype=float)
         self.tether.tr_c = np.ascontiguousarray(coefficients, dtype=float)
 
+    def set_current(self, current):
+        """The water's velocity from now on (m/s, model coordinates): a vector of the model's
+        dimension, a depth table (see ``TetherParams.current``) or None (still water)."""
+        self.tether.set_current(current)
+
+    def set_wind(self, wind):
+        """The air's velocity from now on (m/s, model coordinates), or None (still air)."""
+        self.tether.set_wind(wind)
+
     @property
     def water_level(self):
         """The z of the water surface now (m), or None without water."""

@@ -67,6 +67,7 @@ def remeshed(tether, elements_a):
     new.courant_length, new.courant_dt = tether.courant_length, tether.courant_dt
     new.P[K.P_LA0] = tether.P[K.P_LA0]            # σ* keeps the run's initial L_A
     new.P[K.P_SLACK_SEEN] = tether.P[K.P_SLACK_SEEN]
+    new.P[K.P_WIND:K.NP_FLOAT] = tether.P[K.P_WIND:K.NP_FLOAT]   # the wind and the current
     new.t = tether.t
     new.set_alpha(alpha, length_a=la)
     new.steps_taken = tether.steps_taken

@@ -39,7 +39,8 @@ from .tracking import crossing_arclength
 
 
 def rebuilt(old, elements, length_a=None, alpha=0.0):
-    """A tether like old (parameters, inputs, time, step per element) with another topology:
+    """A tether like old (parameters, inputs (top, water level, wind, current), time, step per
+    element) with another topology:
     elements (N,) or (N_A, N_B) of the same N, L_A = length_a; the state is NOT set."""
     n = old.n_elements
     two = len(elements) == 2
@@ -58,6 +59,7 @@ def rebuilt(old, elements, length_a=None, alpha=0.0):
     new.tr_t, new.tr_c = old.tr_t, old.tr_c
     new.lv_t, new.lv_z = old.lv_t, old.lv_z
     new.P[K.P_HW] = old.P[K.P_HW]
+    new.P[K.P_WIND:K.NP_FLOAT] = old.P[K.P_WIND:K.NP_FLOAT]      # the wind and the current
     new.P[K.P_SLACK_SEEN] = old.P[K.P_SLACK_SEEN]
     new.courant_dt, new.courant_length = old.courant_dt, old.courant_length
     new.steps_taken = old.steps_taken
