@@ -159,10 +159,10 @@ def test_the_steady_conical_pendulum():
     assert np.abs(pull / closed - 1.0).max() < 1e-2
 
 
-def _in_current(current, top_velocity=None, dimension=3, duration=25.0):
+def _in_current(current, top_velocity=None, dimension=3, duration=25.0, line_drag=0.0):
     """A 1 kg payload (0.2 l, drag area 0.01 m²) on 2 m of line, all under water, the line's
-    own drag off, its axial mode damped (ζ = 0.05); the current (m/s, model coordinates) or
-    the top moving at top_velocity."""
+    own drag × line_drag (C_dn 1.2, C_dt 0.008: off by default), its axial mode damped
+    (ζ = 0.05); the current (m/s, model coordinates) or the top moving at top_velocity."""
     nd = dimension
     if top_velocity is None:
         top = (0.0,) * nd
@@ -173,8 +173,9 @@ def _in_current(current, top_velocity=None, dimension=3, duration=25.0):
         top = np.column_stack([tt] + [dist * c for c in top_velocity])
     p = TetherParams(length=2.0, elements=(8,), dt=1e-4, dimension=nd, bottom="payload",
                      payload_mass=1.0, payload_volume=2e-4, payload_drag_area=0.01,
-                     payload_drag_coefficient=1.0, water_level=1.0, water_drag_normal=0.0,
-                     water_drag_tangential=0.0, current=current, top=top,
+                     payload_drag_coefficient=1.0, water_level=1.0,
+                     water_drag_normal=1.2 * line_drag, water_drag_tangential=0.008 * line_drag,
+                     current=current, top=top,
                      damping=axial_damping(0.05, EA, 2.0, LINE["density"] * AREA, 1.0), **LINE)
     t = _at_stable_step(p, lambda t: _straight(t, 0.0))
     s = t.run(duration, 10)
@@ -197,18 +198,47 @@ def test_a_payload_in_a_uniform_current_leans_as_drag_over_net_weight():
     assert np.all(slope[:, 1] > 0.0) and np.abs(slope[:, 0]).max() < 1e-9   # downstream: +y
 
 
+def test_the_static_equilibrium_in_a_current_is_the_closed_form_and_the_steady_tow():
+    """solve_equilibrium in a current across the plane (0.5 m/s along y): with the line's
+    drag off, the end slope leans at tan θ = drag / net weight (1e-4 of it: the static
+    solve's tolerance and the line's bending); with it on (a line swept by 0.5 m/s, which
+    Newton meets by continuation in the current), the shape is the dynamic run's steady
+    state (the end slope over its last 5 s within 0.2 %)."""
+    from vbvfe_ros.model import solve_equilibrium
+    u = 0.5
+    for line_drag in (0.0, 1.0):
+        p = TetherParams(length=2.0, elements=(8,), dt=1e-4, dimension=3, bottom="payload",
+                         payload_mass=1.0, payload_volume=2e-4, payload_drag_area=0.01,
+                         payload_drag_coefficient=1.0, water_level=1.0,
+                         water_drag_normal=1.2 * line_drag,
+                         water_drag_tangential=0.008 * line_drag, current=(0.0, u, 0.0),
+                         top=(0.0, 0.0, 0.0), **LINE)
+        t = Tether(p)
+        _straight(t, 0.0)
+        solve_equilibrium(t)
+        slope = t.gradients[-1]
+        if line_drag == 0.0:
+            tan = math.hypot(slope[0], slope[1]) / -slope[2]
+            drag = 0.5 * 1025.0 * 1.0 * 0.01 * u ** 2
+            assert abs(tan / (drag / ((1.0 - 1025.0 * 2e-4) * G)) - 1.0) < 1e-4
+        else:
+            steady = _in_current((0.0, u, 0.0), line_drag=1.0).gradients[-50:, -1].mean(0)
+            np.testing.assert_allclose(slope, steady, rtol=0, atol=2e-3 * np.linalg.norm(slope))
+
+
 def test_a_current_drags_as_the_top_moving_against_it():
-    """Drag acts on the velocity relative to the water: a payload under a top moving at
-    −U through still water leans as one under a fixed top in the current U (the same
-    steady slope to 0.1 %), and a line dragged along +y and along −y leans by the same
-    angle to either side, as one dragged along x in the planar model (the drag has no
-    preferred direction)."""
+    """Drag acts on the velocity relative to the water: a payload on a line under a top
+    moving at −U through still water leans as one under a fixed top in the current U (the
+    same steady end slope to 0.1 %; the line's own drag on, and half the payload's), and a
+    line dragged along +y and along −y leans by the same angle to either side, as one
+    dragged along x in the planar model (the drag has no preferred direction)."""
     u = 0.4
     # the end slope over the last 5 s (a slight swing is left: ±0.1 %)
-    fixed = _in_current((0.0, u, 0.0)).gradients[-50:, -1]
-    moving = _in_current(None, top_velocity=(0.0, -u, 0.0)).gradients[-50:, -1]
-    back = _in_current(None, top_velocity=(0.0, u, 0.0)).gradients[-50:, -1]
-    planar = _in_current(None, top_velocity=(u, 0.0), dimension=2).gradients[-50:, -1]
+    fixed = _in_current((0.0, u, 0.0), line_drag=1.0).gradients[-50:, -1]
+    moving = _in_current(None, top_velocity=(0.0, -u, 0.0), line_drag=1.0).gradients[-50:, -1]
+    back = _in_current(None, top_velocity=(0.0, u, 0.0), line_drag=1.0).gradients[-50:, -1]
+    planar = _in_current(None, top_velocity=(u, 0.0), dimension=2,
+                         line_drag=1.0).gradients[-50:, -1]
     np.testing.assert_allclose(moving.mean(axis=0), fixed.mean(axis=0), rtol=0,
                                atol=1e-3 * np.linalg.norm(fixed[-1]))
     np.testing.assert_allclose(back * [1, -1, 1], moving, rtol=0, atol=1e-9)
@@ -286,3 +316,109 @@ def test_every_shipped_scenario_with_dimension_3_is_its_planar_run(name):
     ea = d["tether"]["youngs_modulus"] * math.pi * d["tether"]["diameter"] ** 2 / 4.0
     tol = max(1e-9 * np.abs(s2.top_force).max(), 1e-12 * ea)
     assert np.abs(to_world(s2.top_force) - s3.top_force).max() <= tol
+
+
+# --- hard flights in 3D (dt: auto; a user's line: fluorocarbon 10 m, 1 mm, payload 0.5 kg) --
+def _flight(rows, duration, water=None, current=None, air=False, drag_area=0.005):
+    """The rows flown for `duration` (VB-VFE 20+20 tracking the water line; the conventional
+    ANCF 40 without water), samples at 20 Hz: (simulation, samples), checked finite, ok, in
+    the spatial model and never pushing."""
+    d = {"duration": duration, "gravity": G,
+         "tether": {"length": 10.0, "diameter": 0.001, "density": 1780.0,
+                    "youngs_modulus": 1.3e9},
+         "top": {"trajectory": rows},
+         "bottom": {"type": "payload", "mass": 0.5, "volume": 2.0e-4, "drag_area": drag_area,
+                    "drag_coefficient": 1.0},
+         "initial": {"shape": "equilibrium"}, "output": {"rate": 20},
+         "method": {"formulation": "vb-vfe", "elements": [20, 20], "alpha": "track",
+                    "dt": "auto"}}
+    if water is None:
+        d["method"] = {"formulation": "ancf", "elements": [40], "dt": "auto"}
+    else:
+        d["water"] = {"level": water}
+        if current is not None:
+            d["water"]["current"] = list(current)
+    if air:
+        d["air"] = {"density": 1.225}
+    from vbvfe_ros.scenario import parse_scenario
+    from vbvfe_ros.simulation import Simulation
+    sim = Simulation(parse_scenario(d))
+    out = sim.advance(np.arange(1, int(round(duration * 20)) + 1) / 20.0)
+    assert sim.status == "ok", sim.tether.failure
+    assert sim.dimension == 3
+    assert len(out) == int(round(duration * 20)) and np.isfinite(out.positions).all()
+    assert out.tension.min() >= 0.0
+    return sim, out
+
+
+def _ramped(path, duration, speed, step=0.1, ramp=2.0):
+    """Rows [t, x, y, z] along path(s) (s: the arc length flown) at `speed`, ramped up over
+    `ramp` s by a smoothstep (the spline starts at rest)."""
+    t = np.arange(0.0, duration + 1.0 + step / 2, step)
+    u = np.clip(t / ramp, 0.0, 1.0)
+    # ∫ of the smoothstep 3u² − 2u³ over [0, t] (times the ramp), then full speed
+    s = speed * np.where(t < ramp, ramp * (u ** 3 - 0.5 * u ** 4), t - 0.5 * ramp)
+    return [[float(ti)] + [float(c) for c in path(si)] for ti, si in zip(t, s)]
+
+
+@pytest.mark.slow
+def test_a_drone_circling_over_the_water_tows_its_payload_on_a_steady_circle():
+    """The drone circles (radius 3 m at 1.5 m/s, 4 m above the water) for 120 s with the
+    payload in the water: finite to the end at dt: auto, the line never pushes, and the tow
+    settles into the steady rotation the scene's symmetry makes of it: over the last turn
+    (12.6 s) the payload circles the same centre (within 2 % of the drone's radius), its
+    radius and the pull on the drone steady within 2 %."""
+    radius, speed = 3.0, 1.5
+    omega = speed / radius
+
+    def path(s):
+        a = s / radius
+        return radius * math.cos(a), radius * math.sin(a), 4.0
+
+    sim, out = _flight(_ramped(path, 120.0, speed), 120.0, water=0.0)
+    last = out.t > 120.0 - 2 * math.pi / omega
+    tip = out.positions[last, -1]
+    centre = tip[:, :2].mean(axis=0)
+    assert np.linalg.norm(centre) < 0.02 * radius, centre
+    r = np.hypot(tip[:, 0], tip[:, 1])
+    assert np.ptp(r) < 0.02 * r.mean(), (r.min(), r.max())
+    pull = np.linalg.norm(out.top_force[last], axis=1)
+    assert np.ptp(pull) < 0.02 * pull.mean(), (pull.min(), pull.max())
+    assert tip[:, 2].max() < 0.0                       # the payload is in the water
+
+
+@pytest.mark.slow
+def test_a_drone_flying_across_a_current_trails_its_line_down_the_flow_it_sees():
+    """The drone flies along +y at 2 m/s, 4 m above water that flows along +x at 0.5 m/s,
+    for 60 s: finite at dt: auto, and in the steady tow every part of the line meets the
+    same flow relative to it, (0.5, −2) m/s, so the line lies in the vertical plane of that
+    flow: the payload's offset from below the drone points along it (within 1°) for the
+    last 20 s."""
+    sim, out = _flight(_ramped(lambda s: (0.0, s, 4.0), 60.0, 2.0), 60.0, water=0.0,
+                       current=(0.5, 0.0, 0.0))
+    last = out.t > 40.0
+    off = out.positions[last, -1, :2] - out.positions[last, 0, :2]
+    azimuth = np.degrees(np.arctan2(off[:, 1], off[:, 0]))
+    flow = math.degrees(math.atan2(-2.0, 0.5))
+    assert np.abs(azimuth - flow).max() < 1.0, (azimuth.min(), azimuth.max(), flow)
+
+
+@pytest.mark.slow
+def test_a_sudden_right_angle_turn_is_followed_and_the_payload_settles_on_the_new_course():
+    """The drone flies along +x at 2 m/s and turns onto +y within 0.1 s (3 g at the corner),
+    in air, 40 s, with a payload of drag area 0.05 m² (a sampler: its swing decays in ~4 s
+    along the course, ~13 s across it): finite at dt: auto, the line never pushes, and the
+    payload is towed on the new course: over the last 10 s its mean velocity is the
+    drone's (2 m/s along y) within 2 %, and its swing across the course is under a quarter
+    of what the turn set off (the first 10 s after it)."""
+    turn = 8.0                                       # the corner, at 8 m along x
+
+    def path(s):
+        return (s, 0.0, 12.0) if s <= turn else (turn, s - turn, 12.0)
+
+    sim, out = _flight(_ramped(path, 40.0, 2.0, step=0.05), 40.0, air=True, drag_area=0.05)
+    v = np.gradient(out.positions[:, -1], out.t, axis=0)
+    first = (out.t > 5.0) & (out.t <= 15.0)
+    last = out.t > 30.0
+    np.testing.assert_allclose(v[last, :2].mean(axis=0), [0.0, 2.0], rtol=0, atol=0.02 * 2.0)
+    assert np.abs(v[last, 0]).max() < 0.25 * np.abs(v[first, 0]).max()

@@ -24,12 +24,45 @@ def static_residual(tether, q):
     return f
 
 
+def _fluid_slots(P):
+    """The slots of P that hold the fluids' velocities (the wind, the uniform current, the
+    velocity columns of the current's depth table)."""
+    idx = list(range(K.P_WIND, K.P_WIND + 3)) + list(range(K.P_CUR, K.P_CUR + 3))
+    for row in range(int(P[K.P_CUR_N])):
+        base = K.P_CUR_TAB + K.CUR_ROW * row
+        idx += [base + 1, base + 2]
+    return np.array(idx)
+
+
 def solve_equilibrium(tether, tol=1e-11, max_iter=100):
     """Newton with backtracking on the residual, from the current shape, prescribed rows as they
     are, with a central-difference Jacobian.  Sets the tether to the equilibrium at rest and
     returns the number of iterations.  Stops when the residual is below tol × weight or a step
     moves no coordinate by more than 1e-13 L (the round-off floor of EA × strain).
+    In a current or a wind that Newton cannot meet from the shape given (a line swept 30° by
+    0.5 m/s of water, from hanging straight down), it goes there by continuation: the fluids'
+    velocities × 1/8, 2/8, …, 1, each solve starting from the last.
     Raises RuntimeError if it does not converge."""
+    try:
+        return _newton(tether, tol, max_iter)
+    except RuntimeError:
+        slots = _fluid_slots(tether.P)
+        full = tether.P[slots].copy()
+        if not np.any(full):
+            raise
+    q0 = tether.q.copy()
+    tether.set_shape(q0[0::2], q0[1::2])
+    its = 0
+    try:
+        for k in range(1, 9):
+            tether.P[slots] = full * (k / 8.0)
+            its += _newton(tether, tol, max_iter)
+    finally:
+        tether.P[slots] = full
+    return its
+
+
+def _newton(tether, tol, max_iter):
     rows = _free_rows(tether)
     q = tether.q.copy()
     g = max(tether.params.gravity, 1.0)
