@@ -422,3 +422,18 @@ def test_a_sudden_right_angle_turn_is_followed_and_the_payload_settles_on_the_ne
     last = out.t > 30.0
     np.testing.assert_allclose(v[last, :2].mean(axis=0), [0.0, 2.0], rtol=0, atol=0.02 * 2.0)
     assert np.abs(v[last, 0]).max() < 0.25 * np.abs(v[first, 0]).max()
+
+
+def test_the_lift_carries_a_wind_and_a_current_set_live_onto_the_same_world_axes():
+    """A planar tether's wind and current, set while it runs, are world (u, w) vectors of
+    the plane; lifted, they are (u, 0, w) (not the planar slots read as (u, v, w))."""
+    p = TetherParams(length=2.0, elements=(4,), dt=1e-4, bottom="payload", payload_mass=1.0,
+                     water_level=-1.0, **LINE)
+    t = Tether(p)
+    _straight(t, 0.0)
+    t.set_wind((1.0, 2.0))
+    t.set_current((0.5, -0.25))
+    lifted = t.lifted()
+    import vbvfe_ros.model._kernels as K
+    assert list(lifted.P[K.P_WIND:K.P_WIND + 3]) == [1.0, 0.0, 2.0]
+    assert list(lifted.P[K.P_CUR:K.P_CUR + 3]) == [0.5, 0.0, -0.25]

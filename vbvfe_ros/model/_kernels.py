@@ -426,16 +426,17 @@ def _ybar(q, v, i, c, r):
 
 
 @njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
-def _forward(band, x, node0, count, step, s_in):
+def _forward(band, x, node0, count, step, s_in, d):
     """x <- D⁻¹ L⁻¹ S_in x on the rows of the nodes node0, node0 + step, … (count of them)
     of a block factored in that order (band as in _factor): a node's position row first
     going down the line (step 1), its gradient row first going up (step −1); S_in scales
     the gradient rows by s_in.  Every column (the third under a shape test, see _solve),
     the last three values of the chain in registers (see _solve), a node an iteration; step
-    is compiled in (a literal), so the row parities and the unscaled rows' factor 1 are
-    fixed in the code."""
+    and the dimension d are compiled in (literals), so the row parities, the unscaled rows'
+    factor 1 and the columns are fixed in the code."""
     step = literally(step)
-    three = x.shape[1] == 3
+    d = literally(d)
+    three = d == 3
     o = 0 if step > 0 else 1                     # the first row's offset in its node
     s1 = 1.0 if step > 0 else s_in
     s2 = s_in if step > 0 else 1.0
@@ -460,14 +461,15 @@ def _forward(band, x, node0, count, step, s_in):
 
 
 @njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
-def _backward(band, x, node0, count, step, s_even, s_odd, r, q, v):
+def _backward(band, x, node0, count, step, s_even, s_odd, r, q, v, d):
     """x <- S_out L⁻ᵀ x − ȳ on the same rows as _forward, run from its last node back
     (node0 here is _forward's last node, step the opposite); S_out scales the position
     rows by s_even, the gradient rows by s_odd, and ȳ = r v (position rows), 3 r v + r² q
-    (gradient rows) is the VFE term of _vfe_velocity_terms (r = 0: none); step is
+    (gradient rows) is the VFE term of _vfe_velocity_terms (r = 0: none); step and d are
     compiled in (see _forward)."""
     step = literally(step)
-    three = x.shape[1] == 3
+    d = literally(d)
+    three = d == 3
     up = step > 0                                # the first row of a node: its position row
     o = 0 if up else 1
     s1 = s_even if up else s_odd
@@ -514,8 +516,12 @@ def _mass_solve_twisted(a, P, I, W, mass, q, v, ra, rb):
     ilb = 1.0 / lb
     na = ja // 2
     nn = n // 2
-    _forward(mass, a, 0, na, 1, ila)
-    _forward(mass, a, nn - 1, nn - na - 1, -1, ilb)
+    if nd == 2:
+        _forward(mass, a, 0, na, 1, ila, 2)
+        _forward(mass, a, nn - 1, nn - na - 1, -1, ilb, 2)
+    else:
+        _forward(mass, a, 0, na, 1, ila, 3)
+        _forward(mass, a, nn - 1, nn - na - 1, -1, ilb, 3)
     s00 = la * P[P_SA] + lb * P[P_SB]                   # the Schur complement of _mass_solve
     s01 = la * la * P[P_SA + 1] + lb * lb * P[P_SB + 1]
     s11 = la * la * la * P[P_SA + 2] + lb * lb * lb * P[P_SB + 2]
@@ -538,8 +544,12 @@ def _mass_solve_twisted(a, P, I, W, mass, q, v, ra, rb):
         a[k1, c] -= lb * mass[k1, M_DINV] * (mass[k1, M_Z] * x0 + mass[k1, M_Z + 1] * xb1)
         a[ja, c] = x0 - _ybar(q, v, ja, c, ra)          # body A owns the junction
         a[ja + 1, c] = x1 - _ybar(q, v, ja + 1, c, ra)
-    _backward(mass, a, na - 1, na, -1, ila, ila * ila, ra, q, v)
-    _backward(mass, a, na + 1, nn - na - 1, 1, ilb, ilb * ilb, rb, q, v)
+    if nd == 2:
+        _backward(mass, a, na - 1, na, -1, ila, ila * ila, ra, q, v, 2)
+        _backward(mass, a, na + 1, nn - na - 1, 1, ilb, ilb * ilb, rb, q, v, 2)
+    else:
+        _backward(mass, a, na - 1, na, -1, ila, ila * ila, ra, q, v, 3)
+        _backward(mass, a, na + 1, nn - na - 1, 1, ilb, ilb * ilb, rb, q, v, 3)
 
 
 @njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
@@ -1185,17 +1195,24 @@ def _fluid_at(P, fluid, z, c, nd):
 @njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy", inline="always")
 def _element_rates(q, v, i0, l, ld, c):
     """(e, ė) of direction c of the element whose first row is i0: e = T q,
-    ė = Ṫ q + T q̇ (0 beyond the columns of q: a planar model's y)."""
-    if c >= q.shape[1]:
-        return (0.0, 0.0, 0.0, 0.0), (0.0, 0.0, 0.0, 0.0)
+    ė = Ṫ q + T q̇."""
     e = (q[i0, c], l * q[i0 + 1, c], q[i0 + 2, c], l * q[i0 + 3, c])
     ed = (v[i0, c], ld * q[i0 + 1, c] + l * v[i0 + 1, c], v[i0 + 2, c],
           ld * q[i0 + 3, c] + l * v[i0 + 3, c])
     return e, ed
 
 
-@njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
+@njit(cache=True, **_FAST, error_model="numpy")
 def _drag_segment(q, v, P, k, l, ld, joff, xa, xb, rho, cdn, cdt, fluid, f):
+    """_drag_segment_d for the dimension of q."""
+    if q.shape[1] == 2:
+        _drag_segment_d(q, v, P, k, l, ld, joff, xa, xb, rho, cdn, cdt, fluid, f, 2)
+    else:
+        _drag_segment_d(q, v, P, k, l, ld, joff, xa, xb, rho, cdn, cdt, fluid, f, 3)
+
+
+@njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
+def _drag_segment_d(q, v, P, k, l, ld, joff, xa, xb, rho, cdn, cdt, fluid, f, d):
     """Morison drag per unit length, −½ρD C_dn |u_n| u_n − ½ρπD C_dt |u_t| u_t, on the part
     ξ ∈ [xa, xb] of element k, u = the material's velocity relative to the fluid (the wind or
     the current, _fluid_at) split into its parts normal and tangential to the line, by
@@ -1206,9 +1223,11 @@ def _drag_segment(q, v, P, k, l, ld, joff, xa, xb, rho, cdn, cdt, fluid, f):
     2.5 % of a hovering pull, under 0.5 m waves).  Every direction of q: the columns a, b, c
     are (x, z, −) in the planar model and (x, y, z) in the spatial one (the missing one
     zero); the fluid's velocity at the height of each Gauss point with a depth table, else
-    once."""
-    nd = q.shape[1]
-    three = nd == 3
+    once.  d (the dimension of q) is a literal: the planar model computes nothing of the
+    third direction (zeros carried through cost it 35 % of the drag)."""
+    d = literally(d)
+    nd = d
+    three = d == 3
     diameter = P[P_DIAM]
     cn = 0.5 * rho * diameter * cdn
     ct = 0.5 * rho * np.pi * diameter * cdt
@@ -1216,11 +1235,12 @@ def _drag_segment(q, v, P, k, l, ld, joff, xa, xb, rho, cdn, cdt, fluid, f):
     i0 = 2 * k
     ea, eda = _element_rates(q, v, i0, l, ld, 0)
     eb, edb = _element_rates(q, v, i0, l, ld, 1)
-    ec, edc = _element_rates(q, v, i0, l, ld, 2)
-    ua = _fluid_at(P, fluid, 0.0, 0, nd)
-    ub = _fluid_at(P, fluid, 0.0, 1, nd)
-    uc = _fluid_at(P, fluid, 0.0, 2, nd) if three else 0.0
-    ez = ec if three else eb
+    # the uniform velocity (0 with a depth table: then at each Gauss point)
+    base = P_WIND if fluid == FLUID_AIR else P_CUR
+    ua = P[base]
+    ub = P[base + 1]
+    uc = P[base + 2] if three else 0.0
+    zc = 2 if three else 1                       # the vertical's column (depth table)
     span = xb - xa
     for gp in range(3):
         x = xa + span * _GX[gp]
@@ -1229,31 +1249,46 @@ def _drag_segment(q, v, P, k, l, ld, joff, xa, xb, rho, cdn, cdt, fluid, f):
         cm = (ld / l) * (k + joff + x)
         ta = sd[0] * ea[0] + sd[1] * ea[1] + sd[2] * ea[2] + sd[3] * ea[3]
         tb = sd[0] * eb[0] + sd[1] * eb[1] + sd[2] * eb[2] + sd[3] * eb[3]
-        tc = sd[0] * ec[0] + sd[1] * ec[1] + sd[2] * ec[2] + sd[3] * ec[3]
         va = s[0] * eda[0] + s[1] * eda[1] + s[2] * eda[2] + s[3] * eda[3] - cm * ta
         vb = s[0] * edb[0] + s[1] * edb[1] + s[2] * edb[2] + s[3] * edb[3] - cm * tb
-        vc = s[0] * edc[0] + s[1] * edc[1] + s[2] * edc[2] + s[3] * edc[3] - cm * tc
+        tc = vc = 0.0
+        if three:           # the third direction from q and v here: in the planar model
+            ec, edc = _element_rates(q, v, i0, l, ld, 2)     # nothing more is live
+            tc = sd[0] * ec[0] + sd[1] * ec[1] + sd[2] * ec[2] + sd[3] * ec[3]
+            vc = s[0] * edc[0] + s[1] * edc[1] + s[2] * edc[2] + s[3] * edc[3] - cm * tc
         if table:
-            zp = s[0] * ez[0] + s[1] * ez[1] + s[2] * ez[2] + s[3] * ez[3]
+            zp = (s[0] * q[i0, zc] + s[1] * l * q[i0 + 1, zc] + s[2] * q[i0 + 2, zc]
+                  + s[3] * l * q[i0 + 3, zc])
             ua = _fluid_at(P, fluid, zp, 0, nd)
             ub = _fluid_at(P, fluid, zp, 1, nd)
             uc = _fluid_at(P, fluid, zp, 2, nd) if three else 0.0
+        # (every term of the third direction under `three`: IEEE arithmetic keeps x + 0·y,
+        # so zeros carried through would cost the planar model their flops)
         va -= ua
         vb -= ub
-        vc -= uc
-        tn = np.sqrt(ta * ta + tb * tb + tc * tc)
-        ta /= tn
-        tb /= tn
-        tc /= tn
-        vt = va * ta + vb * tb + vc * tc
+        tn2 = ta * ta + tb * tb
+        if three:
+            vc -= uc
+            tn2 += tc * tc
+        it = 1.0 / np.sqrt(tn2)
+        ta *= it
+        tb *= it
+        vt = va * ta + vb * tb
+        if three:
+            tc *= it
+            vt += vc * tc
         na = va - vt * ta
         nb = vb - vt * tb
-        nc = vc - vt * tc
-        vn = np.sqrt(na * na + nb * nb + nc * nc)
+        vn2 = na * na + nb * nb
+        nc = 0.0
+        if three:
+            nc = vc - vt * tc
+            vn2 += nc * nc
         tt = ct * abs(vt) * vt
-        fa = -cn * vn * na - tt * ta
-        fb = -cn * vn * nb - tt * tb
-        fc = -cn * vn * nc - tt * tc
+        cv = cn * np.sqrt(vn2)
+        fa = -cv * na - tt * ta
+        fb = -cv * nb - tt * tb
+        fc = -cv * nc - tt * tc
         wl = _GW[gp] * span * l
         for r in range(4):
             sa = wl * s[r] * (l if (r & 1) else 1.0)          # Tᵀ: slope rows × l
@@ -1266,8 +1301,12 @@ def _drag_segment(q, v, P, k, l, ld, joff, xa, xb, rho, cdn, cdt, fluid, f):
 @njit(cache=True, **_FAST, error_model="numpy")
 def _drag(q, v, P, k0, k1, l, ld, joff, rho, cdn, cdt, fluid, f):
     """Drag on the whole of the elements [k0, k1) (see _drag_segment)."""
-    for k in range(k0, k1):
-        _drag_segment(q, v, P, k, l, ld, joff, 0.0, 1.0, rho, cdn, cdt, fluid, f)
+    if q.shape[1] == 2:
+        for k in range(k0, k1):
+            _drag_segment_d(q, v, P, k, l, ld, joff, 0.0, 1.0, rho, cdn, cdt, fluid, f, 2)
+    else:
+        for k in range(k0, k1):
+            _drag_segment_d(q, v, P, k, l, ld, joff, 0.0, 1.0, rho, cdn, cdt, fluid, f, 3)
 
 
 @njit(cache=True, **_FAST, error_model="numpy")
@@ -1500,16 +1539,19 @@ def _payload_forces(q, v, P, I, f):
         # weighted by their densities' shares of ρ (what the two parts of the drag add to)
         wr = phi * P[P_RHOW] / rho if rho > 0.0 else 0.0
         zp = q[ib, z]
-        sp = 0.0
-        for a in range(nd):
-            u = v[ib, a] - (wr * _fluid_at(P, FLUID_WATER, zp, a, nd)
-                            + (1.0 - wr) * _fluid_at(P, FLUID_AIR, zp, a, nd))
-            sp += u * u
-        speed = np.sqrt(sp)
-        for a in range(nd):
-            u = v[ib, a] - (wr * _fluid_at(P, FLUID_WATER, zp, a, nd)
-                            + (1.0 - wr) * _fluid_at(P, FLUID_AIR, zp, a, nd))
-            f[ib, a] -= c * speed * u
+        u0 = v[ib, 0] - (wr * _fluid_at(P, FLUID_WATER, zp, 0, nd)
+                         + (1.0 - wr) * _fluid_at(P, FLUID_AIR, zp, 0, nd))
+        u1 = v[ib, 1] - (wr * _fluid_at(P, FLUID_WATER, zp, 1, nd)
+                         + (1.0 - wr) * _fluid_at(P, FLUID_AIR, zp, 1, nd))
+        u2 = 0.0
+        if nd == 3:
+            u2 = v[ib, 2] - (wr * _fluid_at(P, FLUID_WATER, zp, 2, nd)
+                             + (1.0 - wr) * _fluid_at(P, FLUID_AIR, zp, 2, nd))
+        cs = c * np.sqrt(u0 * u0 + u1 * u1 + u2 * u2)
+        f[ib, 0] -= cs * u0
+        f[ib, 1] -= cs * u1
+        if nd == 3:
+            f[ib, 2] -= cs * u2
 
 
 @njit(cache=True, **_FAST, error_model="numpy")
@@ -1617,13 +1659,19 @@ def _line_forces(q, v, P, I, lens, f, tension, w, ale, d):
             _curvature_rows(w, na, ne, lb, ei)
     if ale:
         # a body at rest (l̇ = 0) gives r = 0: zero rows
+        # (one call a direction, written out: a loop over them around the calls cost 5 %
+        # of a VB-VFE step)
         ma = rhoa * la
-        for c in range(d):
-            _ale_rows(w, c, 0, na, 0, la, lens[W_LDA], ma, d)
+        _ale_rows(w, 0, 0, na, 0, la, lens[W_LDA], ma, d)
+        _ale_rows(w, 1, 0, na, 0, la, lens[W_LDA], ma, d)
+        if d == 3:
+            _ale_rows(w, 2, 0, na, 0, la, lens[W_LDA], ma, d)
         if ne > na:
             mb = P[P_RHOA_B] * lens[W_LB]
-            for c in range(d):
-                _ale_rows(w, c, na, ne, na - ne, lens[W_LB], lens[W_LDB], mb, d)
+            _ale_rows(w, 0, na, ne, na - ne, lens[W_LB], lens[W_LDB], mb, d)
+            _ale_rows(w, 1, na, ne, na - ne, lens[W_LB], lens[W_LDB], mb, d)
+            if d == 3:
+                _ale_rows(w, 2, na, ne, na - ne, lens[W_LB], lens[W_LDB], mb, d)
         _gather_rows_ale(f, w, ne, d)
     else:
         _gather_rows(f, w, ne, d)

@@ -474,6 +474,10 @@ class Tether:
         for name in ("P", "I", "W", "mass"):
             np.copyto(getattr(new, name), getattr(self, name))
         new.P[K.P_BY] = 0.0
+        # the fluids' uniform velocities are model vectors: (u, w) -> (u, 0, w); a depth
+        # table's rows (z, u) already read as (z, u, v = 0)
+        for slot in (K.P_WIND, K.P_CUR):
+            new.P[slot:slot + 3] = up(self.P[slot:slot + 2])
         new.W[K.W_GA_BP] = 0.0            # Newton's matrix anew (the band is d n wide now)
         for name in ("sch_t", "sch_la", "sch_alpha", "lv_t", "lv_z", "tr_t"):
             setattr(new, name, getattr(self, name).copy())
