@@ -11,7 +11,7 @@
     tether.compression: false    # false: a line (no axial force when shorter than its rest length, it never pushes); true: the paper's elastic beam
     tether.damping_ratio: 0.02    # material damping: the damping ratio of the line's first axial mode (the payload bouncing on it)
     tether.bending: "linear"    # linear (in r'') | curvature (the material curvature, for large strain and curvature)
-    top.fixed: [0.0, 0.0, 12.0]    # top end (the attachment point) [x, y, z] in frame_id (m), held until /drone/pose arrives; the model is planar (x-z), y must be 0
+    top.fixed: [0.0, 0.0, 12.0]    # top end (the attachment point) [x, y, z] in frame_id (m), held until /drone/pose arrives; y != 0 starts the spatial model (method.dimension auto or 3; 2 refuses it)
     bottom.type: "payload"    # bottom end: free | payload
     bottom.mass: 0.5    # payload mass (kg)
     bottom.volume: 0.0002    # payload displaced volume (m^3)
@@ -38,6 +38,7 @@
     method.rho_inf: 0.8    # generalized-alpha: spectral radius at infinite frequency (0: the most numerical damping, 1: none)
     method.newton_tol: 1.0e-10   # generalized-alpha: Newton's tolerance x L on the positions (smaller: less drift over many small steps)
     method.dimensionless: true    # integrate the dimensionless equations
+    method.dimension: "auto"    # the model: auto (planar while every input stays in the x-z plane, spatial from the first one that leaves it) | 2 (planar: a y is dropped and counted) | 3 (spatial from the start)
     real_time_factor: 1.0    # simulated seconds per wall second; 0: as fast as possible
     publish_rate: 100.0    # output samples per simulated second (Hz)
     markers_rate: 10.0    # /tether/markers per simulated second (Hz); 0: none

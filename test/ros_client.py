@@ -86,7 +86,8 @@ def stop(proc, sig=signal.SIGINT, timeout=30):
 
 
 class Client:
-    """Subscribes every output of the node, publishes poses and water levels."""
+    """Subscribes every output of the node, publishes poses, water levels, currents and
+    winds."""
 
     OUTPUTS = {
         "/tether/nodes": ("geometry_msgs.msg", "PoseArray"),
@@ -107,7 +108,7 @@ class Client:
         import rclpy
         from rclpy.context import Context
         from rclpy.executors import SingleThreadedExecutor
-        from geometry_msgs.msg import PoseStamped
+        from geometry_msgs.msg import PoseStamped, Vector3Stamped
         from std_msgs.msg import Float64
 
         os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
@@ -125,7 +126,9 @@ class Client:
             self.node.create_subscription(cls, topic, self._keep(topic), 50)
         self.pose_pub = self.node.create_publisher(PoseStamped, "/drone/pose", 100)
         self.water_pub = self.node.create_publisher(Float64, "/water_level", 100)
-        self._pose_cls, self._float_cls = PoseStamped, Float64
+        self.current_pub = self.node.create_publisher(Vector3Stamped, "/water/current", 100)
+        self.wind_pub = self.node.create_publisher(Vector3Stamped, "/wind", 100)
+        self._pose_cls, self._float_cls, self._vector_cls = PoseStamped, Float64, Vector3Stamped
         self._service_clients = {}
 
     def listen(self, namespace, topic):
@@ -139,8 +142,11 @@ class Client:
         return full
 
     def publisher(self, topic):
-        """A publisher of an input ("/uav1/drone/pose", "/uav1/water_level")."""
-        cls = self._pose_cls if topic.endswith("/drone/pose") else self._float_cls
+        """A publisher of an input ("/uav1/drone/pose", "/uav1/water_level",
+        "/uav1/water/current", "/uav1/wind")."""
+        cls = (self._pose_cls if topic.endswith("/drone/pose") else
+               self._vector_cls if topic.endswith(("/water/current", "/wind")) else
+               self._float_cls)
         return self.node.create_publisher(cls, topic, 100)
 
     def _keep(self, topic):
@@ -218,6 +224,20 @@ class Client:
 
     def water(self, level, pub=None):
         (pub or self.water_pub).publish(self._float_cls(data=float(level)))
+
+    def _vector(self, pub, vector, frame_id):
+        msg = self._vector_cls()
+        msg.header.frame_id = frame_id
+        msg.vector.x, msg.vector.y, msg.vector.z = (float(c) for c in vector)
+        pub.publish(msg)
+
+    def current(self, vector, frame_id="world", pub=None):
+        """The water's velocity (u, v, w) (m/s, world frame) on /water/current."""
+        self._vector(pub or self.current_pub, vector, frame_id)
+
+    def wind(self, vector, frame_id="world", pub=None):
+        """The air's velocity (u, v, w) (m/s, world frame) on /wind."""
+        self._vector(pub or self.wind_pub, vector, frame_id)
 
     def diagnostics(self, name=None):
         """The latest /diagnostics status (of the node whose status is `name`, if given) as

@@ -31,14 +31,32 @@ def test_the_shipped_parameter_file_sets_every_parameter_and_is_valid():
     ("tether.length", "ten"), ("tether.length", -1.0), ("method.elements", [0, 20]),
     ("bottom.volume", -1e-4), ("bottom.type", "anchor"), ("method.dt", "fast"),
     ("real_time_factor", -1.0), ("lockstep", "yes"), ("top.fixed", [0.0, 12.0]),
-    ("top.fixed", [0.0, 1.0, 12.0]), ("publish_rate", 0.0), ("water.level", "high"),
-    ("tether.bending", "cubic"), ("method.newton_tol", 0.0),
+    ("publish_rate", 0.0), ("water.level", "high"),
+    ("tether.bending", "cubic"), ("method.newton_tol", 0.0), ("method.dimension", 4),
+    ("method.dimension", "planar"), ("method.dimension", 2.0), ("method.dimension", True),
 ])
 def test_a_bad_parameter_is_refused_with_its_name(name, value):
     with pytest.raises(ParameterError) as err:
         configure({name: value})
     assert err.value.name == name, str(err.value)
     assert name in str(err.value)
+    assert "\n" not in str(err.value)
+
+
+def test_a_planar_model_refuses_a_top_off_the_plane_and_auto_starts_it_spatial():
+    """method.dimension 2: top.fixed with y != 0 is refused, naming top.fixed; auto (the
+    default) and 3 take it, and the scene starts the spatial model there; auto with y = 0
+    starts planar.  "2" and "3" are taken as words too (a parameter file may quote them)."""
+    with pytest.raises(ParameterError) as err:
+        configure({"top.fixed": [0.0, 1.0, 12.0], "method.dimension": 2})
+    assert err.value.name == "top.fixed" and "top.fixed" in str(err.value), str(err.value)
+    from vbvfe_ros.scene import model_dimension
+    for dim, top, want in (("auto", [0.0, 1.0, 12.0], 3), ("auto", [0.0, 0.0, 12.0], 2),
+                           (3, [0.0, 0.0, 12.0], 3), ("3", [0.0, 1.0, 12.0], 3),
+                           ("2", [0.0, 0.0, 12.0], 2)):
+        config = configure({"top.fixed": top, "method.dimension": dim})
+        assert config["method.dimension"] in ("auto", 2, 3)
+        assert model_dimension(config.scenario) == want, (dim, top)
 
 
 def test_the_bending_form_and_newtons_tolerance_reach_the_model():
@@ -256,6 +274,183 @@ def test_raising_the_water_moves_the_junction_up_with_it(integrator):
     la1 = core.sim.body_lengths()[0]
     assert alpha < -0.1                      # body A shrinks while the water rises
     assert la1 == pytest.approx(la0 - 0.5, abs=2e-3)
+
+
+# --- the model's dimension: the lift, y dropped, the current and the wind -------------------
+def _recording_core(**over):
+    """(core, messages {topic: [(t, bytes)]}, logs [(level, text)]) of a core hovering 4 m
+    above the water at 50 Hz."""
+    from collections import defaultdict
+    config = configure({**{"top.fixed": [0.0, 0.0, 4.0], "publish_rate": 50.0}, **over})
+    messages, logs = defaultdict(list), []
+    core = SimCore(config, lambda topic, type_name, data, t: messages[topic].append((t, data)),
+                   lambda level, text: logs.append((level, text)))
+    return core, messages, logs
+
+
+def _published(messages):
+    """(times (n,), node positions (n, nodes, 3), top forces (n, 3)) of the samples published
+    on /tether/nodes and /tether/top_force, read back from their bytes (world frame)."""
+    from vbvfe_ros.io.reader import _fast_pose_array, _fast_wrench_force
+    t = np.array([t for t, _ in messages["/tether/nodes"]])
+    nodes = np.array([_fast_pose_array(d).reshape(-1, 3) for _, d in messages["/tether/nodes"]])
+    force = np.array([_fast_wrench_force(d) for _, d in messages["/tether/top_force"]])
+    return t, nodes, force
+
+
+#: an environment set before the lift (with air drag on, so that the wind acts), carried into
+#: the spatial model: its w must stay the vertical (the planar model holds (u, w))
+_ENVIRONMENT = {"air.density": 1.2, "bottom.drag_area": 0.01}
+
+
+def _fly_sideways(dimension):
+    """A core of method.dimension `dimension` fed stamped poses at 50 Hz: 0.5 s in the x–z
+    plane, a wind (2, 0, 0.5) m/s and a current (0.3, 0, 0) m/s, then 1.5 s drifting along y
+    at 0.2 m/s.  (core, messages, logs, the sample index of the first pose off the plane)."""
+    core, messages, logs = _recording_core(**{"method.dimension": dimension, **_ENVIRONMENT})
+    q = (0.0, 0.0, 0.0, 1.0)
+    first_off = None
+    for k in range(1, 101):
+        t = 0.02 * k
+        if k == 10:
+            assert core.on_wind((2.0, 0.0, 0.5)) is None
+            assert core.on_current((0.3, 0.0, 0.0)) is None
+        y = 0.2 * max(t - 0.5, 0.0)
+        if y > 0 and first_off is None:
+            first_off = k
+        assert core.on_pose(t, (0.1 * math.sin(2.0 * t), y, 4.0), q) is None
+        assert core.run_until(t) == 1
+    return core, messages, logs, first_off
+
+
+def test_poses_off_the_plane_lift_a_planar_start_once_and_it_goes_on_without_a_jump():
+    """method.dimension auto, top.fixed with y = 0: the node starts planar and lifts its
+    simulation to the spatial model at the first pose whose top leaves the x–z plane (logged
+    once, with the time); its published node positions then have y != 0 and the top force a
+    y component.  Against the same inputs to a node that started spatial (dimension 3):
+    every published force and node position agrees to 1e-9 (relative to the largest force,
+    of L), before the lift, across it and after it: the lift carries the state, the top
+    filter, the wind and the current over without a jump."""
+    auto, m_auto, logs, first_off = _fly_sideways("auto")
+    spatial, m_spatial, _, _ = _fly_sideways(3)
+    assert spatial.status_values()[0]["lifted_at"] == "none"
+    values = auto.status_values()[0]
+    # the pose stamped 0.52 s arrives at 0.5 s: the model steps to it spatial
+    assert values["dimension"] == "3" and values["lifted_at"] == "0.500000", values
+    assert values["wind"] == "2 0 0.5" and values["water_current"] == "0.3 0 0"
+    lifts = [text for level, text in logs if "leaves the x-z plane" in text]
+    assert len(lifts) == 1 and "t = 0.5 s" in lifts[0] and logs[0][0] == "info", logs
+    t, nodes, force = _published(m_auto)
+    t3, nodes3, force3 = _published(m_spatial)
+    assert np.array_equal(t, t3) and len(t) == 101
+    lifted = t > 0.5 + 1e-9                  # the samples the spatial model stepped to
+    assert np.all(nodes[~lifted, :, 1] == 0.0) and np.all(force[~lifted, 1] == 0.0)
+    assert abs(nodes[-1, 0, 1] - 0.3) < 1e-3                     # the top follows the drone
+    assert np.all(nodes[-1, :, 1] > 0.01)                        # and the line behind it
+    assert force[-1, 1] < -1e-3                                  # pulled back along -y
+    scale = np.abs(force3).max()
+    assert np.abs(force - force3).max() <= 1e-9 * scale, np.abs(force - force3).max() / scale
+    assert np.abs(nodes - nodes3).max() <= 1e-9 * 10.0
+    # across the lift (samples k - 1 and k, at 0.5 and 0.52 s) the force moves as much as
+    # the spatial run's does over that sample
+    k = first_off
+    jump, step = (np.linalg.norm(force[k] - force[k - 1]),
+                  np.linalg.norm(force3[k] - force3[k - 1]))
+    assert abs(jump - step) <= 1e-9 * scale, (jump, step)
+
+
+def test_with_dimension_2_a_pose_y_is_dropped_counted_and_logged_once():
+    core, messages, logs = _recording_core(**{"method.dimension": 2})
+    q = (0.0, 0.0, 0.0, 1.0)
+    for k in range(1, 26):
+        t = 0.02 * k
+        assert core.on_pose(t, (0.1 * t, 0.3 * t, 4.0), q) is None    # y from the first pose
+        core.run_until(t)
+    assert core.on_pose(0.52, (0.052, 1e-10, 4.0), q) is None         # within 1e-9 m: in
+    core.run_until(0.52)
+    values = core.status_values()[0]
+    assert values["input.pose.y_dropped"] == "25" and values["input.pose.accepted"] == "26"
+    assert values["dimension"] == "2" and values["lifted_at"] == "none"
+    dropped = [text for _, text in logs if "dropped" in text]
+    assert len(dropped) == 1 and "method.dimension: 2" in dropped[0], logs
+    _, nodes, force = _published(messages)
+    assert np.all(nodes[..., 1] == 0.0) and np.all(force[:, 1] == 0.0)
+    assert core.sim.dimension == 2 and core.sim.status == "ok"
+    assert nodes[-1, 0, 0] > 0.02                    # x and z are flown
+
+
+def test_bad_currents_and_winds_are_rejected_counted_and_the_simulation_goes_on():
+    """/water/current and /wind: non-finite, faster than the scenario's limits (15 and
+    100 m/s) or in another frame: rejected, counted, each kind logged once; the simulation
+    goes on with the last accepted one.  With dimension 2 a v != 0 is dropped and counted,
+    the rest taken.  A scene without water refuses a current."""
+    core, _, logs = _recording_core(**{"method.dimension": 2})
+    core.run_until(0.1)
+    nan, inf = float("nan"), float("inf")
+    assert core.on_current((0.2, 0.0, 0.0)) is None
+    for bad, reason in (((nan, 0.0, 0.0), "non_finite"), ((0.0, inf, 0.0), "non_finite"),
+                        ((15.01, 0.0, 0.0), "absurd"), ((10.0, 10.0, 6.0), "absurd")):
+        assert core.on_current(bad) == reason, bad
+    assert core.on_current((0.2, 0.0, 0.0), "map") == "wrong_frame"
+    assert core.on_current((0.2, 0.0, 0.0), "world") is None
+    assert core.on_current((14.0, 0.0, 0.0), "map") == "wrong_frame"
+    for bad, reason in (((nan, 0.0, 0.0), "non_finite"), ((0.0, 0.0, -inf), "non_finite"),
+                        ((100.5, 0.0, 0.0), "absurd")):
+        assert core.on_wind(bad) == reason, bad
+    assert core.on_wind((3.0, 0.0, 0.0), "map") == "wrong_frame"
+    assert core.on_wind((99.0, 0.0, 0.0)) is None
+    assert core.on_wind((3.0, 0.0, 0.0)) is None
+    assert core.on_current((0.25, 0.1, 0.0)) is None                 # v dropped (dim 2)
+    assert core.on_wind((3.0, -0.5, 0.0)) is None
+    core.run_until(1.0)
+    assert core.finite_outputs() and core.sim.status == "ok" and core.sim.dimension == 2
+    values = core.status_values()[0]
+    expected = {"water_current.non_finite": 2, "water_current.absurd": 2,
+                "water_current.wrong_frame": 2, "water_current.accepted": 3,
+                "water_current.y_dropped": 1, "wind.non_finite": 2, "wind.absurd": 1,
+                "wind.wrong_frame": 1, "wind.accepted": 3, "wind.y_dropped": 1,
+                "water_current.no_water": 0}
+    for key, n in expected.items():
+        assert values[f"input.{key}"] == str(n), (key, values[f"input.{key}"])
+    assert values["water_current"] == "0.25 0.1 0" and values["wind"] == "3 -0.5 0"
+    from vbvfe_ros.model import _kernels as K
+    P = core.sim.tether.P                     # what the planar model has: (u, w)
+    assert list(P[K.P_CUR:K.P_CUR + 2]) == [0.25, 0.0] and list(P[K.P_WIND:K.P_WIND + 2]) == [3.0, 0.0]
+    rejected = [text for level, text in logs if "rejected" in text]
+    assert len(rejected) == 6, rejected                # once per kind and reason
+    assert any("'map'" in text and "'world'" in text for text in rejected)
+
+    import dataclasses
+    config = configure({"top.fixed": [0.0, 0.0, 4.0], "method.formulation": "ancf",
+                        "method.elements": [20]})
+    dry = dataclasses.replace(config, scenario=dataclasses.replace(config.scenario, water=None))
+    logs = []
+    core = SimCore(dry, lambda *a: None, lambda level, text: logs.append(text))
+    for _ in range(2):
+        assert core.on_current((0.2, 0.0, 0.0)) == "no_water"
+    assert core.status_values()[0]["input.water_current.no_water"] == "2"
+    assert len([text for text in logs if "no water" in text]) == 1, logs
+    assert core.run_until(0.1) == 10 and core.finite_outputs()
+
+
+@pytest.mark.parametrize("current, axis, sign", [((0.5, 0.0, 0.0), 0, 1.0),
+                                                 ((-0.5, 0.0, 0.0), 0, -1.0),
+                                                 ((0.0, 0.5, 0.0), 1, 1.0)])
+def test_a_current_moves_the_hanging_payload_downstream(current, axis, sign):
+    """The payload hangs 6 m under water: a current of 0.5 m/s carries it downstream (its
+    drag and the line's), by the same amount whichever way the current flows (a current along
+    y lifts the planar start to the spatial model first); the top stays where it is."""
+    core, _, _ = _recording_core()
+    core.run_until(0.2)
+    assert core.on_current(current) is None
+    core.run_until(3.0)
+    payload = core.last.positions[0, -1]
+    world = np.zeros(3)
+    world[[0, 2] if core.sim.dimension == 2 else [0, 1, 2]] = payload
+    assert core.sim.dimension == (3 if axis == 1 else 2)
+    assert sign * world[axis] > 0.8, world              # 1.19 m after 2.8 s, still drifting
+    assert abs(world[1 - axis]) < 1e-12
+    assert abs(core.sim.top_motion(core.sim.t)[0][0]) < 1e-12
 
 
 def test_the_node_documentation_lists_every_parameter_with_its_default():

@@ -143,6 +143,8 @@ def test_the_attach_point_is_the_offset_rotated_by_the_pose_quaternion():
         half = {"z": (0, 0, math.sin(angle / 2)), "y": (0, math.sin(angle / 2), 0)}[axis]
         q = scale * np.array([*half, math.cos(angle / 2)])
         top = np.array([1.0, -2.0, 4.0]) + rot @ offset
+        assert np.allclose(core.attach_world((1.0, -2.0, 4.0), q), top, atol=1e-12)
+        # the planar model's point (no lift: attach_point only converts)
         assert np.allclose(core.attach_point((1.0, -2.0, 4.0), q), (top[0], top[2]),
                            atol=1e-12)
     assert core.on_pose(None, (0.0, 0.0, 4.0), (0.0, 0.0, 0.0, 0.0)) == "bad_orientation"
@@ -316,9 +318,9 @@ def _until_the_clock_stands(client, still=1.0, ceiling=120.0):
 # --- the attachment point ------------------------------------------------------------------
 @pytest.mark.parametrize("axis, expected", [
     # attach_offset (0.3, 0, 0.2) under the drone at (0, 0, 4):
-    (None, (0.3, 4.2)),                       # level: the offset as it is
-    ("z", (0.0, 4.2)),                        # yawed 90°: x goes to y, which the plane drops
-    ("y", (0.2, 3.7)),                        # pitched 90° about y: x -> -z, z -> x
+    (None, (0.3, 0.0, 4.2)),                  # level: the offset as it is
+    ("z", (0.0, 0.3, 4.2)),                   # yawed 90°: x goes to y (the node lifts)
+    ("y", (0.2, 0.0, 3.7)),                   # pitched 90° about y: x -> -z, z -> x
 ])
 def test_the_top_is_the_pose_plus_the_attach_offset_rotated_by_its_orientation(live_node, axis,
                                                                                expected):
@@ -329,7 +331,7 @@ def test_the_top_is_the_pose_plus_the_attach_offset_rotated_by_its_orientation(l
 
     def top():
         p = client.received["/tether/top_pose"][-1].pose.position
-        return p.x, p.z
+        return p.x, p.y, p.z
     assert client.deliver(lambda: client.pose(0.0, 4.0, q=q),
                           lambda: np.allclose(top(), expected, atol=1e-4), 60), top()
 

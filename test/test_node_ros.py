@@ -201,7 +201,7 @@ def test_sigint_finishes_the_recording_and_rosbags_reads_every_topic(session, tm
     def received():                        # taken or refused, every received message counts once
         counts = _counts(client)
         return {k: sum(v for key, v in counts.items() if key.startswith(f"{k}.")
-                       and not key.endswith((".silent", ".jump")))
+                       and not key.endswith((".silent", ".jump", ".y_dropped")))
                 for k in ("pose", "water_level")}
     # one of each first, sent until the node has it (DDS may lose a first message before both
     # ends have matched): from then on it gets every one
@@ -255,6 +255,67 @@ def test_sigkill_leaves_a_prefix_that_reads(session, tmp_path):
         result = analyse_recording(bag, reference_elements=40)
     assert result["summary"]["samples"] >= len(arrays["t"]) - 1
     assert result["summary"]["eps_star_max"] < 0.01       # hovering: VB-VFE = ANCF
+
+
+# --- off the x-z plane: the lift, the current and the wind ----------------------------------
+def test_a_pose_off_the_plane_lifts_the_live_node_and_current_and_wind_are_recorded_and_replayed(
+        session, tmp_path):
+    """A planar start (method.dimension auto, top.fixed y = 0), real time: a current of
+    0.5 m/s along x on /water/current carries the payload (6 m under water) downstream, a
+    wind on /wind is taken; then poses drift along y: the node goes spatial, /tether/nodes
+    has y, /tether/top_force a y component.  The recording holds the current and the wind as
+    sent; vbvfe-replay sends them back to a fresh node, which takes them and goes spatial too."""
+    domain, client, start = session
+    bag = tmp_path / "spatial"
+    params = {"real_time_factor": 2.0, "diagnostics_rate": 10.0, "air.density": 1.2}
+    proc = start({**params, "record": str(bag)})
+    assert client.spin_until(lambda: client.diagnostics() is not None, 60.0)
+    assert client.diagnostics()["dimension"] == "2"
+    assert client.deliver(lambda: client.current((0.5, 0.0, 0.0)),
+                          lambda: _counts(client)["water_current.accepted"] >= 1, 60.0)
+    assert client.deliver(lambda: client.wind((3.0, 0.0, 0.0)),
+                          lambda: _counts(client)["wind.accepted"] >= 1, 60.0)
+    assert client.spin_until(lambda: client.received["/tether/nodes"][-1].poses[-1].position.x
+                             > 0.05, 60.0), client.received["/tether/nodes"][-1].poses[-1]
+    assert client.diagnostics()["dimension"] == "2"        # a current along x stays planar
+
+    def spatial():
+        nodes = client.received["/tether/nodes"][-1].poses
+        return (client.diagnostics()["dimension"] == "3" and nodes[0].position.y > 0.25
+                and nodes[-1].position.y > 0.01
+                and any(abs(m.wrench.force.y) > 1e-3 for m in client.received["/tether/top_force"]))
+    t_wall, end = time.monotonic(), time.monotonic() + 60.0
+    while not spatial() and time.monotonic() < end:       # 0.3 m along y in 1 s, then held
+        client.pose(0.0, 4.0, y=min(0.3, 0.3 * (time.monotonic() - t_wall)))
+        client.spin(0.02)
+    assert spatial(), (client.diagnostics(), client.received["/tether/nodes"][-1].poses[0])
+    diag = client.diagnostics()
+    assert diag["water_current"] == "0.5 0 0" and diag["wind"] == "3 0 0", diag
+    assert diag["lifted_at"] != "none" and diag["model"] == "ok" and diag["internal_errors"] == "0"
+    taken = _counts(client)
+    assert stop(proc) == 0
+
+    from vbvfe_ros.io.reader import mcap_file, read_messages
+    recorded = read_messages(mcap_file(bag), ["/water/current", "/wind", "/tether/nodes"])
+    for topic, vector, key in (("/water/current", (0.5, 0.0, 0.0), "water_current"),
+                               ("/wind", (3.0, 0.0, 0.0), "wind")):
+        msgs = [m for _, m in recorded[topic]]
+        assert len(msgs) >= taken[f"{key}.accepted"] >= 1, (topic, len(msgs), taken)
+        assert all((m.vector.x, m.vector.y, m.vector.z) == vector and m.header.frame_id ==
+                   "world" for m in msgs), topic
+    assert recorded["/tether/nodes"][-1][1].poses[0].position.y > 0.25
+
+    client.received.clear()                   # a fresh node; the replay sends it A's inputs
+    start(params)
+    replay = subprocess.run([executable("vbvfe-replay"), str(bag), "--rate", "4"],
+                            env=node_env(domain), capture_output=True, text=True, timeout=300)
+    assert replay.returncode == 0, replay.stdout + replay.stderr
+
+    def replayed():
+        d = client.diagnostics() or {}
+        return (d.get("water_current") == "0.5 0 0" and d.get("wind") == "3 0 0"
+                and d.get("dimension") == "3")
+    assert client.spin_until(replayed, 60.0), client.diagnostics()
 
 
 # --- the package as `ros2 run` finds it ---------------------------------------------------
@@ -362,6 +423,7 @@ top:
 bottom: {type: payload, mass: 0.5, volume: 2.0e-4, drag_area: 0.005, drag_coefficient: 1.0}
 initial: {shape: equilibrium}
 water: {level: 0.0}
+air: {wind: [2.0, 0.5, 0.0]}
 method: {formulation: vb-vfe, elements: [20, 20], initial_length_a: 4.0, alpha: track, dt: auto}
 output: {rate: 100}
 """
@@ -375,7 +437,9 @@ def _run(cmd, domain, timeout=300):
 def test_a_lockstep_replay_reproduces_the_recording_bit_for_bit(tmp_path):
     """mission_node flies a node in lockstep (recording A); vbvfe-replay sends A's inputs to
     a fresh node in lockstep (recording B): every output message of B equals A's, byte for
-    byte."""
+    byte.  The mission's wind (sent once, on /wind) has a y component: both nodes go on in
+    the spatial model from it (there is no air drag in the node's parameters: the wind does
+    not move the line, so that the run stays comparable to the reference)."""
     from vbvfe_ros.io.reader import raw_messages
     mission = tmp_path / "mission.yaml"
     mission.write_text(MISSION)
@@ -398,9 +462,14 @@ def test_a_lockstep_replay_reproduces_the_recording_bit_for_bit(tmp_path):
     a, b = (raw_messages(bag, outputs) for bag in bags)
     assert len(a) > 5 * 300                       # 3.5 s at 100 Hz, five topics
     assert a == b[:len(a)]                        # B may have run on a sample further
-    inputs_a = raw_messages(bags[0], ["/drone/pose", "/water_level"])
-    inputs_b = raw_messages(bags[1], ["/drone/pose", "/water_level"])
+    inputs = ["/drone/pose", "/water_level", "/water/current", "/wind"]
+    inputs_a, inputs_b = raw_messages(bags[0], inputs), raw_messages(bags[1], inputs)
     assert [m[1:] for m in inputs_a] == [m[1:] for m in inputs_b]
+    assert [m[1] for m in inputs_a].count("/wind") == 1
+    from vbvfe_ros.io.reader import read_messages
+    diag = read_messages(next(bags[1].glob("*.mcap")), ["/diagnostics"])["/diagnostics"]
+    values = {kv.key: kv.value for kv in diag[-1][1].status[0].values}
+    assert values["dimension"] == "3" and values["wind"] == "2 0.5 0", values
     # a node's recording analyses like a runner's: the applied top from /tether/top_pose
     from vbvfe_ros.analysis.compare import analyse_recording
     summary = analyse_recording(bags[0])["summary"]

@@ -187,6 +187,15 @@ float64 x
 float64 y
 float64 z
 """,
+    "geometry_msgs/msg/Vector3Stamped": """\
+# This represents a Vector3 with reference coordinate frame and timestamp
+
+# Note that this follows vector semantics with it always anchored at the origin,
+# so the rotational elements of a transform are the only parts applied when transforming.
+
+std_msgs/Header header
+Vector3 vector
+""",
     "geometry_msgs/msg/Wrench": """\
 # This represents force in free space, separated into its linear and angular parts.
 

@@ -4,21 +4,36 @@
 inputs and the time to step to; it calls ``emit(topic, type, cdr_bytes, t)`` for every output
 message of every sample (the node publishes and records them).  Between samples it takes the
 live parameters (``set_publish_rate``, ``set_input_limits``, ``set_media``).
+
+Inputs come in world coordinates (x, y, z); the model takes them in its own (embedding): the
+planar model's (x, z) or the spatial one's (x, y, z).  With ``method.dimension: auto`` a planar
+start goes on in the spatial model from the first input that leaves the x–z plane (``lift``);
+with ``2`` the y of such an input is dropped and counted; with ``3`` the model is spatial from
+the start.  The outputs are world arrays in both (outputs.sample_messages).
 """
 import dataclasses
 import math
 
 import numpy as np
 
-from ..embedding import model_point, to_model, vertical
+from ..embedding import OUT_OF_PLANE, model_point, to_model, vertical
 from ..model import _kernels as K
 from ..model.tether import _mass_structures
 from ..outputs import TOP_POSE, sample_messages
+from ..scenario import MAX_CURRENT, MAX_WIND
 from ..simulation import Simulation
-from .inputs import POSE_REASONS, WATER_REASONS, PoseGate, TopFilter, WaterGate
+from .inputs import (CURRENT_REASONS, POSE_REASONS, WATER_REASONS, WIND_REASONS, PoseGate,
+                     TopFilter, VectorGate, WaterGate)
 from .messages import clock_cdr
 
 CLOCK = ("/clock", "rosgraph_msgs/msg/Clock")
+
+#: an input leaves the x–z plane when its y (the top's, m; a current's or the wind's v, m/s)
+#: is further than this from 0, the planar start's: a flight stack's round-off stays in it
+PLANE_TOL = 1e-9
+#: the inputs whose y can leave the plane, and the words the log says their y in
+_OFF_PLANE_WHAT = {"pose": ("the top's y", "m"), "water_current": ("v", "m/s"),
+                   "wind": ("v", "m/s")}
 
 #: the media parameters the model takes mid-run: node parameter -> TetherParams field
 #: (air.drag_normal acts while air.density > 0)
@@ -40,20 +55,32 @@ def quaternion_rotate(q, v):
     return v + 2.0 * w * c + 2.0 * np.cross(u, c)
 
 
+def _vector_text(v):
+    """'none', or 'u v w' of a world vector, as /diagnostics shows it."""
+    return "none" if v is None else " ".join(f"{c:.6g}" for c in v)
+
+
 class SimCore:
     def __init__(self, config, emit, log=None):
         self.config = config
         self.emit = emit
         self.log = log or (lambda level, text: None)
+        # "auto", 2 or 3; with auto the scene picks the start (scene.model_dimension): planar
+        # when top.fixed has y = 0
+        self.mode = config["method.dimension"]
         self.sim = Simulation(config.scenario)
         top = config["top.fixed"]
-        self.filter = TopFilter(to_model(top), config["input.smoothing_time"],
+        self.filter = TopFilter(to_model(top, self.sim.dimension), config["input.smoothing_time"],
                                 config["input.timeout"])
         self.pose_gate = PoseGate(config["input.max_speed"], config["input.max_future"],
                                   config["frame_id"])
         # the first pose must not jump away from the configured top faster than max_speed
         self.pose_gate.last_t, self.pose_gate.last_p = 0.0, np.array(top, dtype=float)
         self.water_gate = WaterGate(config["water.level"], config["water.max_rate"])
+        self.current_gate = VectorGate(MAX_CURRENT, config["frame_id"])
+        self.wind_gate = VectorGate(MAX_WIND, config["frame_id"])
+        self.current = self.wind = None              # the world vectors applied (None: still)
+        self.lifted_at = None                        # when a planar start went spatial
         self.attach_offset = np.array(config["attach_offset"], dtype=float)
         self.period = 1.0 / config["publish_rate"]
         self.frame_id = config["frame_id"]
@@ -62,7 +89,12 @@ class SimCore:
         self._t_base, self._k_base = 0.0, 0
         self.counts = {f"pose.{r}": 0 for r in POSE_REASONS}
         self.counts.update({f"water_level.{r}": 0 for r in WATER_REASONS})
-        self.counts.update({"pose.silent": 0, "pose.accepted": 0, "water_level.accepted": 0})
+        self.counts.update({f"water_current.{r}": 0 for r in CURRENT_REASONS})
+        self.counts.update({f"wind.{r}": 0 for r in WIND_REASONS})
+        self.counts.update({"pose.silent": 0, "pose.accepted": 0, "water_level.accepted": 0,
+                            "water_current.accepted": 0, "wind.accepted": 0})
+        # taken, but with their y dropped (method.dimension: 2): not rejections
+        self.counts.update({f"{kind}.y_dropped": 0 for kind in _OFF_PLANE_WHAT})
         self._silent = False
         self.last = None                             # the latest Samples (one row)
         self.stopped = None                          # why the model stopped, if it did
@@ -78,39 +110,82 @@ class SimCore:
                              f"{' (' + detail + ')' if detail else ''} "
                              "(further ones are counted in /diagnostics, not logged)")
 
-    def attach_point(self, position, orientation):
-        """The tether's top (the model's point, embedding.model_point) for a drone pose:
-        attach_offset (in the drone's body frame) rotated by the orientation (x, y, z, w;
-        normalised) and added to the position.  The model is planar: the point's y is dropped,
-        as the pose's own y is.  None for an orientation of norm 0 while the offset is not
-        zero."""
+    def attach_world(self, position, orientation):
+        """The tether's top in the world (x, y, z) for a drone pose: attach_offset (in the
+        drone's body frame) rotated by the orientation (x, y, z, w; normalised) and added to
+        the position.  None for an orientation of norm 0 while the offset is not zero."""
         p = np.asarray(position, dtype=float)
         if not self.attach_offset.any():
-            return model_point(p)
+            return p
         q = np.asarray(orientation, dtype=float)
         norm = float(np.linalg.norm(q))
         if not norm > 1e-9:
             return None
-        return model_point(p + quaternion_rotate(q / norm, self.attach_offset))
+        return p + quaternion_rotate(q / norm, self.attach_offset)
+
+    def attach_point(self, position, orientation):
+        """attach_world as the model's point now (embedding.model_point; the planar model
+        drops the y), without lifting it; None as attach_world."""
+        world = self.attach_world(position, orientation)
+        return None if world is None else model_point(world, self.sim.dimension)
+
+    # --- the model's dimension ------------------------------------------------------------
+    def lift(self, why=""):
+        """Go on in the spatial model from the planar one's state now (Simulation.lift, no
+        jump), the top filter's state with it (y = 0 between x and z), the current and the
+        wind applied again in the spatial model's coordinates; logged once with the time."""
+        if self.sim.dimension == 3:
+            return
+        t = self.sim.t
+        self.sim.lift()
+        self.filter.lift()
+        # Tether.lifted carries the wind and the current its parameters had, not those set
+        # since (in the planar model's columns): set them again in the spatial ones
+        self._apply_environment()
+        self.lifted_at = t
+        self.log("info", f"{why + ' leaves the x-z plane' if why else 'lifted'} at t = {t:.6g} "
+                         "s: the simulation goes on in the spatial model (3D) from its state now")
+
+    def _in_model(self, kind, world):
+        """The model's coordinates of an input's world vector (3,): off the x–z plane (|y| >
+        PLANE_TOL) while the model is planar, method.dimension auto lifts the simulation to
+        the spatial model first, 2 drops the y (counted as <kind>.y_dropped, logged once)."""
+        y = float(world[OUT_OF_PLANE])
+        if self.sim.dimension == 2 and abs(y) > PLANE_TOL:
+            what, unit = _OFF_PLANE_WHAT[kind]
+            if self.mode == 2:
+                key = f"{kind}.y_dropped"
+                self.counts[key] += 1
+                if self.counts[key] == 1:
+                    self.log("warn", f"{kind}: {what} = {y:.6g} {unit} dropped: the model is "
+                                     "planar (method.dimension: 2); the rest is taken (further "
+                                     "ones are counted in /diagnostics, not logged)")
+            else:
+                self.lift(f"{kind}: {what} = {y:.6g} {unit}")
+        return to_model(world, self.sim.dimension)
+
+    def _apply_environment(self):
+        """The water's current and the wind as last accepted, in the model's coordinates."""
+        dim = self.sim.dimension
+        if self.sim.water_level is not None:
+            self.sim.set_current(None if self.current is None else to_model(self.current, dim))
+        self.sim.set_wind(None if self.wind is None else to_model(self.wind, dim))
 
     def on_pose(self, stamp, position, orientation, frame_id=""):
         """A received pose; stamp in s or None (a zero stamp), frame_id its header's.
         Returns the rejection reason or None."""
-        top = None
         if (self.attach_offset.any() and all(math.isfinite(v) for v in orientation)
                 and not np.linalg.norm(orientation) > 1e-9):
             reason = "bad_orientation"           # no rotation to take the offset with
         else:
             reason = self.pose_gate.check(stamp, position, orientation, self.sim.t, frame_id)
-        if reason is None:
-            top = self.attach_point(position, orientation)
         if reason is not None:
-            detail = (f"frame '{frame_id}', not frame_id '{self.frame_id}' or empty"
-                      if reason == "wrong_frame" else
+            detail = (self._frame_detail(frame_id) if reason == "wrong_frame" else
                       f"orientation of norm 0 with attach_offset {list(self.attach_offset)}"
                       if reason == "bad_orientation" else "")
             self.reject("pose", reason, detail)
             return reason
+        top = self._in_model("pose", self.attach_world(position, orientation))
         t = self.sim.t if stamp is None else stamp
         self.filter.set_target(top, t)
         self.counts["pose.accepted"] += 1
@@ -128,6 +203,44 @@ class SimCore:
             self.reject("water_level", reason)
         self.counts["water_level.accepted"] += 1
         return reason
+
+    def _frame_detail(self, frame_id):
+        return f"frame '{frame_id}', not frame_id '{self.frame_id}' or empty"
+
+    def on_current(self, vector, frame_id=""):
+        """The water's velocity (u, v, w) in the world (m/s) from the next step on, from
+        /water/current; frame_id its header's.  Returns the rejection reason or None."""
+        reason = self.current_gate.check(vector, frame_id)
+        if reason is None and self.sim.water_level is None:
+            reason = "no_water"
+        if reason is not None:
+            detail = {"wrong_frame": self._frame_detail(frame_id),
+                      "absurd": f"faster than {MAX_CURRENT:g} m/s",
+                      "no_water": "this scene has no water"}.get(reason, "")
+            self.reject("water_current", reason, detail)
+            return reason
+        world = np.array(vector, dtype=float)
+        self._in_model("water_current", world)
+        self.current = world
+        self._apply_environment()
+        self.counts["water_current.accepted"] += 1
+        return None
+
+    def on_wind(self, vector, frame_id=""):
+        """The air's velocity (u, v, w) in the world (m/s) from the next step on, from /wind
+        (it acts while air.density > 0).  Returns the rejection reason or None."""
+        reason = self.wind_gate.check(vector, frame_id)
+        if reason is not None:
+            detail = {"wrong_frame": self._frame_detail(frame_id),
+                      "absurd": f"faster than {MAX_WIND:g} m/s"}.get(reason, "")
+            self.reject("wind", reason, detail)
+            return reason
+        world = np.array(vector, dtype=float)
+        self._in_model("wind", world)
+        self.wind = world
+        self._apply_environment()
+        self.counts["wind.accepted"] += 1
+        return None
 
     # --- live parameters (taken between samples) -----------------------------------------
     def set_publish_rate(self, rate):
@@ -228,7 +341,10 @@ class SimCore:
                   "top_force_z": f"{vertical(force):.6g}",
                   "water_level": "none" if self.sim.water_level is None
                   else f"{self.sim.water_level:.6g}",
-                  "steps": str(self.sim.steps_taken), "model": self.stopped or "ok"}
+                  "steps": str(self.sim.steps_taken), "model": self.stopped or "ok",
+                  "dimension": str(self.sim.dimension),
+                  "lifted_at": "none" if self.lifted_at is None else f"{self.lifted_at:.6f}",
+                  "water_current": _vector_text(self.current), "wind": _vector_text(self.wind)}
         tether = self.sim.tether
         if tether.implicit:
             values["newton_iterations_per_step"] = \

@@ -44,6 +44,7 @@ def summarize(bag):
     return {"t_end": float(arrays["t"][-1]), "samples": len(arrays["t"]),
             "peak_top_force": float(np.nanmax(force)), "final_alpha": float(b[-1, 2]),
             "max_sigma_star": float(np.nanmax(b[:, 3])),
+            "max_abs_y": float(np.nanmax(np.abs(arrays["nodes"][..., 1]))),
             "finite": bool(np.isfinite(arrays["nodes"]).all())}
 
 
@@ -68,14 +69,16 @@ def stop_all(procs, timeout=30.0):
 
 def summary_line(out, wall):
     """What was flown, from the recording: where it is, how far it got, the peak top force,
-    the final alpha and the largest sigma*."""
+    the final alpha, the largest sigma* and, for a flight off the x-z plane, how far the line
+    went along y."""
     try:
         s = summarize(out)
     except (IndexError, ValueError, KeyError, OSError):    # nothing (readable) in it
         return f"recording: {out}  |  no samples in it", None
     return (f"recording: {out}  |  t = {s['t_end']:.2f} s in {wall:.1f} s wall, peak top force "
             f"{s['peak_top_force']:.3f} N, final alpha {s['final_alpha']:+.4f} m/s, max sigma* "
-            f"{s['max_sigma_star']:.3g}"), s
+            f"{s['max_sigma_star']:.3g}"
+            + (f", line out to |y| = {s['max_abs_y']:.3f} m" if s["max_abs_y"] > 0 else "")), s
 
 
 def main(argv=None):
@@ -90,6 +93,10 @@ def main(argv=None):
     parser.add_argument("--timeout", type=float, default=1800.0, help="give up after (wall s)")
     parser.add_argument("--domain-id", type=int, default=None,
                         help="ROS_DOMAIN_ID of the two nodes (default: a random one of 100-200)")
+    parser.add_argument("--drift-y", type=float, default=0.0, metavar="M",
+                        help="the drone drifts sideways (y) by M metres over the mission, at "
+                             "rest at both ends (mission_node's drift_y; default 0: the "
+                             "scenario's trajectory as it is)")
     args = parser.parse_args(argv)
     scenario = args.scenario or default_scenario()
     params = args.params or os.path.join(os.path.dirname(os.path.dirname(default_scenario())),
@@ -107,7 +114,9 @@ def main(argv=None):
                                 "-p", f"record:={out}", "-p", "lockstep:=true",
                                 "-p", "real_time_factor:=0.0"], env=env, start_new_session=True)
         mission = subprocess.Popen([_exe("mission_node"), "--ros-args", "-p",
-                                    f"scenario:={scenario}"], env=env, start_new_session=True)
+                                    f"scenario:={scenario}", "-p",
+                                    f"drift_y:={float(args.drift_y)!r}"],
+                                   env=env, start_new_session=True)
         mission.wait(timeout=args.timeout)
     except subprocess.TimeoutExpired:
         print(f"vbvfe-fly: the mission took longer than {args.timeout:g} s", file=sys.stderr)

@@ -4,7 +4,8 @@
   critically damped follower (triple pole at -1/τ) of the latest pose extrapolated with the
   drone's velocity.  Its jerk is held constant over short pieces, so the motion handed to the
   model is a chain of cubics with continuous position, velocity and acceleration.
-* :class:`PoseGate` and :class:`WaterGate` accept or reject each message and say why.
+* :class:`PoseGate`, :class:`WaterGate` and :class:`VectorGate` (the water's current, the
+  wind) accept or reject each message and say why.
 """
 import math
 
@@ -14,6 +15,10 @@ import numpy as np
 POSE_REASONS = ("wrong_frame", "non_finite", "absurd", "out_of_order", "from_future",
                 "too_fast", "bad_orientation")
 WATER_REASONS = ("non_finite", "absurd", "jump")   # a jump is slewed, not dropped
+#: reasons a water current or a wind (geometry_msgs/Vector3Stamped) is rejected; no_water:
+#: a current for a scene without water
+CURRENT_REASONS = ("wrong_frame", "non_finite", "absurd", "no_water")
+WIND_REASONS = ("wrong_frame", "non_finite", "absurd")
 #: coordinates beyond this (m) are absurd for a tethered drone
 ABSURD = 1.0e5
 
@@ -31,6 +36,15 @@ class TopFilter:
         self.target = self.x.copy()                      # last accepted pose, its time, velocity
         self.target_t = None
         self.target_v = np.zeros_like(self.x)
+
+    def lift(self):
+        """From the planar model's coordinates (x, z) to the spatial one's (x, y, z): y = 0
+        inserted between x and z in the whole state, which goes on as it was."""
+        if self.x.shape[-1] != 2:
+            return
+        for name in ("x", "v", "a", "target", "target_v"):
+            value = getattr(self, name)
+            setattr(self, name, np.insert(value, value.shape[-1] - 1, 0.0, axis=-1))
 
     def set_target(self, position, t):
         """An accepted pose at time t (s): the target from now on; its velocity is estimated
@@ -152,3 +166,23 @@ class WaterGate:
         """The level to apply at `now` (s)."""
         self.applied, self.t = self.predict(now), now
         return self.applied
+
+
+class VectorGate:
+    """Checks a velocity of the environment (the water's current, the wind; world frame, m/s):
+    rejected when it is in another frame than `frame_id` (an empty frame is taken as it, as a
+    pose's), not finite, or faster than max_norm (m/s, the scenario's limit)."""
+
+    def __init__(self, max_norm, frame_id="world"):
+        self.max_norm = float(max_norm)
+        self.frame_id = str(frame_id)
+
+    def check(self, vector, frame_id=""):
+        """None if accepted, else "wrong_frame", "non_finite" or "absurd"."""
+        if frame_id and frame_id != self.frame_id:
+            return "wrong_frame"
+        if not _finite(vector):
+            return "non_finite"
+        if math.hypot(*vector) > self.max_norm:
+            return "absurd"
+        return None

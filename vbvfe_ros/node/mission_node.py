@@ -2,7 +2,10 @@
 
 On every /clock (the simulator's time t) it publishes drone/pose for t + `lead`, stamped with
 that time, and the water level (`water.level` of the scenario, a number or a [[t, z], ...]
-table) on water_level.  Both names are relative, like sim_node's: in a namespace (`-r
+table) on water_level; the scenario's uniform `water.current` and `air.wind` go out once, on
+water/current and wind, before the first pose.  `drift_y` (m) moves the drone sideways (y)
+by that much over the trajectory, on top of the scenario's (a smooth step: at rest at both
+ends).  Both names are relative, like sim_node's: in a namespace (`-r
 __ns:=/uav1`) it flies the sim_node of that namespace.  Useful to drive sim_node without a flight stack, and for tests.  It
 exits `linger` s after the trajectory's end.  With sim_node in lockstep the pair runs as fast as
 the simulation can, deterministically.
@@ -34,10 +37,18 @@ def default_scenario():
     return os.path.join(here, "config", "scenarios", "drone_lowering.yaml")
 
 
-class Mission:
-    """Top position (x, y, z) and water level as functions of time, from a scenario."""
+def smooth_step(u):
+    """0 at u <= 0, 1 at u >= 1, 3u² − 2u³ between: at rest at both ends."""
+    u = min(max(float(u), 0.0), 1.0)
+    return u * u * (3.0 - 2.0 * u)
 
-    def __init__(self, scenario):
+
+class Mission:
+    """Top position (x, y, z) and water level as functions of time, from a scenario; the
+    drone drifts by drift_y (m) along y over the trajectory (smooth_step of t / t_end)."""
+
+    def __init__(self, scenario, drift_y=0.0):
+        self.drift_y = float(drift_y)
         top = scenario.top
         if top.trajectory is not None:
             tab = np.asarray(top.trajectory, dtype=float)
@@ -51,11 +62,22 @@ class Mission:
         water = getattr(scenario, "water", None)
         level = None if water is None else water.level
         self._level = None if level is None else np.atleast_2d(np.asarray(level, dtype=float))
+        current = None if water is None else water.current
+        #: the uniform current (u, v, w) and wind of the scene (m/s), or None; a depth table
+        #: has no message (Vector3Stamped is one vector): not sent
+        self.current_table = isinstance(current, np.ndarray) and current.ndim == 2
+        self.current = None if current is None or self.current_table else tuple(current)
+        air = getattr(scenario, "air", None)
+        self.wind = None if air is None or air.wind is None else tuple(air.wind)
 
     def position(self, t):
         if self._spline is None or t >= self.t_end:
-            return self._last
-        return self._spline(max(t, 0.0))
+            p = np.array(self._last, dtype=float)
+        else:
+            p = np.array(self._spline(max(t, 0.0)), dtype=float)
+        if self.drift_y and self.t_end > 0.0:
+            p[1] += self.drift_y * smooth_step(t / self.t_end)
+        return p
 
     def water_level(self, t):
         if self._level is None:
@@ -76,7 +98,7 @@ def _fly(args):
     import rclpy
     from rclpy.executors import ExternalShutdownException
     from rcl_interfaces.msg import ParameterDescriptor
-    from geometry_msgs.msg import PoseStamped
+    from geometry_msgs.msg import PoseStamped, Vector3Stamped
     from rosgraph_msgs.msg import Clock
     from std_msgs.msg import Float64
 
@@ -92,16 +114,20 @@ def _fly(args):
     node = rclpy.create_node(NAME)
     scenario_path = node.declare_parameter(
         "scenario", default_scenario(),
-        ParameterDescriptor(description="scenario file whose top.trajectory and water.level "
-                                        "are flown")).value
+        ParameterDescriptor(description="scenario file whose top.trajectory, water.level, "
+                                        "water.current and air.wind are flown")).value
     lead = node.declare_parameter(
         "lead", 0.01, ParameterDescriptor(description="each pose is for /clock + lead (s)")).value
     linger = node.declare_parameter(
         "linger", 1.0, ParameterDescriptor(description="exit this long after the trajectory "
                                                        "ends (s); negative: never")).value
     frame_id = node.declare_parameter("frame_id", "world").value
+    drift_y = node.declare_parameter(
+        "drift_y", 0.0, ParameterDescriptor(description="the drone drifts sideways (y) by this "
+                                                        "much over the trajectory (m), at rest "
+                                                        "at both ends")).value
     try:
-        mission = Mission(load_scenario(scenario_path))
+        mission = Mission(load_scenario(scenario_path), drift_y)
     except (ScenarioError, OSError) as exc:
         print(f"{NAME}: {scenario_path}: {exc}", file=sys.stderr)
         node.destroy_node()
@@ -109,16 +135,30 @@ def _fly(args):
         return 2
     pose_pub = node.create_publisher(PoseStamped, "drone/pose", 10)
     water_pub = node.create_publisher(Float64, "water_level", 10)
+    # the environment's velocities, once (they are uniform and constant in a scenario)
+    once = {topic: (node.create_publisher(Vector3Stamped, topic, 10), vector)
+            for topic, vector in (("water/current", mission.current), ("wind", mission.wind))
+            if vector is not None}
+    if mission.current_table:
+        node.get_logger().warning("water.current is a depth table: not sent (water/current "
+                                  "takes one vector)")
     state = {"last": -1.0, "done": False, "sent": 0.0}
 
     def on_clock(msg):
         t = msg.clock.sec + 1e-9 * msg.clock.nanosec
-        if pose_pub.get_subscription_count() == 0 or water_pub.get_subscription_count() == 0:
+        if pose_pub.get_subscription_count() == 0 or water_pub.get_subscription_count() == 0 \
+                or any(pub.get_subscription_count() == 0 for pub, _ in once.values()):
             return                              # nobody listens yet: the pose would be lost
         now = time.monotonic()
         if t <= state["last"] and now - state["sent"] < 0.5:
             return                              # a heartbeat of a time just answered
         state["last"], state["sent"] = max(t, state["last"]), now
+        for topic, (pub, vector) in list(once.items()):
+            out = Vector3Stamped()
+            out.header.frame_id = frame_id
+            out.vector.x, out.vector.y, out.vector.z = (float(c) for c in vector)
+            pub.publish(out)
+            del once[topic]
         level = mission.water_level(t)
         if level is not None:
             water_pub.publish(Float64(data=level))
@@ -138,7 +178,9 @@ def _fly(args):
             state["done"] = True
 
     node.create_subscription(Clock, "/clock", on_clock, 10)
-    node.get_logger().info(f"flying {scenario_path} (trajectory to t = {mission.t_end:g} s)")
+    node.get_logger().info(f"flying {scenario_path} (trajectory to t = {mission.t_end:g} s"
+                           + (f", drifting {mission.drift_y:g} m along y" if mission.drift_y
+                              else "") + ")")
     try:
         while rclpy.ok() and not state["done"]:
             rclpy.spin_once(node, timeout_sec=0.1)

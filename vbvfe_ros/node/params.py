@@ -22,7 +22,7 @@ class Param:
     name: str
     default: object
     description: str
-    kind: str                       # float | str | bool | floats | ints | float_or_str
+    kind: str                       # float | str | bool | floats | ints | float_or_str | int_or_str
     low: float | None = None        # inclusive bounds of numbers (and of list entries)
     high: float | None = None
     choices: tuple = ()
@@ -46,7 +46,8 @@ PARAMETERS = (
        "large strain and curvature)", "str", choices=("linear", "curvature")),
     _P("top.fixed", [0.0, 0.0, 12.0],
        "top end (the attachment point) [x, y, z] in frame_id (m), held until /drone/pose "
-       "arrives; the model is planar (x-z), y must be 0", "floats", -1e5, 1e5),
+       "arrives; y != 0 starts the spatial model (method.dimension auto or 3; 2 refuses it)",
+       "floats", -1e5, 1e5),
     _P("bottom.type", "payload", "bottom end: free | payload", "str", choices=("free", "payload")),
     _P("bottom.mass", 0.5, "payload mass (kg)", "float", 1e-9, 1e6),
     _P("bottom.volume", 2.0e-4, "payload displaced volume (m^3)", "float", 0.0, 1e3),
@@ -88,6 +89,9 @@ PARAMETERS = (
     _P("method.newton_tol", 1e-10, "generalized-alpha: Newton's tolerance x L on the positions "
        "(smaller: less drift over many small steps)", "float", 1e-15, 1e-3),
     _P("method.dimensionless", True, "integrate the dimensionless equations", "bool"),
+    _P("method.dimension", "auto", "the model: auto (planar while every input stays in the "
+       "x-z plane, spatial from the first one that leaves it) | 2 (planar: a y is dropped and "
+       "counted) | 3 (spatial from the start)", "int_or_str", choices=("auto", "2", "3")),
     # the node itself
     _P("real_time_factor", 1.0, "simulated seconds per wall second; 0: as fast as possible",
        "float", 0.0, 1e4, scene=False, live=True),
@@ -162,6 +166,15 @@ def check(name, value):
         value = [int(v) for v in items] if kind == "ints" else [float(v) for v in items]
         if not all(math.isfinite(v) for v in value):
             raise ParameterError(name, f"entries must be finite, got {value!r}")
+    elif kind == "int_or_str":                   # a word or an integer of p.choices
+        words = ", ".join(p.choices)
+        if isinstance(value, str) and value in p.choices:
+            value = int(value) if value.isdigit() else value
+        elif (isinstance(value, int) and not isinstance(value, bool)
+              and str(value) in p.choices):
+            value = int(value)
+        else:
+            raise ParameterError(name, f"must be one of {words}, got {value!r}")
     elif kind == "float_or_str":
         if _is_number(value):
             value = float(value)
@@ -215,9 +228,9 @@ def scenario_mapping(values):
             "method.elements": v["method.elements"],
             "method.axial": v["method.axial"], "method.integrator": v["method.integrator"],
             "method.dt": v["method.dt"], "output.rate": v["publish_rate"],
-            # the node's model is planar until it takes the drone's y (it refuses a y ≠ 0
-            # top here, naming the key)
-            "method.dimension": 2}
+            # auto: planar when top.fixed has y = 0 (scene.model_dimension), else spatial;
+            # 2 refuses a y != 0 there, naming the key
+            "method.dimension": v["method.dimension"]}
     if v["method.integrator"] == "generalized-alpha":
         flat["method.rho_inf"] = v["method.rho_inf"]
         flat["method.newton_tol"] = v["method.newton_tol"]

@@ -1,7 +1,7 @@
 """sim_node: the live ROS 2 node.  `ros2 run vbvfe_ros sim_node --ros-args --params-file F`.
 
-Subscribes drone/pose (geometry_msgs/PoseStamped) and water_level (std_msgs/Float64);
-publishes tether/nodes, tether/tension, tether/top_force, tether/boundary, tether/bodies,
+Subscribes drone/pose (geometry_msgs/PoseStamped), water_level (std_msgs/Float64),
+water/current and wind (geometry_msgs/Vector3Stamped); publishes tether/nodes, tether/tension, tether/top_force, tether/boundary, tether/bodies,
 tether/top_pose, tether/markers, /clock and /diagnostics.  The names are relative, so that
 `-r __ns:=/uav1` (or a launch file's namespace) moves them; /clock and /diagnostics stay
 absolute, as ROS expects them.  Records every stream (the inputs as the bytes received) to a
@@ -51,6 +51,8 @@ OUTPUT_TYPES = {
 }
 INPUT_TYPES = {
     "/water_level": "std_msgs/msg/Float64",
+    "/water/current": "geometry_msgs/msg/Vector3Stamped",
+    "/wind": "geometry_msgs/msg/Vector3Stamped",
     "/drone/pose": "geometry_msgs/msg/PoseStamped",
 }
 #: topics that stay absolute in any namespace: sim time is /clock for every node that uses it,
@@ -163,12 +165,17 @@ class SimNode:
         if watch.count:
             self.log.info(f"numba kernels compiled in {watch.seconds:.1f} s ({watch.count} "
                           "functions); later starts load them from the on-disk cache")
-        from geometry_msgs.msg import PoseStamped
+        from geometry_msgs.msg import PoseStamped, Vector3Stamped
         from std_msgs.msg import Float64
-        self._pose_cls, self._float_cls = PoseStamped, Float64
-        # the water level first: when both wait, the executor takes them in this order, and a
-        # mission (mission_node, vbvfe-replay) sends the level before the pose it goes with
+        self._pose_cls, self._float_cls, self._vector_cls = PoseStamped, Float64, Vector3Stamped
+        # the environment first: when several wait, the executor takes them in this order,
+        # and a mission (mission_node, vbvfe-replay) sends the level (current, wind) before
+        # the pose it goes with
         node.create_subscription(Float64, ros_name("/water_level"), self._on_water, INPUT_DEPTH,
+                                 raw=True)
+        node.create_subscription(Vector3Stamped, ros_name("/water/current"), self._on_current,
+                                 INPUT_DEPTH, raw=True)
+        node.create_subscription(Vector3Stamped, ros_name("/wind"), self._on_wind, INPUT_DEPTH,
                                  raw=True)
         node.create_subscription(PoseStamped, ros_name("/drone/pose"), self._on_pose,
                                  INPUT_DEPTH, raw=True)
@@ -315,6 +322,29 @@ class SimNode:
         self._record("/water_level", "std_msgs/msg/Float64", data, self.core.sim.t)
         msg = deserialize_message(data, self._float_cls)
         self.core.on_water_level(float(msg.data))
+
+    def _on_vector(self, topic, kind, data, take):
+        """A Vector3Stamped of the environment (world frame, m/s): recorded as received, then
+        take(vector, frame_id) (SimCore.on_current or on_wind)."""
+        from rclpy.serialization import deserialize_message
+        self._apply_pending()
+        self._record(topic, INPUT_TYPES[topic], data, self.core.sim.t)
+        try:
+            msg = deserialize_message(data, self._vector_cls)
+        except Exception as exc:                  # noqa: BLE001 - undecodable bytes
+            self.core.reject(kind, "non_finite", f"undecodable message: {exc}")
+            return
+        v = msg.vector
+        take((v.x, v.y, v.z), msg.header.frame_id)
+
+    @_guarded
+    def _on_current(self, data):
+        self._on_vector("/water/current", "water_current", data,
+                        lambda v, frame: self.core.on_current(v, frame))
+
+    @_guarded
+    def _on_wind(self, data):
+        self._on_vector("/wind", "wind", data, lambda v, frame: self.core.on_wind(v, frame))
 
     # --- stepping -----------------------------------------------------------------------
     @_guarded
