@@ -415,7 +415,8 @@ def test_bad_currents_and_winds_are_rejected_counted_and_the_simulation_goes_on(
     assert values["water_current"] == "0.25 0.1 0" and values["wind"] == "3 -0.5 0"
     from vbvfe_ros.model import _kernels as K
     P = core.sim.tether.P                     # what the planar model has: (u, w)
-    assert list(P[K.P_CUR:K.P_CUR + 2]) == [0.25, 0.0] and list(P[K.P_WIND:K.P_WIND + 2]) == [3.0, 0.0]
+    assert list(P[K.P_CUR:K.P_CUR + 2]) == [0.25, 0.0]
+    assert list(P[K.P_WIND:K.P_WIND + 2]) == [3.0, 0.0]
     rejected = [text for level, text in logs if "rejected" in text]
     assert len(rejected) == 6, rejected                # once per kind and reason
     assert any("'map'" in text and "'world'" in text for text in rejected)
@@ -448,7 +449,7 @@ def test_a_current_moves_the_hanging_payload_downstream(current, axis, sign):
     world = np.zeros(3)
     world[[0, 2] if core.sim.dimension == 2 else [0, 1, 2]] = payload
     assert core.sim.dimension == (3 if axis == 1 else 2)
-    assert sign * world[axis] > 0.8, world              # 1.19 m after 2.8 s, still drifting
+    assert sign * world[axis] > 0.8, world              # 0.987 m after 2.8 s, still drifting
     assert abs(world[1 - axis]) < 1e-12
     assert abs(core.sim.top_motion(core.sim.t)[0][0]) < 1e-12
 
