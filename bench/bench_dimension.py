@@ -35,6 +35,7 @@ remarks from a second process) is in the second table.
 """
 import argparse
 import collections
+import importlib
 import os
 import platform
 import re
@@ -50,8 +51,11 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(HERE, ".."))
 sys.path.insert(0, HERE)
 
-from common import MODEL_ONE_LINE, write_report  # noqa: E402
-from vbvfe_ros.model import _kernels as K  # noqa: E402
+from common import MODEL_ONE_LINE, base_package, write_report  # noqa: E402
+
+# "today" is the planar kernels this measurement was made against: the package before the
+# spatial model (common.PLANAR_BASE), beside this one
+K = importlib.import_module(base_package().__name__ + ".model._kernels")
 
 # the options of today's element kernels
 OPTS = dict(**K._FAST, fastmath={"contract"}, error_model="numpy")

@@ -16,28 +16,23 @@ variants of a case interleaved within each repeat, the order turned every repeat
 repeat by repeat and given as their median (and 25th–75th percentile).
 """
 import argparse
-import dataclasses
-import importlib
 import math
 import os
 import platform
-import subprocess
 import sys
-import tempfile
 import time
 
 import numpy as np
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-ROOT = os.path.join(HERE, "..")
-sys.path.insert(0, ROOT)
+sys.path.insert(0, os.path.join(HERE, ".."))
 sys.path.insert(0, HERE)
 
-from common import MODEL_ONE_LINE, write_report  # noqa: E402
-from vbvfe_ros.model import Tether, TetherParams  # noqa: E402
+from common import MODEL_ONE_LINE, PLANAR_BASE, base_package, write_report  # noqa: E402
+from vbvfe_ros import model  # noqa: E402
 
 #: the last revision before the spatial model's kernels
-BASE = "3be7129"
+BASE = PLANAR_BASE
 DT = 2e-5
 VB = dict(elements=(20, 20), length_a=5.0, alpha=0.1, step="reanchored", vfe="ale")
 PAYLOAD = dict(bottom="payload", payload_mass=0.5)
@@ -53,18 +48,6 @@ CASES = {
 }
 ANGLE = math.radians(30.0)
 TURN = math.radians(40.0)
-
-
-def base_package(rev):
-    """The package at rev, importable as vbvfe_ros_base (its modules import each other
-    relatively)."""
-    out = tempfile.mkdtemp(prefix="vbvfe-base-")
-    tar = subprocess.run(["git", "-C", ROOT, "archive", rev, "vbvfe_ros"], check=True,
-                         capture_output=True).stdout
-    subprocess.run(["tar", "-x", "-C", out], input=tar, check=True)
-    os.rename(os.path.join(out, "vbvfe_ros"), os.path.join(out, "vbvfe_ros_base"))
-    sys.path.insert(0, out)
-    return importlib.import_module("vbvfe_ros_base.model")
 
 
 def start(t, nd, turn):
@@ -93,10 +76,9 @@ def variants(base):
     for name, case in CASES.items():
         out[name] = {
             "base, d = 2": lambda case=case: build(base, case, 2),
-            "d = 2": lambda case=case: build(sys.modules["vbvfe_ros.model"], case, 2),
-            "d = 3, planar state": lambda case=case: build(sys.modules["vbvfe_ros.model"], case, 3),
-            "d = 3, turned 40°": lambda case=case: build(sys.modules["vbvfe_ros.model"], case, 3,
-                                                        TURN),
+            "d = 2": lambda case=case: build(model, case, 2),
+            "d = 3, planar state": lambda case=case: build(model, case, 3),
+            "d = 3, turned 40°": lambda case=case: build(model, case, 3, TURN),
         }
     return out
 
@@ -138,7 +120,7 @@ def main(argv=None):
     repeats = 3 if args.quick else 15
     duration = 0.05 if args.quick else 0.2
     c0 = time.process_time()
-    base = base_package(args.base)
+    base = base_package(args.base).model
     table = variants(base)
     for vs in table.values():
         check(vs, 0.05)

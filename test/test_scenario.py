@@ -470,6 +470,9 @@ BAD = {
     "current table depths not increasing": (
         scenario_dict(water={"level": 0, "current": [[-5, 0.2, 0], [-5, 0.5, 0]]}),
         "water.current[1][0]", "strictly increasing (got -5.0 after -5.0)"),
+    "current table of 17 rows": (
+        scenario_dict(water={"level": 0, "current": [[float(z), 0.1, 0.0] for z in range(17)]}),
+        "water.current", "at most 16 rows (got 17)"),
     "current table depths decreasing": (
         scenario_dict(water={"level": 0, "current": [[0, 0.2, 0], [-5, 0.5, 0]]}),
         "water.current[1][0]", "strictly increasing"),

@@ -768,6 +768,8 @@ def _parse_water(root: Mapping, method: MethodSpec) -> Optional[WaterSpec]:
 MAX_CURRENT = 15.0
 MAX_WIND = 100.0
 _CURRENT_SPAN = "above the fastest tidal currents (about 10 m/s)"
+#: the rows of a current's depth table the model holds (model._kernels.CUR_ROWS_MAX)
+MAX_CURRENT_ROWS = 16
 _WIND_SPAN = "above the sustained wind of the strongest tropical cyclones (about 90 m/s)"
 
 
@@ -783,6 +785,9 @@ def _current(node: Mapping, path: str):
                                    f"[[z, u, v], ...] (got {_show(value)})")
     if not any(_is_sequence(row) for row in value):
         return _vector(value, where, "u, v, w", MAX_CURRENT, _CURRENT_SPAN)
+    if len(value) > MAX_CURRENT_ROWS:
+        raise ScenarioError(where, f"a depth table of at most {MAX_CURRENT_ROWS} rows (got "
+                                   f"{len(value)}): the model holds it in its parameters")
     rows = []
     for i, row in enumerate(value):
         at = f"{where}[{i}]"
