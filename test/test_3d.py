@@ -227,20 +227,24 @@ def test_the_static_equilibrium_in_a_current_is_the_closed_form_and_the_steady_t
 
 
 def test_a_current_drags_as_the_top_moving_against_it():
-    """Drag acts on the velocity relative to the water: a payload on a line under a top
-    moving at −U through still water leans as one under a fixed top in the current U (the
-    same steady end slope to 0.1 %; the line's own drag on, and half the payload's), and a
-    line dragged along +y and along −y leans by the same angle to either side, as one
-    dragged along x in the planar model (the drag has no preferred direction)."""
+    """Drag acts on the velocity relative to the water: a line and payload under a top
+    moving at −U through still water take the shape of those under a fixed top in the
+    current U (every node's offset from the top the same to 1e-4 of L, over the last 5 s;
+    the line's own drag on: it sweeps the line's middle, which the end slope does not
+    see, as the payload's drag alone sets that), and a line dragged along +y and along −y
+    takes mirror shapes, as one dragged along x in the planar model (the drag has no
+    preferred direction)."""
     u = 0.4
-    # the end slope over the last 5 s (a slight swing is left: ±0.1 %)
-    fixed = _in_current((0.0, u, 0.0), line_drag=1.0).gradients[-50:, -1]
-    moving = _in_current(None, top_velocity=(0.0, -u, 0.0), line_drag=1.0).gradients[-50:, -1]
-    back = _in_current(None, top_velocity=(0.0, u, 0.0), line_drag=1.0).gradients[-50:, -1]
-    planar = _in_current(None, top_velocity=(u, 0.0), dimension=2,
-                         line_drag=1.0).gradients[-50:, -1]
-    np.testing.assert_allclose(moving.mean(axis=0), fixed.mean(axis=0), rtol=0,
-                               atol=1e-3 * np.linalg.norm(fixed[-1]))
+
+    def shape(s):                      # each node's offset from the top, the last 5 s
+        return (s.positions[-50:] - s.positions[-50:, :1]).mean(axis=0)
+
+    fixed = shape(_in_current((0.0, u, 0.0), line_drag=1.0))
+    moving = shape(_in_current(None, top_velocity=(0.0, -u, 0.0), line_drag=1.0))
+    back = shape(_in_current(None, top_velocity=(0.0, u, 0.0), line_drag=1.0))
+    planar = shape(_in_current(None, top_velocity=(u, 0.0), dimension=2, line_drag=1.0))
+    assert np.abs(fixed[:, 1]).max() > 0.05                 # the current sweeps the line
+    np.testing.assert_allclose(moving, fixed, rtol=0, atol=1e-4 * 2.0)
     np.testing.assert_allclose(back * [1, -1, 1], moving, rtol=0, atol=1e-9)
     np.testing.assert_allclose(np.column_stack((planar[:, 0], 0 * planar[:, 0], planar[:, 1])),
                                back[:, [1, 0, 2]], rtol=0, atol=1e-9)
