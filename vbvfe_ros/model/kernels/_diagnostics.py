@@ -1,0 +1,228 @@
+"""What the time loop watches: finiteness, strain and speed, a first slack element, the energy
+gained without work at the top; σ* and the line's energy."""
+import numpy as np
+from numba import njit
+
+from ._layout import (AXIAL_MEAN_LENGTH, BENDING_CURVATURE, BOTTOM_PAYLOAD, ENERGY_GAIN_MAX,
+    GUARD_ENERGY, GUARD_FINITE, GUARD_NONE, GUARD_SPEED, GUARD_STRAIN, I_AXIAL, I_BENDING,
+    I_BOTTOM, I_NA, I_NB, I_SLACK, I_VFE, I_WATER, P_DIAM, P_EA, P_EI, P_G, P_L, P_LA0, P_MP,
+    P_RHOA, P_RHOA_B, P_RHOW, P_SLACK_SEEN, P_SPEED_MAX, P_STRAIN_MAX, VFE_ALE, WATER_BODY_B,
+    WATER_NONE, W_ALPHA, W_E_MAX, W_E_OUT, W_E_POWER, W_E_REF, W_E_SET, W_E_T0, W_E_WORK,
+    W_GUARD, W_LA, W_LB, W_LDA, W_LDB, W_LEN_A, W_LEN_B, W_TOP_V, _FAST, _G4W, _G4X)
+from ._inputs import _body_lengths
+from ._internal import _curvature_energy
+
+__all__ = ['_sigma_star', '_diverged', '_unphysical', '_slack_first_seen', '_energy_watched',
+           '_top_power', '_energy_gained', '_energy']
+
+
+@njit(cache=True, **_FAST, error_model="numpy")
+def _sigma_star(P, I, W):
+    """Eq. (26), σ* = (α_s/√(L g))(α_s t/L_s), with α_s t written as L_s(t) - L_s(0) so that a
+    time table of α is covered; s is the body that is shorter now."""
+    if I[I_NB] == 0:
+        return 0.0
+    g = P[P_G]
+    if g <= 0.0:
+        return np.nan
+    la, lb, alpha = W[W_LEN_A], W[W_LEN_B], W[W_ALPHA]
+    if la <= lb:
+        ls, ls0, als = la, P[P_LA0], alpha
+    else:
+        ls, ls0, als = lb, P[P_L] - P[P_LA0], -alpha
+    return abs(als) * abs(ls - ls0) / (np.sqrt(P[P_L] * g) * ls)
+
+
+@njit(cache=True, **_FAST, error_model="numpy")
+def _diverged(q, limit):
+    for i in range(q.shape[0]):
+        for c in range(q.shape[1]):
+            x = q[i, c]
+            if not (abs(x) < limit):          # also catches NaN
+                return True
+    return False
+
+
+@njit(cache=True, **_FAST, error_model="numpy")
+def _unphysical(q, v, P, I, W, tension, limit):
+    """The physics guard: GUARD_NONE, or the first check the state fails, with the element
+    or node and the value in W[W_GUARD:W_GUARD+3]: a coordinate not finite or beyond limit
+    (GUARD_FINITE), an element strain (its tension / EA, of the last right-hand side) above
+    P_STRAIN_MAX (GUARD_STRAIN), the material at a node faster than P_SPEED_MAX
+    (GUARD_SPEED)."""
+    if _diverged(q, limit) or _diverged(v, limit * 1e3):
+        W[W_GUARD] = GUARD_FINITE
+        W[W_GUARD + 1] = -1.0
+        W[W_GUARD + 2] = np.nan
+        return GUARD_FINITE
+    ne = I[I_NA] + I[I_NB]
+    ea = P[P_EA]
+    worst = 0.0
+    at = 0
+    for k in range(ne):
+        e = tension[k] / ea
+        if not (e <= worst):
+            worst = e
+            at = k
+    if not (worst <= P[P_STRAIN_MAX]):
+        W[W_GUARD] = GUARD_STRAIN
+        W[W_GUARD + 1] = at
+        W[W_GUARD + 2] = worst
+        return GUARD_STRAIN
+    nd = q.shape[1]
+    na = I[I_NA]
+    worst = 0.0
+    for k in range(ne + 1):
+        # the material's speed: a VFE node slides along it at ṡ = l̇ j (j from the body's
+        # fixed end; W[W_LDA], W[W_LDB] the bodies' l̇ of the last right-hand side)
+        slide = W[W_LDA] * k if k <= na else W[W_LDB] * (k - ne)
+        sp = 0.0
+        for c in range(nd):
+            u = v[2 * k, c] - slide * q[2 * k + 1, c]
+            sp += u * u
+        if sp > worst:
+            worst = sp
+            at = k
+    worst = np.sqrt(worst)
+    if not (worst <= P[P_SPEED_MAX]):
+        W[W_GUARD] = GUARD_SPEED
+        W[W_GUARD + 1] = at
+        W[W_GUARD + 2] = worst
+        return GUARD_SPEED
+    return GUARD_NONE
+
+
+@njit(cache=True, **_FAST, error_model="numpy")
+def _slack_first_seen(P, I, tension, ne):
+    """True (and P[P_SLACK_SEEN] = 1) the first time an explicit run of a line that goes slack
+    has an element without tension (of the last right-hand side): a snap is to come, and the
+    caller takes its margin (Tether._slack_margin)."""
+    if P[P_SLACK_SEEN] != 0.0 or I[I_SLACK] != 1:
+        return False
+    for k in range(ne):
+        if tension[k] <= 0.0:
+            P[P_SLACK_SEEN] = 1.0
+            return True
+    return False
+
+
+@njit(cache=True, **_FAST, error_model="numpy")
+def _energy_watched(P, I):
+    """Whether the energy guard watches this line: in air (no water), with the mean-length
+    axial force (the chord of Eq. (17) as printed has no energy of its own) and one body or
+    the ALE form of the VFE terms (the paper's Eq. (16) does not keep the material's energy)."""
+    return (I[I_WATER] == WATER_NONE and I[I_AXIAL] == AXIAL_MEAN_LENGTH
+            and (I[I_NB] == 0 or I[I_VFE] == VFE_ALE))
+
+
+@njit(cache=True, **_FAST, error_model="numpy")
+def _top_power(react, W, nd):
+    """The power the top puts into the line: −(the line's pull on the top) · the top's
+    velocity, both of the last right-hand side."""
+    pw = 0.0
+    for c in range(nd):
+        pw -= react[c] * W[W_TOP_V + c]
+    return pw
+
+
+@njit(cache=True, **_FAST, error_model="numpy")
+def _energy_gained(t, q, v, P, I, sch_t, sch_la, sch_alpha, W, react):
+    """The energy guard: True (and the guard's slots set) when the line's energy has grown
+    by more than ENERGY_GAIN_MAX × (its scale + |work at the top|) beyond the work done at the
+    top since W[W_E_T0]; with W[W_E_SET] = 0 it starts counting from the state now.  The
+    scale: the weight of line and payload × L, and the largest kinetic, strain and bending
+    energy seen since then (W[W_E_MAX])."""
+    _energy(t, q, v, P, I, sch_t, sch_la, sch_alpha, W, W[W_E_OUT:W_E_OUT + 4])
+    enp = W[W_E_OUT] + W[W_E_OUT + 1] + W[W_E_OUT + 2]      # kinetic, strain, bending
+    e = enp + W[W_E_OUT + 3]
+    if W[W_E_SET] == 0.0:
+        W[W_E_MAX] = enp
+        W[W_E_REF] = e
+        W[W_E_WORK] = 0.0
+        W[W_E_POWER] = _top_power(react, W, q.shape[1])
+        W[W_E_T0] = t
+        W[W_E_SET] = 1.0
+        return False
+    mp = P[P_MP] if I[I_BOTTOM] == BOTTOM_PAYLOAD else 0.0
+    W[W_E_MAX] = max(W[W_E_MAX], enp)
+    scale = (P[P_RHOA] * P[P_L] + mp) * P[P_G] * P[P_L] + W[W_E_MAX]
+    gain = e - W[W_E_REF] - W[W_E_WORK]
+    # and round-off: the energy's terms are summed from |E| down, and a line at rest without
+    # weight has none to speak of (2e-23 J tripped one): the strain energy of a 1e-6 strain
+    limit = (ENERGY_GAIN_MAX * (scale + abs(W[W_E_WORK])) + 1e-12 * abs(W[W_E_REF])
+             + 0.5e-12 * P[P_EA] * P[P_L])
+    if gain > limit:
+        W[W_GUARD] = GUARD_ENERGY
+        W[W_GUARD + 1] = W[W_E_T0]
+        W[W_GUARD + 2] = gain
+        return True
+    return False
+
+
+@njit(cache=True, **_FAST, error_model="numpy")
+def _energy(t, q, v, P, I, sch_t, sch_la, sch_alpha, W, out):
+    """out <- [kinetic, axial strain, bending, gravity potential] of the material in the
+    domain at the state (in water with added mass, and the weight less the line's buoyancy;
+    the payload's buoyancy is left out).  The kinetic energy is the material's,
+    ½ m ∫₀¹ |ṙ|² dξ with the material velocity ṙ = S ė − c(ξ) S_ξ e, c = (l̇/l)(j + ξ) (j the
+    element's index from its body's fixed end, _ale_rows), not the mesh points' S ė: a VFE
+    node slides along the material (4-point Gauss, exact for the degree-6 integrand).
+    Bending: ½ (EI/l³) eᵀK̄_t e, or the curvature's energy (_curvature_energy)."""
+    _body_lengths(t, P, I, sch_t, sch_la, sch_alpha, W)
+    na = I[I_NA]
+    ne = na + I[I_NB]
+    nd = q.shape[1]
+    ea, ei, rhoa, g = P[P_EA], P[P_EI], P[P_RHOA], P[P_G]
+    curv = I[I_BENDING] == BENDING_CURVATURE and nd == 2     # planar only (Tether)
+    ke = 0.0
+    ua = 0.0
+    ub = 0.0
+    ug = 0.0
+    water = I[I_WATER] == WATER_BODY_B
+    buoy = P[P_RHOW] * np.pi * P[P_DIAM] ** 2 / 4.0 if water else 0.0
+    for k in range(ne):
+        l = W[W_LA] if k < na else W[W_LB]
+        ld = W[W_LDA] if k < na else W[W_LDB]
+        m = rhoa * l if k < na else P[P_RHOA_B] * l         # inertia, with added mass in B
+        mw = rhoa * l if k < na else (rhoa - buoy) * l      # weight, less buoyancy in B
+        j = float(k if k < na else k - ne)
+        i0 = 2 * k
+        s2 = 0.0
+        for c in range(nd):
+            e = (q[i0, c], l * q[i0 + 1, c], q[i0 + 2, c], l * q[i0 + 3, c])
+            ed = (v[i0, c], ld * q[i0 + 1, c] + l * v[i0 + 1, c], v[i0 + 2, c],
+                  ld * q[i0 + 3, c] + l * v[i0 + 3, c])
+            for gp in range(4):
+                x = _G4X[gp]
+                s0, s1, s2_, s3 = 1 - 3 * x * x + 2 * x ** 3, x - 2 * x * x + x ** 3, \
+                    3 * x * x - 2 * x ** 3, -x * x + x ** 3
+                d0, d1, d2, d3 = -6 * x + 6 * x * x, 1 - 4 * x + 3 * x * x, 6 * x - 6 * x * x, \
+                    -2 * x + 3 * x * x
+                vm = (s0 * ed[0] + s1 * ed[1] + s2_ * ed[2] + s3 * ed[3]
+                      - (ld / l) * (j + x) * (d0 * e[0] + d1 * e[1] + d2 * e[2] + d3 * e[3]))
+                ke += 0.5 * m * _G4W[gp] * vm * vm
+            dl = e[2] - e[0]
+            s2 += (36.0 * dl * dl - 6.0 * dl * (e[1] + e[3]) + 4.0 * (e[1] * e[1] + e[3] * e[3])
+                   - 2.0 * e[1] * e[3]) / 30.0
+            if not curv:
+                kt = (12.0 * dl * dl - 12.0 * dl * (e[1] + e[3])
+                      + 4.0 * (e[1] * e[1] + e[3] * e[3]) + 4.0 * e[1] * e[3])
+                ub += 0.5 * ei / (l * l * l) * kt
+            if c == nd - 1:
+                ug += mw * g * (0.5 * e[0] + e[1] / 12.0 + 0.5 * e[2] - e[3] / 12.0)
+        if curv:
+            ub += _curvature_energy(q[i0 + 2, 0] - q[i0, 0], q[i0 + 2, 1] - q[i0, 1],
+                                    l * q[i0 + 1, 0], l * q[i0 + 1, 1], l * q[i0 + 3, 0],
+                                    l * q[i0 + 3, 1], l, ei)
+        stretch = np.sqrt(s2) - l
+        if stretch > 0.0 or I[I_SLACK] == 0:             # a slack line stores nothing shortened
+            ua += 0.5 * ea / l * stretch ** 2
+    if I[I_BOTTOM] == BOTTOM_PAYLOAD:
+        ib = 2 * ne
+        for c in range(nd):
+            ke += 0.5 * P[P_MP] * v[ib, c] ** 2
+        ug += P[P_MP] * g * q[ib, nd - 1]
+    out[0] = ke
+    out[1] = ua
+    out[2] = ub
+    out[3] = ug

@@ -1,0 +1,119 @@
+"""The right-hand side: q̈ of a state (forces, VFE terms, mass solve) and the force on the top."""
+from numba import njit
+
+from ._layout import (BOTTOM_PAYLOAD, BOTTOM_PINNED, FLUID_AIR, FLUID_WATER, I_BOTTOM, I_NA,
+    I_NB, I_VFE, I_WATER, P_ACDN, P_ACDT, P_AIR_RHO, P_BX, P_BY, P_BZ, P_G, P_MP, P_RHOW,
+    P_TOP_ROW, P_WCDN, P_WCDT, VFE_ALE, WATER_BODY_B, WATER_SPLIT, W_LA, W_LB, W_LDA, W_LDB,
+    W_TOP_A, W_TOP_R, W_TOP_ROW, W_TOP_V, _FAST)
+from ._inputs import (_body_lengths, _top_motion)
+from ._mass import (_mass_solve, _solve, _ybar)
+from ._vfe import _vfe_velocity_terms
+from ._internal import _line_forces
+from ._media import (_drag, _medium_by_position, _payload_forces, _split_loads, _split_mass)
+
+__all__ = ['_element_forces', '_pin_bottom', '_accel']
+
+
+@njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
+def _element_forces(q, v, P, I, lens, f, tension, w, ale):
+    """f <- generalised forces of the right-hand side (one column a direction), without the
+    VFE inertia terms (_vfe_velocity_terms); tension[k] <- axial tension of element k;
+    w (NW_ROWS, n) is scratch.  Gravity (less buoyancy in water), axial (Eq. 17 as printed,
+    or the mean length s), bending, drag and the payload; with ale the ALE terms too
+    (_ale_rows).  The line's own forces come from _line_forces, compiled for the dimension
+    of q; drag and the payload are added after."""
+    if q.shape[1] == 2:
+        _line_forces(q, v, P, I, lens, f, tension, w, ale, 2)
+    else:
+        _line_forces(q, v, P, I, lens, f, tension, w, ale, 3)
+    na = I[I_NA]
+    ne = na + I[I_NB]
+    la = lens[W_LA]
+    water = I[I_WATER] == WATER_BODY_B
+    if I[I_WATER] == WATER_SPLIT:
+        _split_loads(q, v, P, I, lens, f, w)
+    elif P[P_AIR_RHO] > 0.0:
+        _drag(q, v, P, 0, na, la, lens[W_LDA], 0, P[P_AIR_RHO], P[P_ACDN], P[P_ACDT],
+              FLUID_AIR, f)
+    if ne > na:
+        lb = lens[W_LB]
+        if water:
+            _drag(q, v, P, na, ne, lb, lens[W_LDB], -ne, P[P_RHOW], P[P_WCDN], P[P_WCDT],
+                  FLUID_WATER, f)
+            _medium_by_position(q, v, P, I, lens, f)
+        elif P[P_AIR_RHO] > 0.0:
+            _drag(q, v, P, na, ne, lb, lens[W_LDB], -ne, P[P_AIR_RHO], P[P_ACDN], P[P_ACDT],
+                  FLUID_AIR, f)
+    if I[I_BOTTOM] == BOTTOM_PAYLOAD:
+        f[2 * ne, q.shape[1] - 1] -= P[P_MP] * P[P_G]
+        _payload_forces(q, v, P, I, f)
+
+
+@njit(cache=True, **_FAST, error_model="numpy")
+def _pin_bottom(q, v, P, ib):
+    """The pinned bottom node's position (P_BX, P_BY in 3D, P_BZ) and rest, on row ib."""
+    nd = q.shape[1]
+    q[ib, 0] = P[P_BX]
+    if nd == 3:
+        q[ib, 1] = P[P_BY]
+    q[ib, nd - 1] = P[P_BZ]
+    for c in range(nd):
+        v[ib, c] = 0.0
+
+
+@njit(cache=True, **_FAST, error_model="numpy")
+def _accel(t, q, v, a, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work, tension,
+           react):
+    """a <- q̈ at time t; writes the prescribed rows of q and v (top, pinned bottom) and
+    react <- the force the tether exerts on the top support.
+    mass (n, 15): the constant mass-matrix structures (factors, Z or X, w; see _mass_solve);
+    work (NW_ROWS, n) is scratch.  W: [W_LA:W_ALPHA + 1] body lengths (see _body_lengths),
+    [W_TOP_ROW:W_TOP_ROW + 4] the mass row of the top position, W_TOP_R, W_TOP_V, W_TOP_A
+    top position/velocity/acceleration, [W_JA:W_XJ + 4] junction scratch."""
+    ne = I[I_NA] + I[I_NB]
+    nd = q.shape[1]
+    _body_lengths(t, P, I, sch_t, sch_la, sch_alpha, W)
+    la = W[W_LA]
+    W[W_TOP_ROW] = la * P[P_TOP_ROW]                # M[0, 0:4] = l_A (D M̄_A D)[0, 0:4]
+    W[W_TOP_ROW + 1] = la * la * P[P_TOP_ROW + 1]
+    W[W_TOP_ROW + 2] = la * P[P_TOP_ROW + 2]
+    W[W_TOP_ROW + 3] = la * la * P[P_TOP_ROW + 3]
+    _top_motion(t, tr_t, tr_c, W, W_TOP_R)
+    ib = 2 * ne
+    for c in range(nd):
+        q[0, c] = W[W_TOP_R + c]
+        v[0, c] = W[W_TOP_V + c]
+    pinned = I[I_BOTTOM] == BOTTOM_PINNED
+    if pinned:
+        _pin_bottom(q, v, P, ib)
+    # the VFE terms (a body of changing length; one body never changes): the ALE rows in
+    # the force pass, ȳ in the mass solve's passes (see _vfe_velocity_terms)
+    vfe = W[W_LDA] != 0.0 or W[W_LDB] != 0.0
+    _element_forces(q, v, P, I, W, a, tension, work, vfe and I[I_VFE] == VFE_ALE)
+    split = I[I_WATER] == WATER_SPLIT
+    if split:
+        _split_mass(P, I, W, work, mass, nd)
+    ra = rb = 0.0
+    if vfe:
+        ra = W[W_LDA] / W[W_LA]
+        rb = W[W_LDB] / W[W_LB] if I[I_NB] > 0 else 0.0
+        _vfe_velocity_terms(q, v, P, I, W, a, ra, rb)
+    for c in range(nd):
+        # solved for z = q̈ + ȳ: prescribed rows hold a_p + ȳ_p
+        ac = W[W_TOP_A + c] + _ybar(q, v, 0, c, ra)
+        react[c] = a[0, c]                      # completed after the solve
+        for j in range(1, 4):                   # prescribed top acceleration moved right
+            a[j, c] -= W[W_TOP_ROW + j] * ac
+        a[0, c] = ac
+        if pinned:
+            a[ib, c] = _ybar(q, v, ib, c, rb)
+    if split:
+        _solve(mass, a, 0, a.shape[0], 1.0, 1.0, 1.0)
+    else:
+        _mass_solve(a, P, I, W, mass, q, v, ra, rb)
+    for c in range(nd):
+        # F_0 − (M ȳ)_0 − Σ M[0, j] q̈_j = F_0 − Σ M[0, j] z_j, z = q̈ + ȳ (rows 0..3: body A)
+        s = react[c]
+        for j in range(4):
+            s -= W[W_TOP_ROW + j] * (a[j, c] + _ybar(q, v, j, c, ra))
+        react[c] = s

@@ -1,0 +1,95 @@
+"""The VFE and ALE terms of a body of changing length."""
+import numpy as np
+from numba import literally, njit
+
+from ._layout import (BOTTOM_PAYLOAD, I_BOTTOM, I_NA, I_NB, P_JB, P_MP, W_LB, _FAST, row_ale,
+    row_v)
+
+__all__ = ['_vfe_velocity_terms', '_ale_rows']
+
+
+@njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
+def _vfe_velocity_terms(q, v, P, I, lens, f, ra, rb):
+    """The VFE inertia terms of Eq. (16) (ṁ M̄ ė, and 2 m M̄ Ṫ q̇ from ë = T q̈ + 2 Ṫ q̇) as a
+    mass-matrix product: per element they are m Tᵀ M̄ T ŷ with ŷ = (r v, 3 r v' + r² q') on
+    (position, gradient) rows and r = l̇/l of the element's body.  So M q̈ = F − Σ_i M_i ŷ_i,
+    and with ȳ = ŷ of the body that owns each row (A owns the junction) q̈ = M⁻¹ F' − ȳ, where
+    F' = F − M_B[:, J] (ŷ_B − ŷ_A)_J + m_p ȳ_bottom e (the payload is no element).
+    f <- F' here; ȳ is taken off in the passes of _mass_solve.  No M̄ products per element:
+    the terms cost O(1) here and O(n) scalar work there.  ra, rb: l̇/l of A and B."""
+    na = I[I_NA]
+    ne = na + I[I_NB]
+    ja = 2 * na
+    if ne > na and ra != rb:
+        lb = lens[W_LB]
+        for c in range(q.shape[1]):
+            d0 = (rb - ra) * v[ja, c]
+            d1 = 3.0 * (rb - ra) * v[ja + 1, c] + (rb * rb - ra * ra) * q[ja + 1, c]
+            d1 *= lb                               # D_J of body B
+            for r in range(4):
+                dr = lb if (r & 1) else 1.0
+                f[ja + r, c] -= lb * dr * (P[P_JB + 2 * r] * d0 + P[P_JB + 2 * r + 1] * d1)
+    if I[I_BOTTOM] == BOTTOM_PAYLOAD:
+        ib = 2 * ne
+        r = rb if ne > na else ra                  # the body that holds the bottom
+        for c in range(q.shape[1]):
+            f[ib, c] += P[P_MP] * (r * v[ib, c])
+
+
+@njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
+def _ale_rows(w, c, k0, k1, j0, l, ld, m, d):
+    """The terms that the material's kinetic energy adds to Eq. (16) when the nodes slide
+    along the material (vfe: ale): the material velocity is v = S ė − c(ξ) S_ξ e with
+    c = (l̇/l)(j + ξ), j the element's index counted from the body's fixed end (the top for
+    A, the bottom for B, negative there).  T = ½ m ∫|v|² dξ gives, on the right-hand side,
+    m (C1 − C1ᵀ) ė + m C2 e with C1 = ∫ c Sᵀ S_ξ, C2 = ∫ c² S_ξᵀ S_ξ (the terms in ṁ and Ċ1
+    cancel for a constant α).
+    Here: the rows of direction c of the elements [k0, k1) of one body into
+    w[row_ale(d) + 4c:+4] (the slope rows already × l; gathered by _gather_rows_ale), from
+    the node arrays of q in w[0:2d] and of v in w[row_v(d):+2d] (d a literal);
+    j = j0 + (k − k0).  Per element the matrices
+    r (j CA0 + CA1) (antisymmetric: 6 entries, a..) and r² (j² CB0 + 2 j CB1 + CB2) (b..) are
+    formed from their integer entries (420 × the matrices of element.CONV_A, CONV_B: the
+    equivalence test checks them); rows 0 and 2 of the CB matrices are opposite, so their
+    product depends on e through (e0 − e2, e1, e3) only.  Unit-stride, branch-free: the loop
+    is vectorised over the elements (one direction a call: with both in one loop the
+    compiler gives up on the many runtime alias checks; 0.49 µs -> 0.15 µs for 20+20)."""
+    d = literally(d)
+    rv = row_v(d)
+    ra = row_ale(d) + 4 * c
+    r = ld / l
+    ca = m * r / 420.0                    # the matrices below are 420 × CA, 420 × CB
+    cb = m * r * r / 420.0
+    for kk in range(k0, k1):
+        k = np.uint64(kk)                 # unsigned: no wraparound select, the loop vectorises
+        k1u = k + np.uint64(1)
+        j = float(j0 + (kk - k0))
+        jj = j * j
+        a01 = ca * (84.0 * j + 14.0)
+        a02 = ca * (420.0 * j + 210.0)
+        a03 = ca * (-84.0 * j - 35.0)
+        a12 = ca * (84.0 * j + 49.0)
+        a13 = ca * (-14.0 * j - 7.0)
+        a23 = ca * (84.0 * j + 70.0)
+        b00 = cb * (504.0 * jj + 504.0 * j + 144.0)
+        b01 = cb * (42.0 * jj + 84.0 * j + 30.0)
+        b03 = cb * (42.0 * jj - 12.0)
+        b11 = cb * (56.0 * jj + 28.0 * j + 8.0)
+        b13 = cb * (-14.0 * jj - 14.0 * j - 6.0)
+        b33 = cb * (56.0 * jj + 84.0 * j + 36.0)
+        # e = (r_k, l r'_k, r_k+1, l r'_k+1), ė = (v_k, l̇ r'_k + l v'_k, …) of direction c
+        e1 = l * w[d + c, k]
+        e3 = l * w[d + c, k1u]
+        s = w[c, k] - w[c, k1u]
+        d0 = w[rv + c, k]
+        d1 = ld * w[d + c, k] + l * w[rv + d + c, k]
+        d2 = w[rv + c, k1u]
+        d3 = ld * w[d + c, k1u] + l * w[rv + d + c, k1u]
+        g0 = a01 * d1 + a02 * d2 + a03 * d3 + (b00 * s + b01 * e1 + b03 * e3)
+        g1 = -a01 * d0 + a12 * d2 + a13 * d3 + (b01 * s + b11 * e1 + b13 * e3)
+        g2 = -a02 * d0 - a12 * d1 + a23 * d3 - (b00 * s + b01 * e1 + b03 * e3)
+        g3 = -a03 * d0 - a13 * d1 - a23 * d2 + (b03 * s + b13 * e1 + b33 * e3)
+        w[ra, k] = g0
+        w[ra + 1, k] = l * g1
+        w[ra + 2, k] = g2
+        w[ra + 3, k] = l * g3
