@@ -16,6 +16,7 @@ variants of a case interleaved within each repeat, the order turned every repeat
 repeat by repeat and given as their median (and 25th–75th percentile).
 """
 import argparse
+import importlib
 import math
 import os
 import platform
@@ -120,7 +121,7 @@ def main(argv=None):
     repeats = 3 if args.quick else 15
     duration = 0.05 if args.quick else 0.2
     c0 = time.process_time()
-    base = base_package(args.base).model
+    base = importlib.import_module(base_package(args.base).__name__ + ".model")
     table = variants(base)
     for vs in table.values():
         check(vs, 0.05)

@@ -163,7 +163,10 @@ def test_the_recorded_sample_is_the_model_sample_in_world_coordinates(tmp_path):
 
 
 def test_the_node_flies_a_poses_x_and_z_and_drops_its_y():
-    config = configure({"top.fixed": [0.0, 0.0, 4.0], "publish_rate": 50.0})
+    """With method.dimension: 2 the planar node flies a pose's x and z and drops its y (with
+    auto it would lift to the spatial model: test_node_core)."""
+    config = configure({"top.fixed": [0.0, 0.0, 4.0], "publish_rate": 50.0,
+                        "method.dimension": 2})
     core = SimCore(config, lambda *a: None)
     identity = (0.0, 0.0, 0.0, 1.0)
     assert core.attach_point((1.0, 5.0, 2.0), identity) == (1.0, 2.0)

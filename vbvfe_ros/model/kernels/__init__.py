@@ -22,5 +22,6 @@ here allocates, every array is the caller's (borrowed for the call), and the ato
 increments and decrements of the array arguments and views at every kernel call cost about
 0.4 µs a right-hand side at N = 40, a third of an RK4 step.
 
-The modules, in the order they build on each other: _layout, _inputs, _mass, _vfe, _internal, _media, _rhs, _explicit, _galpha, _diagnostics, _loop, _helpers; ``model._kernels``
+The modules, in the order they build on each other: _layout, _inputs, _mass, _vfe,
+_internal, _media, _rhs, _explicit, _galpha, _diagnostics, _loop, _helpers; ``model._kernels``
 re-exports every name (the rest of the package reads the kernels as ``_kernels``)."""

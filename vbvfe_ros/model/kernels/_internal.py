@@ -10,9 +10,10 @@ from ._layout import (AXIAL_PAPER, BENDING_CURVATURE, BOTTOM_PAYLOAD, DAMP_CFL, 
     W_LDA, W_LDB, W_STEP, _BQ, _BU, _BW, _FAST, row_ale, row_el, row_grad, row_s, row_v)
 from ._vfe import _ale_rows
 
-__all__ = ['_axial_lengths', '_axial_rows', '_curvature_rows', '_curvature_energy',
-           '_curvature_tangent', '_stretch_rate', '_row_sum', '_length_gradients',
-           '_mobility_interior', '_damping_mobility', '_damping_limit', '_damping_rate',
+__all__ = ['_axial_lengths', '_row_factors', '_axial_rows', '_curvature_rows',
+           '_curvature_energy', '_curvature_tangent', '_stretch_rate', '_row_sum',
+           '_length_gradients', '_mobility_interior', '_damping_mobility', '_damping_limit',
+           '_damping_rate',
            '_gather_rows', '_gather_rows_ale', '_node_arrays', '_line_forces']
 
 
@@ -43,6 +44,14 @@ def _axial_lengths(w, k0, k1, l, paper, d):
             ab += ax * bx
         s2 = (36.0 * dd - 6.0 * dab + 4.0 * aabb - 2.0 * ab) * (1.0 / 30.0)
         w[rs, k] = np.sqrt(pf * dd + (1.0 - pf) * s2)
+
+
+@njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy", inline="always")
+def _row_factors(cax, cb):
+    """(A, B, C, D, E) of the element rows of _axial_rows: cax K̄_l + cb K̄_t on
+    (Δ, a, b) = (r1 − r0, l r'_0, l r'_1)."""
+    return (-1.2 * cax - 12.0 * cb, 0.1 * cax + 6.0 * cb, -0.1 * cax - 6.0 * cb,
+            (4.0 / 30.0) * cax + 4.0 * cb, (-1.0 / 30.0) * cax + 2.0 * cb)
 
 
 @njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
@@ -80,12 +89,7 @@ def _axial_rows(w, k0, k1, l, ea, ei, mg, tension, nv, slack, d):
         for kk in range(k0, k1):
             k = np.uint64(kk)
             k1u = k + np.uint64(1)
-            cax = w[rs, k]
-            ca = -1.2 * cax - 12.0 * cb
-            cbb = 0.1 * cax + 6.0 * cb
-            cc = -0.1 * cax - 6.0 * cb
-            cd = (4.0 / 30.0) * cax + 4.0 * cb
-            ce = (-1.0 / 30.0) * cax + 2.0 * cb
+            ca, cbb, cc, cd, ce = _row_factors(w[rs, k], cb)
             dx = w[c, k1u] - w[c, k]
             ax = l * w[d + c, k]
             bx = l * w[d + c, k1u]
@@ -96,12 +100,7 @@ def _axial_rows(w, k0, k1, l, ea, ei, mg, tension, nv, slack, d):
     for kk in range(k0, k1):
         k = np.uint64(kk)
         k1u = k + np.uint64(1)
-        cax = w[rs, k]
-        ca = -1.2 * cax - 12.0 * cb
-        cbb = 0.1 * cax + 6.0 * cb
-        cc = -0.1 * cax - 6.0 * cb
-        cd = (4.0 / 30.0) * cax + 4.0 * cb
-        ce = (-1.0 / 30.0) * cax + 2.0 * cb
+        ca, cbb, cc, cd, ce = _row_factors(w[rs, k], cb)
         dz = w[c, k1u] - w[c, k]
         az = l * w[d + c, k]
         bz = l * w[d + c, k1u]
