@@ -133,14 +133,14 @@ class SimCore:
     def lift(self, why=""):
         """Go on in the spatial model from the planar one's state now (Simulation.lift, no
         jump), the top filter's state with it (y = 0 between x and z), the current and the
-        wind applied again in the spatial model's coordinates; logged once with the time."""
+        wind applied again from the node's world vectors; logged once with the time."""
         if self.sim.dimension == 3:
             return
         t = self.sim.t
         self.sim.lift()
         self.filter.lift()
-        # Tether.lifted carries the wind and the current its parameters had, not those set
-        # since (in the planar model's columns): set them again in the spatial ones
+        # (Tether.lifted carries the wind and the current over; they are set again from the
+        # world vectors the node holds, the one record of what came in)
         self._apply_environment()
         self.lifted_at = t
         self.log("info", f"{why + ' leaves the x-z plane' if why else 'lifted'} at t = {t:.6g} "
