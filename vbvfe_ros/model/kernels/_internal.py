@@ -10,11 +10,29 @@ from ._layout import (AXIAL_PAPER, BENDING_CURVATURE, BOTTOM_PAYLOAD, DAMP_CFL, 
     W_LDA, W_LDB, W_STEP, _BQ, _BU, _BW, _FAST, row_ale, row_el, row_grad, row_s, row_v)
 from ._vfe import _ale_rows
 
-__all__ = ['_axial_lengths', '_row_factors', '_axial_rows', '_curvature_rows',
+__all__ = ['_chord_and_mean_sq', '_axial_lengths', '_row_factors', '_axial_rows', '_curvature_rows',
            '_curvature_energy', '_curvature_tangent', '_stretch_rate', '_row_sum',
            '_length_gradients', '_mobility_interior', '_damping_mobility', '_damping_limit',
            '_damping_rate',
            '_gather_rows', '_gather_rows_ale', '_node_arrays', '_line_forces']
+
+
+@njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy", inline="always")
+def _chord_and_mean_sq(w, k, k1u, l, d):
+    """(d², s²) of the element between nodes k and k1u from the node arrays w[0:2d]: the chord
+    squared and the mean length squared s² = eᵀ K̄_l e, K̄_l = (1/30)[[36,3,-36,3],[3,4,-3,-1],
+    [-36,-3,36,-3],[3,-1,-3,4]] on every direction (inlined into the vectorised loops; d a
+    literal of the caller)."""
+    dd = dab = aabb = ab = -0.0              # -0.0 + x is x: the first term is not an add
+    for c in range(d):
+        dx = w[c, k1u] - w[c, k]
+        ax = l * w[d + c, k]
+        bx = l * w[d + c, k1u]
+        dd += dx * dx
+        dab += dx * (ax + bx)
+        aabb += ax * ax + bx * bx
+        ab += ax * bx
+    return dd, (36.0 * dd - 6.0 * dab + 4.0 * aabb - 2.0 * ab) * (1.0 / 30.0)
 
 
 @njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
@@ -33,16 +51,7 @@ def _axial_lengths(w, k0, k1, l, paper, d):
     for kk in range(k0, k1):
         k = np.uint64(kk)
         k1u = k + np.uint64(1)
-        dd = dab = aabb = ab = -0.0              # -0.0 + x is x: the first term is not an add
-        for c in range(d):
-            dx = w[c, k1u] - w[c, k]
-            ax = l * w[d + c, k]
-            bx = l * w[d + c, k1u]
-            dd += dx * dx
-            dab += dx * (ax + bx)
-            aabb += ax * ax + bx * bx
-            ab += ax * bx
-        s2 = (36.0 * dd - 6.0 * dab + 4.0 * aabb - 2.0 * ab) * (1.0 / 30.0)
+        dd, s2 = _chord_and_mean_sq(w, k, k1u, l, d)
         w[rs, k] = np.sqrt(pf * dd + (1.0 - pf) * s2)
 
 
@@ -322,16 +331,7 @@ def _length_gradients(w, k0, k1, l, paper, slack, d):
     for kk in range(k0, k1):
         k = np.uint64(kk)
         k1u = k + np.uint64(1)
-        d2 = dab = aabb = ab = -0.0
-        for c in range(d):
-            dx = w[c, k1u] - w[c, k]
-            ax = l * w[d + c, k]
-            bx = l * w[d + c, k1u]
-            d2 += dx * dx
-            dab += dx * (ax + bx)
-            aabb += ax * ax + bx * bx
-            ab += ax * bx
-        s2 = (36.0 * d2 - 6.0 * dab + 4.0 * aabb - 2.0 * ab) * (1.0 / 30.0)
+        d2, s2 = _chord_and_mean_sq(w, k, k1u, l, d)
         s = np.sqrt(pf * d2 + mb * s2)
         cf = (1.0 - slack * (0.0 if s > TAUT * l else 1.0)) / s
         for c in range(d):
