@@ -27,6 +27,7 @@ from vbvfe_ros.io import (
     schema_text,
     supported_types,
     tether_arrays,
+    winch_track,
 )
 from vbvfe_ros.io.msgdefs import MSG_TEXTS, SEPARATOR, dependencies
 
@@ -63,6 +64,10 @@ def _sample_messages():
             ("/tether/boundary", "std_msgs/msg/Float64MultiArray",
              cdr.float64_multiarray([30.0, 5.0, 0.1, 1.5e6, 1e-4], BOUNDARY_LABELS), T0 + 4),
             ("/tether/energy", "std_msgs/msg/Float64", cdr.float64(-12.25), T0 + 5),
+            ("/winch/state", "sensor_msgs/msg/JointState",
+             cdr.joint_state(T0 + 6, "world", ["winch"], [4.25], [-0.5], [5.125]), T0 + 6),
+            ("/winch/events", "std_msgs/msg/String",
+             cdr.string("12.500000 max_length stops at 20 m"), T0 + 7),
         ],
     }
 
@@ -113,6 +118,13 @@ def _check_decoded(get, sample):
 
     assert get("/tether/energy").data == -12.25
 
+    js = get("/winch/state")
+    assert js.header.frame_id == "world" and js.header.stamp.nanosec == 123_456_795
+    assert list(js.name) == ["winch"]
+    assert (list(js.position), list(js.velocity), list(js.effort)) == ([4.25], [-0.5], [5.125])
+
+    assert get("/winch/events").data == "12.500000 max_length stops at 20 m"
+
 
 EXPECTED_SCHEMAS = {
     "/tether/nodes": "geometry_msgs/msg/PoseArray",
@@ -121,6 +133,8 @@ EXPECTED_SCHEMAS = {
     "/tether/tension": "std_msgs/msg/Float64MultiArray",
     "/tether/boundary": "std_msgs/msg/Float64MultiArray",
     "/tether/energy": "std_msgs/msg/Float64",
+    "/winch/state": "sensor_msgs/msg/JointState",
+    "/winch/events": "std_msgs/msg/String",
 }
 
 
@@ -216,7 +230,8 @@ def test_schema_texts_parse_with_mcap_ros2():
     from mcap_ros2._dynamic import generate_dynamic
 
     for name in ["geometry_msgs/msg/PoseArray", "geometry_msgs/msg/WrenchStamped",
-                 "std_msgs/msg/Float64MultiArray", "geometry_msgs/msg/PoseStamped"]:
+                 "std_msgs/msg/Float64MultiArray", "geometry_msgs/msg/PoseStamped",
+                 "sensor_msgs/msg/JointState", "std_msgs/msg/String"]:
         assert name in generate_dynamic(name, schema_text(name))
 
 
@@ -287,6 +302,7 @@ def test_cdr_matches_rclpy_serialization():
     serialization = pytest.importorskip("rclpy.serialization")
     geometry = pytest.importorskip("geometry_msgs.msg")
     std = pytest.importorskip("std_msgs.msg")
+    sensor = pytest.importorskip("sensor_msgs.msg")
     rng = np.random.default_rng(3)
     for frame_id in ["", "w", "wo", "wor", "worl", "world", "tether_base_link"]:
         positions = rng.normal(size=(41, 3))
@@ -301,6 +317,13 @@ def test_cdr_matches_rclpy_serialization():
             (cdr.pose_array(T0, frame_id, np.zeros((0, 3))), geometry.PoseArray),
             (cdr.pose_array(T0, frame_id, positions[:1]), geometry.PoseArray),
             (cdr.float64(positions[0, 0]), std.Float64),
+            (cdr.string(frame_id + " text"), std.String),
+            (cdr.string(""), std.String),
+            (cdr.joint_state(T0, frame_id, ["winch"], positions[0, :1], positions[0, 1:2],
+                             positions[0, 2:]), sensor.JointState),
+            # names of every length mod 4
+            (cdr.joint_state(T0, frame_id, ["a", "bc", "def", "ghij"], positions[:4, 0],
+                             positions[:4, 1], positions[:4, 2]), sensor.JointState),
         ]
         for ours, msg_type in cases:
             msg = serialization.deserialize_message(ours, msg_type)
@@ -313,6 +336,38 @@ def test_cdr_matches_rclpy_serialization():
         np.testing.assert_array_equal(got, positions)
         wrench = serialization.deserialize_message(cases[2][0], geometry.WrenchStamped)
         assert wrench.wrench.torque.z == positions[2, 2]
+        joints = serialization.deserialize_message(cases[-1][0], sensor.JointState)
+        assert list(joints.name) == ["a", "bc", "def", "ghij"]
+        assert joints.header.frame_id == frame_id
+        for field, k in (("position", 0), ("velocity", 1), ("effort", 2)):
+            np.testing.assert_array_equal(getattr(joints, field), positions[:4, k])
+        assert serialization.deserialize_message(cases[9][0], std.String).data == \
+            frame_id + " text"
+
+
+def test_a_joint_state_with_empty_fields_reads_alike_in_rclpy_rosbags_and_mcap_ros2():
+    """An empty float64[] between two others (JointState's convention for what a joint does
+    not report): every decoder finds the next field where the encoder put it.  (Fast CDR's
+    own serializer reports a padded size here, so its bytes are no reference.)"""
+    serialization = pytest.importorskip("rclpy.serialization")
+    sensor = pytest.importorskip("sensor_msgs.msg")
+    from mcap_ros2._dynamic import generate_dynamic
+    from rosbags.typesys import Stores, get_typestore
+    decode = generate_dynamic("sensor_msgs/msg/JointState",
+                              schema_text("sensor_msgs/msg/JointState"))["sensor_msgs/msg/JointState"]
+    store = get_typestore(Stores.ROS2_JAZZY)
+    cases = [(["winch"], [4.0], [], [5.5]), (["a", "bc", "def"], [1.0, 2.0, 3.0], [4.0, 5.0, 6.0], []),
+             (["a"], [], [], [2.0]), ([], [], [], [])]
+    for names, position, velocity, effort in cases:
+        data = cdr.joint_state(T0, "world", names, position, velocity, effort)
+        for msg in (serialization.deserialize_message(data, sensor.JointState), decode(data),
+                    store.deserialize_cdr(data, "sensor_msgs/msg/JointState")):
+            assert list(msg.name) == names
+            assert msg.header.stamp.nanosec == 123_456_789
+            assert [list(msg.position), list(msg.velocity), list(msg.effort)] == \
+                [position, velocity, effort]
+    with pytest.raises(ValueError, match="effort"):
+        cdr.joint_state(0, "world", ["a", "b"], [1.0, 2.0], [], [3.0])
 
 
 def test_pose_array_encoder_is_fast():
@@ -578,7 +633,7 @@ def test_tether_arrays_edge_cases(tmp_path):
         pass
     arrays = tether_arrays(empty)
     assert arrays["nodes"].shape == (0, 0, 3)
-    assert arrays["boundary"].shape == (0, 6)
+    assert arrays["boundary"].shape == (0, 8)         # with the winch's two columns
     assert arrays["t"].shape == (0,)
 
     only_nodes = tmp_path / "nodes.mcap"
@@ -597,12 +652,75 @@ def test_tether_arrays_edge_cases(tmp_path):
     with pytest.raises(ValueError, match="Float64MultiArray"):
         tether_arrays(wrong)
 
+    # a winch adds and removes elements: the rows of nodes and tension hold each sample's own
+    # first, NaN after them; a boundary (a fixed set of labels) must not change its length
     changing = tmp_path / "changing.mcap"
     with McapRecorder(changing) as rec:
-        rec.write("/tether/tension", "std_msgs/msg/Float64MultiArray", cdr.float64_multiarray([1.0]), 1)
-        rec.write("/tether/tension", "std_msgs/msg/Float64MultiArray", cdr.float64_multiarray([1.0, 2.0]), 2)
+        for t, n_el in ((1, 2), (2, 4), (3, 3)):
+            xyz = np.column_stack([np.zeros(n_el + 1), np.zeros(n_el + 1), -np.arange(n_el + 1.0)])
+            rec.write("/tether/nodes", "geometry_msgs/msg/PoseArray",
+                      cdr.pose_array(t, "world", xyz), t)
+            rec.write("/tether/tension", "std_msgs/msg/Float64MultiArray",
+                      cdr.float64_multiarray(np.arange(n_el) + 10.0 * t), t)
+            rec.write("/tether/bodies", "std_msgs/msg/Float64MultiArray",
+                      cdr.float64_multiarray([n_el, 0]), t)
+    arrays = tether_arrays(changing)
+    assert arrays["nodes"].shape == (3, 5, 3) and arrays["tension"].shape == (3, 4)
+    np.testing.assert_array_equal(arrays["tension"][0], [10.0, 11.0, np.nan, np.nan])
+    np.testing.assert_array_equal(arrays["tension"][2], [30.0, 31.0, 32.0, np.nan])
+    np.testing.assert_array_equal(arrays["nodes"][2, :4, 2], -np.arange(4.0))
+    assert np.isnan(arrays["nodes"][2, 4]).all() and np.isnan(arrays["nodes"][0, 3:]).all()
+    n_nodes = arrays["bodies"].sum(axis=1).astype(int) + 1
+    assert [np.isfinite(arrays["nodes"][k, :, 2]).sum() for k in range(3)] == list(n_nodes)
+    wider = tmp_path / "wider.mcap"
+    with McapRecorder(wider) as rec:
+        rec.write("/tether/boundary", "std_msgs/msg/Float64MultiArray", cdr.float64_multiarray([1.0]), 1)
+        rec.write("/tether/boundary", "std_msgs/msg/Float64MultiArray", cdr.float64_multiarray([1.0, 2.0]), 2)
     with pytest.raises(ValueError, match="length changed"):
-        tether_arrays(changing)
+        tether_arrays(wider)
+
+
+def test_winch_track_reads_the_drum_and_its_events_back(tmp_path, monkeypatch):
+    """/winch/state (JointState of the joint "winch") and /winch/events ("t kind text") as
+    arrays in log-time order, the same through the numpy fast path and mcap_ros2's decoder;
+    another joint beside it is skipped, a field a joint does not report is NaN, and a
+    recording without a winch gives empty arrays."""
+    path = tmp_path / "winch.mcap"
+    rows = [(k * 10_000_000, 4.0 + 0.005 * k, 0.5, 3.0 + 0.01 * k) for k in range(5)]
+    with McapRecorder(path) as rec:
+        for t, length, speed, tension in reversed(rows):      # written out of time order
+            rec.write("/winch/state", "sensor_msgs/msg/JointState",
+                      cdr.joint_state(t, "world", ["gimbal", "winch"], [0.1, length],
+                                      [0.0, speed], []), t)
+        rec.write("/winch/events", "std_msgs/msg/String",
+                  cdr.string("0.025000 max_speed the command 3 m/s is held to 1 m/s"), 25_000_000)
+        rec.write("/winch/events", "std_msgs/msg/String",
+                  cdr.string("0.015000 max_acceleration ramps at 0.5 m/s^2"), 15_000_000)
+    track = winch_track(path)
+    np.testing.assert_array_equal(track["log_time_ns"], [r[0] for r in rows])
+    np.testing.assert_array_equal(track["length_out"], [r[1] for r in rows])
+    np.testing.assert_array_equal(track["payout_speed"], [r[2] for r in rows])
+    assert np.isnan(track["tension"]).all()                 # effort not given: NaN
+    assert track["events"] == [(0.015, "max_acceleration", "ramps at 0.5 m/s^2"),
+                               (0.025, "max_speed", "the command 3 m/s is held to 1 m/s")]
+    from vbvfe_ros.io import reader as reader_mod
+    monkeypatch.setattr(reader_mod, "_fast_joint_state", lambda data: None)
+    slow = winch_track(path)
+    for key in ("log_time_ns", "length_out", "payout_speed", "tension"):
+        np.testing.assert_array_equal(slow[key], track[key], err_msg=key)
+    assert slow["events"] == track["events"]
+    with pytest.raises(ValueError, match="no joint 'drum'"):
+        winch_track(path, joint="drum")
+    one = tmp_path / "one.mcap"
+    _write_samples(one)
+    track = winch_track(one)
+    assert (list(track["length_out"]), list(track["payout_speed"]), list(track["tension"])) \
+        == ([4.25], [-0.5], [5.125])
+    assert track["events"] == [(12.5, "max_length", "stops at 20 m")]
+    bare = tmp_path / "bare.mcap"
+    with McapRecorder(bare):
+        pass
+    assert winch_track(bare)["length_out"].shape == (0,) and winch_track(bare)["events"] == []
 
 
 def test_tether_arrays_of_truncated_file(tmp_path):

@@ -19,6 +19,7 @@ from .reader import (
     read_messages,
     read_metadata,
     tether_arrays,
+    winch_track,
 )
 from .recorder import DEFAULT_CHUNK_SIZE, McapRecorder, default_compression
 
@@ -37,4 +38,5 @@ __all__ = [
     "supported_types",
     "pose_track",
     "tether_arrays",
+    "winch_track",
 ]

@@ -11,9 +11,11 @@ bytes are always zero (Fast CDR leaves them uninitialised):
   bytes, then NUL;
 * unbounded sequences: ``uint32`` element count, then the elements;
 * ``builtin_interfaces/Time``: ``int32 sec`` and ``uint32 nanosec``;
-* no padding after the last field; a sequence of primitives is aligned
-  even when empty, a sequence of structs only if it has an element (this is
-  what Fast CDR does; decoders accept either).
+* no padding after the last field; a sequence of primitives that ends the
+  message is aligned even when empty (Float64MultiArray: the length Fast CDR
+  reports), a sequence of structs only if it has an element; an empty
+  sequence followed by more fields is not aligned (JointState), which is
+  where Fast CDR, rosbags and mcap_ros2 read the next field.
 
 Each encoder returns ``bytes`` that can be written to an MCAP channel with
 message encoding ``cdr`` or published as a serialized message.  Arrays go
@@ -33,9 +35,11 @@ __all__ = [
     "ENCAPSULATION_HEADER",
     "float64",
     "float64_multiarray",
+    "joint_state",
     "pose_array",
     "pose_stamped",
     "split_stamp",
+    "string",
     "wrench_stamped",
 ]
 
@@ -231,3 +235,52 @@ def float64_multiarray(
 def float64(value: float) -> bytes:
     """CDR bytes of a ``std_msgs/msg/Float64``."""
     return _pack_f64(ENCAPSULATION_HEADER, float(value))
+
+
+def string(text: str) -> bytes:
+    """CDR bytes of a ``std_msgs/msg/String``."""
+    raw = str(text).encode("utf-8")
+    if b"\x00" in raw:
+        raise ValueError("a std_msgs/String must not contain NUL characters")
+    return ENCAPSULATION_HEADER + struct.pack("<I", len(raw) + 1) + raw + b"\x00"
+
+
+def _float64_sequence(buf: bytearray, values: np.ndarray) -> None:
+    """Append a ``float64[]`` at the end of ``buf``: the count aligned to 4, the data to 8.
+    An empty sequence is not aligned: Fast CDR reads the next field right after its count
+    (its serializer pads there, but it reports the padded size, not what it wrote)."""
+    buf += bytes(_align(len(buf) - 4, 4) - (len(buf) - 4))
+    buf += struct.pack("<I", values.size)
+    if values.size:
+        buf += bytes(_align(len(buf) - 4, 8) - (len(buf) - 4))
+        buf += values.astype(_F8, copy=False).tobytes()
+
+
+def joint_state(stamp_ns: int, frame_id: str, names: Sequence[str], position=(),
+                velocity=(), effort=()) -> bytes:
+    """CDR bytes of a ``sensor_msgs/msg/JointState``.
+
+    :param names: the joints' names (``string[] name``).
+    :param position, velocity, effort: 1-D array-likes, each as long as ``names`` or empty
+        (the message's convention for a field a joint does not report).
+    """
+    prefix, _ = _header_layout(frame_id)
+    buf = bytearray(prefix)
+    sec, nanosec = split_stamp(stamp_ns)
+    _pack_stamp(buf, 4, sec, nanosec)
+    names = [str(n) for n in names]
+    buf += bytes(_align(len(buf) - 4, 4) - (len(buf) - 4))
+    buf += struct.pack("<I", len(names))
+    for name in names:
+        raw = name.encode("utf-8")
+        if b"\x00" in raw:
+            raise ValueError("joint names must not contain NUL characters")
+        buf += bytes(_align(len(buf) - 4, 4) - (len(buf) - 4))
+        buf += struct.pack("<I", len(raw) + 1) + raw + b"\x00"
+    for field, values in (("position", position), ("velocity", velocity), ("effort", effort)):
+        arr = np.asarray(values, dtype=_F8).reshape(-1)
+        if arr.size not in (0, len(names)):
+            raise ValueError(f"{field} must have {len(names)} entries (one a joint) or none, "
+                             f"got {arr.size}")
+        _float64_sequence(buf, arr)
+    return bytes(buf)

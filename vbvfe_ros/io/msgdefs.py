@@ -53,7 +53,7 @@ _PRIMITIVE_TYPES = frozenset(
 )
 
 # Verbatim .msg files of ROS 2 Jazzy (builtin_interfaces 2.0.x,
-# std_msgs / geometry_msgs 5.3.x).  A trailing blank of the original
+# std_msgs / geometry_msgs / sensor_msgs 5.3.x).  A trailing blank of the original
 # is written as \x20 so that editors do not strip it.
 MSG_TEXTS: dict[str, str] = {
     "builtin_interfaces/msg/Time": """\
@@ -87,6 +87,14 @@ string frame_id
 # However if you would like to continue using this please use the equivalent in example_msgs.
 
 float64 data
+""",
+    "std_msgs/msg/String": """\
+# This was originally provided as an example message.
+# It is deprecated as of Foxy
+# It is recommended to create your own semantically meaningful message.
+# However if you would like to continue using this please use the equivalent in example_msgs.
+
+string data
 """,
     "std_msgs/msg/MultiArrayDimension": """\
 # This was originally provided as an example message.
@@ -207,6 +215,33 @@ Vector3  torque
 
 std_msgs/Header header
 Wrench wrench
+""",
+    "sensor_msgs/msg/JointState": """\
+# This is a message that holds data to describe the state of a set of torque controlled joints.
+#
+# The state of each joint (revolute or prismatic) is defined by:
+#  * the position of the joint (rad or m),
+#  * the velocity of the joint (rad/s or m/s) and
+#  * the effort that is applied in the joint (Nm or N).
+#
+# Each joint is uniquely identified by its name
+# The header specifies the time at which the joint states were recorded. All the joint states
+# in one message have to be recorded at the same time.
+#
+# This message consists of a multiple arrays, one for each part of the joint state.
+# The goal is to make each of the fields optional. When e.g. your joints have no
+# effort associated with them, you can leave the effort array empty.
+#
+# All arrays in this message should have the same size, or be empty.
+# This is the only way to uniquely associate the joint name with the correct
+# states.
+
+std_msgs/Header header
+
+string[] name
+float64[] position
+float64[] velocity
+float64[] effort
 """,
 }
 

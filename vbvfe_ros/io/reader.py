@@ -31,6 +31,7 @@ __all__ = [
     "read_messages",
     "read_metadata",
     "tether_arrays",
+    "winch_track",
 ]
 
 #: Topics :func:`tether_arrays` reads, by the key of the array they fill.
@@ -42,7 +43,15 @@ TETHER_TOPICS = {
     "bodies": "/tether/bodies",
 }
 
-_BOUNDARY_WIDTH = 6
+#: the winch's state (sensor_msgs/JointState of the joint "winch": length out, payout speed,
+#: the line's tension at the drum) and its clamp events (std_msgs/String "t kind text")
+WINCH_STATE = "/winch/state"
+WINCH_EVENTS = "/winch/events"
+
+_BOUNDARY_WIDTH = 8
+#: the topics whose message length follows the element count, which a winch changes during a
+#: run: their rows are padded with NaN to the longest (the other topics keep one length)
+_VARIABLE = ("nodes", "tension")
 
 
 class TruncatedRecordingWarning(RuntimeWarning):
@@ -270,8 +279,13 @@ def tether_arrays(path: str | os.PathLike) -> dict[str, Any]:
         * ``t`` (n,) seconds (log time / 1e9), ``log_time_ns`` (n,) int64;
         * ``nodes`` (n, n_nodes, 3) from ``/tether/nodes`` (PoseArray positions);
         * ``tension`` (n, n_el) from ``/tether/tension`` (Float64MultiArray);
+          with a winch the node and element counts change during a run: each row holds its
+          sample's nodes (elements) first, padded with NaN to the largest count (``bodies``
+          says how many: N_A + N_B elements, one node more);
         * ``top_force`` (n, 3) from ``/tether/top_force`` (WrenchStamped force);
-        * ``boundary`` (n, 6) from ``/tether/boundary`` (Float64MultiArray);
+        * ``boundary`` (n, 8) from ``/tether/boundary`` (Float64MultiArray): L_A, L_B,
+          alpha, sigma_star, dt, junction_offset, length_out, payout_speed (6 columns in
+          recordings made before the winch);
         * ``bodies`` (n, 2) from ``/tether/bodies``: element counts (N_A, N_B), which change
           when a body vanishes, returns or takes elements (NaN where not recorded);
         * ``boundary_labels`` / ``tension_labels``: the first layout
@@ -310,14 +324,16 @@ def tether_arrays(path: str | os.PathLike) -> dict[str, Any]:
 
     def fill(key: str, default_width: int) -> np.ndarray:
         items = raw.get(key, [])
-        width = items[0][1].shape[0] if items else default_width
+        widths = {row.shape[0] for _, row in items}
+        width = (max(widths) if key in _VARIABLE else items[0][1].shape[0]) if items \
+            else default_width
         out = np.full((n, width), np.nan)
         for t, row in items:
-            if row.shape[0] != width:
+            if row.shape[0] != width and key not in _VARIABLE:
                 raise ValueError(
                     f"{TETHER_TOPICS[key]}: message length changed from {width} to {row.shape[0]}"
                 )
-            out[index[t]] = row
+            out[index[t], :row.shape[0]] = row
         return out
 
     nodes = fill("nodes", 0)
@@ -353,6 +369,80 @@ def pose_track(path: str | os.PathLike, topic: str = "/drone/pose"):
         return np.zeros(0, dtype=np.int64), np.zeros((0, 3))
     return (np.array([r[0] for r in rows], dtype=np.int64), np.array([r[1] for r in rows]))
 
+
+
+def _fast_joint_state(data: bytes):
+    """(names, position, velocity, effort) of the CDR of a sensor_msgs/msg/JointState, or
+    None when the bytes are not little-endian plain CDR."""
+    if not _is_cdr_le(data):
+        return None
+    offset = _align(_after_header(data), 4)
+    (n_names,) = np.frombuffer(data, _U32, 1, 4 + offset)
+    offset += 4
+    names = []
+    for _ in range(int(n_names)):
+        offset = _align(offset, 4)
+        (n_chars,) = np.frombuffer(data, _U32, 1, 4 + offset)
+        names.append(bytes(data[4 + offset + 4: 4 + offset + 3 + int(n_chars)]).decode("utf-8"))
+        offset += 4 + int(n_chars)
+    arrays = []
+    for _ in range(3):
+        offset = _align(offset, 4)
+        (n,) = np.frombuffer(data, _U32, 1, 4 + offset)
+        offset += 4
+        if n == 0:                      # an empty sequence is not aligned (cdr.joint_state)
+            arrays.append(np.zeros(0))
+            continue
+        offset = _align(offset, 8)
+        arrays.append(np.frombuffer(data, _F8, int(n), 4 + offset))
+        offset += 8 * int(n)
+    return (names, *arrays)
+
+
+def parse_event(text: str) -> tuple[float, str, str]:
+    """(t, kind, text) of a /winch/events message's data "t kind text"."""
+    t, kind, words = (text.split(" ", 2) + ["", ""])[:3]
+    return float(t), kind, words
+
+
+def winch_track(path: str | os.PathLike, joint: str = "winch") -> dict[str, Any]:
+    """The drum of a recording: ``/winch/state`` as arrays, one row per message sorted by log
+    time, and the clamp events of ``/winch/events``.
+
+    :returns: dict with ``t`` (n,) s and ``log_time_ns`` (n,), ``length_out`` (m),
+        ``payout_speed`` (m/s, + pays out) and ``tension`` (N, the line's at the drum: the
+        effort) of joint `joint`; ``events``: [(t, kind, text)] in log-time order.  Empty
+        arrays and no events for a recording without them.
+    """
+    factory = DecoderFactory()
+    rows, events = [], []
+    for channel, schema, message in _iter_raw(mcap_file(path), {WINCH_STATE, WINCH_EVENTS}):
+        data = message.data
+        if channel.topic == WINCH_EVENTS:
+            if channel.message_encoding == "cdr" and _is_cdr_le(data):
+                (n_chars,) = np.frombuffer(data, _U32, 1, 4)
+                text = bytes(data[8: 7 + int(n_chars)]).decode("utf-8")
+            else:
+                text = factory.decoder_for(channel.message_encoding, schema)(data).data
+            events.append((message.log_time, parse_event(text)))
+            continue
+        fields = _fast_joint_state(data) if channel.message_encoding == "cdr" else None
+        if fields is None:
+            msg = factory.decoder_for(channel.message_encoding, schema)(data)
+            fields = (list(msg.name), msg.position, msg.velocity, msg.effort)
+        names, position, velocity, effort = fields
+        if joint not in names:
+            raise ValueError(f"{WINCH_STATE}: no joint {joint!r} (names {names})")
+        k = names.index(joint)
+        rows.append((message.log_time, [np.asarray(a, dtype=float)[k] if len(a) else np.nan
+                                        for a in (position, velocity, effort)]))
+    rows.sort(key=lambda r: r[0])
+    events.sort(key=lambda e: e[0])
+    log_time_ns = np.array([r[0] for r in rows], dtype=np.int64)
+    values = np.array([r[1] for r in rows], dtype=float).reshape(-1, 3)
+    return {"t": log_time_ns.astype(float) * 1e-9, "log_time_ns": log_time_ns,
+            "length_out": values[:, 0], "payout_speed": values[:, 1], "tension": values[:, 2],
+            "events": [e for _, e in events]}
 
 
 def mcap_file(path: str | os.PathLike) -> str:
