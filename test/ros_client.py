@@ -86,8 +86,8 @@ def stop(proc, sig=signal.SIGINT, timeout=30):
 
 
 class Client:
-    """Subscribes every output of the node, publishes poses, water levels, currents and
-    winds."""
+    """Subscribes every output of the node, publishes poses, water levels, currents, winds
+    and winch speed commands."""
 
     OUTPUTS = {
         "/tether/nodes": ("geometry_msgs.msg", "PoseArray"),
@@ -97,6 +97,8 @@ class Client:
         "/tether/bodies": ("std_msgs.msg", "Float64MultiArray"),
         "/tether/top_pose": ("geometry_msgs.msg", "PoseStamped"),
         "/tether/markers": ("visualization_msgs.msg", "MarkerArray"),
+        "/winch/state": ("sensor_msgs.msg", "JointState"),
+        "/winch/events": ("std_msgs.msg", "String"),
         "/clock": ("rosgraph_msgs.msg", "Clock"),
         "/diagnostics": ("diagnostic_msgs.msg", "DiagnosticArray"),
     }
@@ -128,6 +130,7 @@ class Client:
         self.water_pub = self.node.create_publisher(Float64, "/water_level", 100)
         self.current_pub = self.node.create_publisher(Vector3Stamped, "/water/current", 100)
         self.wind_pub = self.node.create_publisher(Vector3Stamped, "/wind", 100)
+        self.winch_pub = self.node.create_publisher(Float64, "/winch/speed_cmd", 100)
         self._pose_cls, self._float_cls, self._vector_cls = PoseStamped, Float64, Vector3Stamped
         self._service_clients = {}
 
@@ -143,7 +146,7 @@ class Client:
 
     def publisher(self, topic):
         """A publisher of an input ("/uav1/drone/pose", "/uav1/water_level",
-        "/uav1/water/current", "/uav1/wind")."""
+        "/uav1/water/current", "/uav1/wind", "/uav1/winch/speed_cmd")."""
         cls = (self._pose_cls if topic.endswith("/drone/pose") else
                self._vector_cls if topic.endswith(("/water/current", "/wind")) else
                self._float_cls)
@@ -224,6 +227,10 @@ class Client:
 
     def water(self, level, pub=None):
         (pub or self.water_pub).publish(self._float_cls(data=float(level)))
+
+    def winch(self, speed, pub=None):
+        """A payout speed command (m/s, + pays out) on /winch/speed_cmd."""
+        (pub or self.winch_pub).publish(self._float_cls(data=float(speed)))
 
     def _vector(self, pub, vector, frame_id):
         msg = self._vector_cls()

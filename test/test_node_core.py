@@ -34,6 +34,10 @@ def test_the_shipped_parameter_file_sets_every_parameter_and_is_valid():
     ("publish_rate", 0.0), ("water.level", "high"),
     ("tether.bending", "cubic"), ("method.newton_tol", 0.0), ("method.dimension", 4),
     ("method.dimension", "planar"), ("method.dimension", 2.0), ("method.dimension", True),
+    ("winch.max_speed", 0.0), ("winch.max_speed", 25.0), ("winch.max_acceleration", "fast"),
+    ("winch.min_length", "short"), ("winch.min_length", 0.0), ("winch.min_length", 20.0),
+    ("winch.max_length", 5.0), ("winch.max_length", float("nan")),
+    ("winch.command_timeout", 0.0),
 ])
 def test_a_bad_parameter_is_refused_with_its_name(name, value):
     with pytest.raises(ParameterError) as err:
@@ -69,6 +73,47 @@ def test_the_bending_form_and_newtons_tolerance_reach_the_model():
     tether = Simulation(config.scenario).tether
     assert tether.I[K.I_BENDING] == K.BENDING_CURVATURE
     assert tether.P[K.P_GA_TOL] == 1e-10
+
+
+def test_the_winch_parameters_are_the_drives_limits_and_auto_its_defaults():
+    """winch.* set the drive the node's simulation follows its commands with; auto lengths
+    (and the parameters' defaults) are the drive's own defaults: 0.5 m and 3 x the length
+    out, 2 m/s and 1 m/s^2."""
+    from vbvfe_ros.model import winch
+    from vbvfe_ros.simulation import Simulation
+    config = configure({"winch.max_speed": 1.5, "winch.max_acceleration": 0.25,
+                        "winch.min_length": 1.0, "winch.max_length": 30.0, "tether.length": 8})
+    drive = Simulation(config.scenario).winch
+    assert (drive.max_speed, drive.max_acceleration, drive.min_length, drive.max_length) == \
+        (1.5, 0.25, 1.0, 30.0)
+    drive = Simulation(configure({"tether.length": 8}).scenario).winch
+    assert (drive.max_speed, drive.max_acceleration, drive.min_length, drive.max_length) == \
+        (winch.MAX_SPEED, winch.MAX_ACCELERATION, 0.5, winch.MAX_LENGTH_FACTOR * 8.0)
+
+
+def test_the_scene_of_a_mission_is_what_vbvfe_fly_gives_the_node():
+    """scene_parameters: drone_lowering's scene is the shipped parameter file's (today's
+    mission flies as before); winch_sampling's sets the line out, the top's start, the air
+    and the winch's limits, and every value passes the node's own checks."""
+    from vbvfe_ros.node.params import BY_NAME, scene_parameters
+    from vbvfe_ros.scenario import load_scenario
+    with open(PARAMS_FILE) as f:
+        shipped = yaml.safe_load(f)["/**"]["ros__parameters"]
+    lowering = scene_parameters(load_scenario(os.path.join(HERE, "..", "config", "scenarios",
+                                                           "drone_lowering.yaml")))
+    assert {"tether.length", "top.fixed", "bottom.mass", "water.level"} <= set(lowering)
+    assert not any(name.startswith("method.") for name in lowering)
+    assert {k: v for k, v in lowering.items() if shipped[k] != v} == {}
+    scenario = load_scenario(os.path.join(HERE, "..", "config", "scenarios",
+                                          "winch_sampling.yaml"))
+    sampling = scene_parameters(scenario)
+    assert sampling["tether.length"] == scenario.tether.length
+    assert sampling["top.fixed"] == list(scenario.top.start)
+    for key in ("max_speed", "max_acceleration", "min_length", "max_length"):
+        if getattr(scenario.winch, key) is not None:
+            assert sampling[f"winch.{key}"] == getattr(scenario.winch, key), key
+    assert all(BY_NAME[k].scene for k in sampling)
+    configure({**shipped, **sampling})                  # a scene the node takes
 
 
 def test_integers_are_taken_where_numbers_are_expected():
@@ -499,3 +544,149 @@ def test_vbvfe_replay_hands_the_ros_arguments_after_its_own_to_rclpy():
     assert split_ros_args(["bag", "--lockstep", "--ros-args", "-r", "__ns:=/uav1"]) == (
         ["bag", "--lockstep"], ["--ros-args", "-r", "__ns:=/uav1"])
     assert split_ros_args(["bag", "--rate", "2"]) == (["bag", "--rate", "2"], [])
+
+
+# --- the winch ----------------------------------------------------------------------------
+#: the drone 8 m above the water with 4 m of line out: the payload hangs in air, 4 m above it
+WINCH_SCENE = {"top.fixed": [0.0, 0.0, 8.0], "tether.length": 4.0, "publish_rate": 50.0,
+               "winch.max_speed": 1.0, "winch.max_acceleration": 0.5}
+
+
+def _winch_core(**over):
+    """(core, messages {topic: [(t, bytes)]} in emit order, logs) of WINCH_SCENE."""
+    return _recording_core(**{**WINCH_SCENE, **over})
+
+
+def _winch_states(messages):
+    """(t, length out, payout speed, tension at the drum) of the /winch/state messages."""
+    from vbvfe_ros.io.reader import _fast_joint_state
+    rows = []
+    for t, data in messages["/winch/state"]:
+        names, position, velocity, effort = _fast_joint_state(data)
+        assert names == ["winch"]
+        rows.append((t, position[0], velocity[0], effort[0]))
+    return tuple(np.array(c) for c in zip(*rows))
+
+
+def _events(messages):
+    """[(log time, (t, kind, text))] of the /winch/events messages, in emit order."""
+    from vbvfe_ros.io.reader import parse_event
+    return [(t, parse_event(data[8:-1].decode())) for t, data in messages["/winch/events"]]
+
+
+def test_a_speed_command_pays_the_line_out_ramping_at_the_drives_acceleration():
+    """0.8 m/s from t = 0.2 s (max_acceleration 0.5 m/s^2): /winch/state's speed ramps at
+    exactly 0.5 m/s^2 to 0.8 m/s and its length is the integral; the payload goes down with
+    the line; the effort is the pull of the line at the drum (the payload's and the line's
+    weight at constant speed), the tension sim.winch_state says."""
+    core, messages, logs = _winch_core()
+    core.run_until(0.2)
+    assert core.on_winch_command(0.8) is None
+    core.run_until(3.2)
+    t, length, speed, tension = _winch_states(messages)
+    assert len(t) == 161 and np.all(np.diff(t) > 0)
+    ramp = np.clip(0.5 * (t - 0.2), 0.0, 0.8)
+    assert np.abs(speed - ramp).max() < 1e-9, np.abs(speed - ramp).max()
+    assert np.all(np.abs(np.diff(speed) / np.diff(t)) <= 0.5 * (1 + 1e-9))
+    integral = 4.0 + np.where(t < 1.8, 0.25 * np.clip(t - 0.2, 0.0, None) ** 2,
+                              0.64 + 0.8 * (t - 1.8))
+    assert np.abs(length - integral).max() < 1e-9
+    assert length[-1] == pytest.approx(5.76, abs=1e-9)
+    assert core.sim.winch_state()[:2] == pytest.approx((length[-1], speed[-1]), abs=1e-12)
+    assert tension[-1] == core.sim.winch_state()[2]
+    # the payload (the last node) hangs the length out (and its 3 cm of stretch) below
+    bottom = core.last.positions[0, core.last.n_nodes_of(0) - 1]
+    assert bottom[-1] == pytest.approx(8.0 - 5.76 - 0.03, abs=0.03), bottom
+    area = math.pi * 1e-6 / 4
+    weight = 9.81 * (0.5 + 1780.0 * area * length[t > 2.2])
+    assert np.mean(tension[t > 2.2] / weight) == pytest.approx(1.0, abs=0.01)
+    assert core.finite_outputs() and core.counts["winch_command.accepted"] == 1
+
+
+def test_bad_winch_commands_are_rejected_counted_logged_once_and_the_drum_goes_on():
+    """NaN, ±inf and speeds beyond 20 m/s are rejected, counted by kind and logged once a
+    kind; the drum keeps following the last command accepted and the simulation goes on."""
+    core, messages, logs = _winch_core()
+    core.run_until(0.2)
+    assert core.on_winch_command(-0.4) is None
+    nan, inf = float("nan"), float("inf")
+    for bad, reason in ((nan, "non_finite"), (inf, "non_finite"), (-inf, "non_finite"),
+                        (25.0, "absurd"), (-20.5, "absurd"), (nan, "non_finite")):
+        assert core.on_winch_command(bad) == reason, bad
+        core.run_until(core.sim.t + 0.1)
+    core.run_until(3.0)
+    values = core.status_values()[0]
+    assert values["input.winch_command.non_finite"] == "4"
+    assert values["input.winch_command.absurd"] == "2"
+    assert values["input.winch_command.accepted"] == "1"
+    assert values["winch_command"] == "-0.4"
+    rejected = [text for _, text in logs if "winch_command" in text and "rejected" in text]
+    assert len(rejected) == 2 and "20 m/s" in rejected[1], rejected
+    t, length, speed, _ = _winch_states(messages)
+    assert speed[-1] == pytest.approx(-0.4, abs=1e-12)           # still reeling in
+    assert length[-1] < 4.0 - 0.4 * 2.0
+    assert core.finite_outputs() and core.sim.status == "ok" and core.sim.t == pytest.approx(3.0)
+
+
+def test_a_silent_commander_holds_the_drum():
+    """Commands of 0.8 m/s every 0.1 s until t = 1 s, then none: after winch.command_timeout
+    (0.5 s) the command is 0 (warned once, counted), the drum brakes at max_acceleration and
+    holds its length; a command again is taken ("input is back")."""
+    core, messages, logs = _winch_core()
+    for k in range(2, 11):
+        core.run_until(0.1 * k)
+        assert core.on_winch_command(0.8) is None
+    core.run_until(4.0)
+    t, length, speed, _ = _winch_states(messages)
+    peak = t[np.argmax(speed)]
+    assert 1.5 <= peak <= 1.5 + 0.02 + 1e-9, peak             # at the sample after 1.5 s
+    v_peak = speed.max()
+    assert v_peak == pytest.approx(0.5 * (peak - 0.2), abs=1e-9)
+    braking = (t > peak) & (t < peak + v_peak / 0.5)
+    assert np.allclose(speed[braking], v_peak - 0.5 * (t[braking] - peak), atol=1e-9)
+    still = t >= peak + v_peak / 0.5
+    assert still.sum() > 20 and np.all(speed[still] == 0.0)
+    assert np.ptp(length[still]) < 1e-12
+    warned = [text for level, text in logs if "holding the drum" in text]
+    assert len(warned) == 1 and "0.5 s" in warned[0], logs
+    assert core.status_values()[0]["input.winch_command.silent"] == "1"
+    assert core.status_values()[0]["winch_command"] == "0"
+    assert core.on_winch_command(-0.2) is None
+    core.run_until(5.0)
+    assert any("input is back" in text for _, text in logs)
+    assert _winch_states(messages)[2][-1] == pytest.approx(-0.2, abs=1e-12)
+
+
+def test_the_drives_clamps_go_out_on_winch_events_once_each_in_time():
+    """3 m/s against max_speed 1 m/s: a max_speed and a max_acceleration event, each
+    "t kind text" once, logged at its own time and emitted before the first sample at or
+    after it; reeling in at 1 m/s against min_length 3 m: the drum brakes to stop at exactly
+    3 m (a min_length event); every clamp is counted in /diagnostics."""
+    core, messages, logs = _winch_core(**{"winch.min_length": 3.0})
+    order = []
+    emit = core.emit
+    core.emit = lambda topic, type_name, data, t: (order.append((topic, t)),
+                                                   emit(topic, type_name, data, t))
+    core.run_until(0.2)
+    assert core.on_winch_command(3.0) is None         # at 1 m/s from 2.2 s, 5.8 m out at 3 s
+    core.run_until(3.0)
+    assert core.on_winch_command(-1.0) is None        # back through 0 at 5 s; braking from
+    core.run_until(12.0)                              # 4 m at 8.8 s, at rest on 3 m at 10.8 s
+    events = _events(messages)
+    kinds = [kind for _, (_, kind, _) in events]
+    assert kinds.count("max_speed") >= 1 and kinds.count("min_length") == 1, events
+    assert "max_acceleration" in kinds
+    assert len(set(e for _, e in events)) == len(events)                 # each once
+    for log_t, (t_event, kind, text) in events:
+        assert log_t == t_event and text
+        k = order.index(("/winch/events", log_t))
+        nxt = next(t for topic, t in order[k:] if topic == "/winch/state")
+        prev = [t for topic, t in order[:k] if topic == "/winch/state"]
+        assert nxt >= t_event - 1e-9 and (not prev or prev[-1] < t_event + 1e-9)
+    t, length, speed, _ = _winch_states(messages)
+    assert np.abs(speed).max() == pytest.approx(1.0, abs=1e-12)
+    assert length[-1] == pytest.approx(3.0, abs=1e-9) and speed[-1] == 0.0
+    values = core.status_values()[0]
+    assert int(values["winch.clamps.min_length"]) == 1
+    assert int(values["winch.clamps.max_speed"]) == kinds.count("max_speed")
+    assert len([text for _, text in logs if "clamp acts" in text]) == len(set(kinds))

@@ -164,6 +164,19 @@ def test_every_parameter_is_described_with_its_range_and_only_the_live_ones_can_
     assert "unstretched tether length" in d["tether.length"].description
     e = d["method.elements"].integer_range[0]
     assert (e.from_value, e.to_value) == (1, 10000)
+    w = client.describe_parameters(["winch.max_speed", "winch.min_length",
+                                    "winch.command_timeout"])
+    assert w["winch.max_speed"].read_only and w["winch.min_length"].read_only
+    assert not w["winch.command_timeout"].read_only
+    r = w["winch.max_speed"].floating_point_range[0]
+    assert (r.from_value, r.to_value) == (1e-6, 20.0)
+    assert "or auto" in w["winch.min_length"].additional_constraints
+    (result,) = client.set_parameters({"winch.max_speed": 1.0})
+    assert not result.successful and "winch.max_speed" in result.reason
+    (result,) = client.set_parameters({"winch.command_timeout": 2})
+    assert result.successful, result.reason
+    assert client.get_parameters(["winch.command_timeout", "winch.max_speed"]) == {
+        "winch.command_timeout": 2, "winch.max_speed": 2.0}
 
 
 def test_a_refused_change_keeps_the_old_value_and_an_accepted_publish_rate_changes_the_rate(

@@ -1,5 +1,6 @@
 """sim_node over real DDS: another process (this one) publishes inputs and reads every output.
 Each test has its own ROS_DOMAIN_ID; discovery is localhost only."""
+import math
 import os
 import re
 import shutil
@@ -86,12 +87,18 @@ def test_hover_pose_and_water_level_settle_to_the_static_pull_and_every_topic_ar
     assert np.ptp(late) / expected < 0.1, np.ptp(late)
     top = client.received["/tether/top_pose"][-1].pose.position
     assert abs(top.z - 4.5) < 1e-3
-    for topic in Client.OUTPUTS:
+    for topic in set(Client.OUTPUTS) - {"/winch/events"}:      # (no command: no clamp)
         assert client.received[topic], f"nothing on {topic}"
     nodes = client.received["/tether/nodes"][-1]
     assert len(nodes.poses) == 41 and nodes.header.frame_id == "world"
     assert len(client.received["/tether/tension"][-1].data) == 40
-    la, lb, alpha, sigma, dt, offset = client.received["/tether/boundary"][-1].data
+    la, lb, alpha, sigma, dt, offset, length_out, speed = \
+        client.received["/tether/boundary"][-1].data
+    assert (length_out, speed) == (10.0, 0.0)      # no winch command: the drum at rest
+    state = client.received["/winch/state"][-1]
+    assert (list(state.name), list(state.position), list(state.velocity)) == \
+        (["winch"], [10.0], [0.0])
+    assert state.effort[0] == pytest.approx(expected, rel=0.05)    # the line's pull at the top
     assert la == pytest.approx(4.5, abs=0.02) and la + lb == pytest.approx(10.0)
     assert abs(offset) < 1e-3                  # the junction on the water line, as published
     markers = client.received["/tether/markers"][-1].markers
@@ -218,7 +225,8 @@ def test_sigint_finishes_the_recording_and_rosbags_reads_every_topic(session, tm
     taken = received()
     assert stop(proc, signal.SIGINT) == 0
     counts = _read_bag(bag)
-    expected = set(Client.OUTPUTS) | {"/drone/pose", "/water_level"}
+    # (no winch command: the drum at rest never clamps, /winch/events stays empty)
+    expected = set(Client.OUTPUTS) - {"/winch/events"} | {"/drone/pose", "/water_level"}
     assert set(counts) == expected, counts
     # every input the node took is in the bag, byte for byte as received
     assert counts["/drone/pose"] == taken["pose"], (counts, taken)
@@ -505,6 +513,194 @@ def test_lowering_the_drone_into_the_water_makes_body_b_appear(session):
     junction = [m for m in client.received["/tether/markers"][-1].markers if m.id == 2][0]
     assert junction.action == 0 and abs(junction.pose.position.z) < 0.01
     assert np.isfinite(_force_z(client.received["/tether/top_force"])).all()
+
+
+# --- the winch ----------------------------------------------------------------------------
+#: the drone 8 m above the water with 4 m of line out (the payload in air, 4 m above it)
+WINCH = {"top.fixed": [0.0, 0.0, 8.0], "tether.length": 4.0, "winch.max_speed": 1.0,
+         "winch.max_acceleration": 0.5}
+
+
+def test_winch_commands_over_dds_pay_out_bad_ones_are_counted_and_silence_holds_the_drum(
+        session, tmp_path):
+    """winch/speed_cmd at 0.6 m/s: /winch/state (JointState "winch") ramps at no more than
+    max_acceleration to 0.6 m/s and its length grows; NaN and 30 m/s are rejected and
+    counted; the commander falls silent: after winch.command_timeout the drum stops and
+    holds.  The recording holds every command as received (the rejected ones too),
+    /winch/state for every sample and the clamps as /winch/events, and rosbags reads them."""
+    from pathlib import Path
+
+    from rosbags.highlevel import AnyReader
+    _, client, start = session
+    bag = tmp_path / "winch"
+    proc = start({**WINCH, "real_time_factor": 1.0, "record": str(bag),
+                  "diagnostics_rate": 10.0, "winch.command_timeout": 0.5})
+    assert client.deliver(lambda: client.winch(0.6),
+                          lambda: _counts(client).get("winch_command.accepted", 0) >= 1, 30.0)
+    client.winch(float("nan"))
+    client.winch(30.0)
+    end = time.monotonic() + 60.0                 # commands at ~20 Hz until the drum is at 0.6
+    while time.monotonic() < end and not (
+            client.received["/winch/state"]
+            and client.received["/winch/state"][-1].velocity[0] == pytest.approx(0.6)):
+        client.winch(0.6)
+        client.spin(0.05)
+    counts = _counts(client)
+    assert counts["winch_command.non_finite"] == 1 and counts["winch_command.absurd"] == 1
+    # silence: the command is set to 0 and the drum brakes to rest at 0.5 m/s^2 (1.2 s)
+    assert client.spin_until(lambda: _counts(client)["winch_command.silent"] == 1 and
+                             client.received["/winch/state"][-1].velocity[0] == 0.0, 60.0), \
+        _counts(client)
+    t_rest = _time(client.received["/winch/state"][-1].header)
+    assert client.spin_until(lambda: client.sim_time() > t_rest + 1.0, 30.0)
+    states = client.received["/winch/state"]
+    assert {tuple(m.name) for m in states} == {("winch",)}
+    t = np.array([_time(m.header) for m in states])
+    length = np.array([m.position[0] for m in states])
+    speed = np.array([m.velocity[0] for m in states])
+    assert np.all(np.abs(np.diff(speed)) <= 0.5 * np.diff(t) + 1e-9)     # within the drive's
+    assert speed.max() == pytest.approx(0.6, abs=1e-12) and speed.min() >= 0.0
+    assert length[-1] > 4.0 + 0.6 and np.all(np.diff(length) >= -1e-12)
+    held = t > t_rest
+    assert held.sum() > 10 and np.ptp(length[held]) < 1e-12 and np.all(speed[held] == 0.0)
+    assert [e.data.split(" ", 2)[1] for e in client.received["/winch/events"]].count(
+        "max_acceleration") >= 1
+    diag = client.diagnostics()
+    assert diag["winch_command"] == "0" and diag["internal_errors"] == "0"
+    assert float(diag["winch_length_out"]) == pytest.approx(length[-1], abs=1e-5)
+    received = sum(v for k, v in _counts(client).items()
+                   if k.startswith("winch_command.") and k != "winch_command.silent")
+    assert stop(proc, signal.SIGINT) == 0
+    seen = {}
+    with AnyReader([Path(bag)]) as reader:
+        for con, log_ns, raw in reader.messages():
+            seen.setdefault(con.topic, []).append((log_ns, reader.deserialize(raw, con.msgtype)))
+    commands = [m.data for _, m in seen["/winch/speed_cmd"]]
+    assert len(commands) == received                      # every one, as received
+    assert 30.0 in commands and any(math.isnan(c) for c in commands)
+    assert len(seen["/winch/state"]) == len(seen["/tether/nodes"])
+    recorded = np.array([m.position[0] for _, m in seen["/winch/state"]])
+    assert np.all(np.diff(recorded) >= -1e-12) and recorded[-1] == pytest.approx(length[-1])
+    for log_ns, event in seen["/winch/events"]:
+        t_event, kind, text = event.data.split(" ", 2)
+        assert log_ns == round(float(t_event) * 1e9) and kind in (
+            "max_speed", "max_acceleration", "min_length", "max_length") and text
+
+
+WINCH_MISSION = """\
+duration: 3.0
+tether: {length: 4.0, diameter: 0.001, density: 1780.0, youngs_modulus: 1.3e9}
+top:
+  trajectory: [[0, 0, 0, 8.0], [3, 0.3, 0, 8.0]]
+bottom: {type: payload, mass: 0.5, volume: 2.0e-4, drag_area: 0.005, drag_coefficient: 1.0}
+initial: {shape: equilibrium}
+water: {level: 0.0}
+winch:
+  speed: [[0, 0], [0.5, 0], [0.7, 0.8], [1.8, 0.8], [2.0, -0.5]]
+  max_speed: 1.0
+  max_acceleration: 2.0
+method: {formulation: vb-vfe, elements: [20, 20], alpha: track, dt: auto}
+output: {rate: 100}
+"""
+
+
+def test_a_lockstep_replay_sends_the_winch_commands_back_and_the_drum_repeats(tmp_path):
+    """mission_node flies a winch.speed table (it sends winch/speed_cmd before each pose) to a
+    node in lockstep (recording A); vbvfe-replay sends A's inputs, the speed commands among
+    them, to a fresh node (recording B): the same commands reach it, and /winch/state,
+    /winch/events and the tether topics repeat A's byte for byte."""
+    from vbvfe_ros.io.reader import raw_messages, winch_track
+    mission = tmp_path / "mission.yaml"
+    mission.write_text(WINCH_MISSION)
+    lockstep = {**WINCH, "winch.max_acceleration": 2.0, "lockstep": True,
+                "real_time_factor": 0.0}
+    bags = []
+    for name in ("a", "b"):
+        domain = new_domain()
+        bag = tmp_path / name
+        node = start_node(domain, {**lockstep, "record": str(bag)},
+                          log=str(tmp_path / f"{name}.log"))
+        if name == "a":
+            done = _run([executable("mission_node"), "--ros-args", "-p", f"scenario:={mission}",
+                         "-p", "linger:=0.5"], domain)
+        else:
+            done = _run([executable("vbvfe-replay"), str(bags[0]), "--lockstep"], domain)
+        assert done.returncode == 0, done.stdout + done.stderr
+        assert stop(node) == 0
+        bags.append(bag)
+    inputs = ["/drone/pose", "/water_level", "/winch/speed_cmd"]
+    inputs_a, inputs_b = raw_messages(bags[0], inputs), raw_messages(bags[1], inputs)
+    assert [m[1:] for m in inputs_a] == [m[1:] for m in inputs_b]
+    commands = [m for m in inputs_a if m[1] == "/winch/speed_cmd"]
+    assert len(commands) > 300                            # one a sample, 3.5 s at 100 Hz
+    outputs = ["/tether/nodes", "/tether/tension", "/tether/boundary", "/winch/state",
+               "/winch/events"]
+    a, b = (raw_messages(bag, outputs) for bag in bags)
+    assert len(a) > 4 * 300
+    assert a == b[:len(a)]                                # B may have run on a sample further
+    track = winch_track(bags[0])
+    # the table's 0.8 m/s (reached at 2 m/s^2), then -0.5 m/s: out and in again
+    assert track["payout_speed"].max() == pytest.approx(0.8, abs=1e-9)
+    assert track["payout_speed"][-1] == pytest.approx(-0.5, abs=1e-9)
+    assert track["length_out"].max() > 4.0 + 0.8
+    assert {kind for _, kind, _ in track["events"]} >= {"max_acceleration"}
+
+
+WET_MISSION = """\
+duration: 12.0
+tether: {length: 3.0, diameter: 0.001, density: 1780.0, youngs_modulus: 1.3e9}
+top:
+  trajectory: [[0, 0, 0, 4.0], [12, 0.5, 0, 4.0]]
+bottom: {type: payload, mass: 0.5, volume: 2.0e-4, drag_area: 0.005, drag_coefficient: 1.0}
+initial: {shape: equilibrium}
+water: {level: 0.0}
+winch:
+  speed: [[0, 0], [1.0, 0], [1.5, 0.5], [4.5, 0.5], [5.0, 0], [7.0, 0], [7.5, -0.5],
+          [10.5, -0.5], [11.0, 0]]
+  max_speed: 1.0
+  max_acceleration: 1.0
+method: {formulation: vb-vfe, elements: [20, 20], alpha: track, dt: auto}
+output: {rate: 100}
+"""
+
+
+def test_vbvfe_fly_flies_a_winch_mission_and_says_the_peak_tension_and_when_it_was_wet(
+        tmp_path):
+    """vbvfe-fly on a winch mission: the drone holds 4 m over the water with 3 m of line out
+    (the sampler 1 m above the water); the winch lowers it 1.75 m, holds, and reels it back.
+    The node gets the mission's scene (3 m of line, the winch's limits) over its parameter
+    file; the printout gives the peak tension at the drum and the wet span, which is when
+    the drum's length out (plus the line's stretch) exceeds the 4 m down to the water."""
+    from vbvfe_ros.model.winch import profile_at
+    mission = tmp_path / "wet.yaml"
+    mission.write_text(WET_MISSION)
+    out = tmp_path / "flight"
+    domain = new_domain()
+    done = subprocess.run([executable("vbvfe-fly"), "--scenario", str(mission), "--out",
+                           str(out), "--domain-id", str(domain)], env=node_env(domain),
+                          capture_output=True, text=True, timeout=900)
+    assert done.returncode == 0, done.stdout + done.stderr
+    m = re.search(r"^line: peak tension (\d+\.\d+) N at t = (\d+\.\d+) s, length out "
+                  r"(\d+\.\d+)-(\d+\.\d+) m.*\|  sampler wet: (\d+\.\d+)-(\d+\.\d+) s",
+                  done.stdout, re.M)
+    assert m, done.stdout + done.stderr
+    peak, _, shortest, longest, wet0, wet1 = map(float, m.groups())
+    assert (shortest, longest) == (3.0, 4.75)
+    # at least the payload's and the line's weight in air (4.95 N); the braking of the drum
+    # (1 m/s^2 on 0.5 kg) rings on top of it
+    assert 4.9 < peak < 7.0
+    # when the length out passes 4 m plus the stretch (EA = 1021 N, ~5 N: 2 cm)
+    from vbvfe_ros.scenario import load_scenario
+    from vbvfe_ros.scene import winch_plan
+    rows, _ = winch_plan(load_scenario(mission))
+    t = np.linspace(0.0, 12.0, 120001)
+    deep = profile_at(rows, t)[0] > 4.0 - 0.02
+    assert wet0 == pytest.approx(t[deep][0], abs=0.1) and wet1 == pytest.approx(t[deep][-1],
+                                                                                  abs=0.1)
+    from vbvfe_ros.node.fly import summarize
+    s = summarize(out)
+    assert s["wet_spans"] == [(pytest.approx(wet0, abs=0.006), pytest.approx(wet1, abs=0.006))]
+    assert s["finite"] and s["t_end"] > 12.0
 
 
 # --- names, namespaces and frames ---------------------------------------------------------

@@ -26,7 +26,8 @@ TOPICS = {"/tether/nodes": "geometry_msgs/msg/PoseArray",
           "/tether/top_force": "geometry_msgs/msg/WrenchStamped",
           "/tether/boundary": "std_msgs/msg/Float64MultiArray",
           "/tether/bodies": "std_msgs/msg/Float64MultiArray",
-          "/tether/top_pose": "geometry_msgs/msg/PoseStamped"}      # the top as applied
+          "/tether/top_pose": "geometry_msgs/msg/PoseStamped",      # the top as applied
+          "/winch/state": "sensor_msgs/msg/JointState"}             # the drum (locked here)
 
 
 @pytest.fixture(scope="module")
@@ -64,9 +65,14 @@ def test_every_topic_decodes_with_rosbags_and_has_one_message_per_sample(recordi
     assert abs(np.linalg.norm(r[-1]) - 10.0) < 1e-2
     boundary = seen["/tether/boundary"][-1][1]
     assert ([d.label for d in boundary.layout.dim]
-            == ["L_A,L_B,alpha,sigma_star,dt,junction_offset"])
-    la, lb, alpha, sigma, dt, offset = boundary.data
+            == ["L_A,L_B,alpha,sigma_star,dt,junction_offset,length_out,payout_speed"])
+    la, lb, alpha, sigma, dt, offset, length_out, payout_speed = boundary.data
     assert offset == 0.0                         # no water: the model's media do not part
+    assert (length_out, payout_speed) == (10.0, 0.0)       # no winch: the drum locked
+    for _, state in seen["/winch/state"]:
+        assert list(state.name) == ["winch"]
+        assert (list(state.position), list(state.velocity)) == ([10.0], [0.0])
+    assert "/winch/events" not in seen                     # a locked drum never clamps
     assert la == pytest.approx(5.0 + 0.2 * 0.05) and lb == pytest.approx(5.0 - 0.2 * 0.05)
     assert alpha == 0.2
     # Eq. (26) with the shorter body B: σ* = α_s² t / (√(L g) L_s)

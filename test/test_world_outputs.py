@@ -52,9 +52,10 @@ def _fake_samples(top, direction, n_samples=11, n_el=8, length=10.0):
     tension = 0.1 + 0.01 * np.arange(n_el)[None, :] + 0.02 * t[:, None]
     top_force = 10.0 * (positions[:, 0, :] - positions[:, 1, :])
     top_force[:, -1] += 0.1 * t
-    boundary = np.zeros((n_samples, 6))
+    boundary = np.zeros((n_samples, len(Samples.BOUNDARY_LABELS)))
     boundary[:, 0], boundary[:, 1], boundary[:, 4] = 5.0, 5.0, 1e-5
     boundary[:, 5] = positions[:, n_el // 2, -1]       # the junction's height above z = 0
+    boundary[:, 6] = length                            # the drum locked: its length out, at 0
     bodies = np.tile([4, 4], (n_samples, 1))
     return Samples(t, positions, gradients, tension, top_force, boundary, bodies)
 
@@ -118,6 +119,49 @@ def test_a_planar_sample_is_the_spatial_one_with_y_0(tmp_path):
     quat = [np.array([[p.orientation.x, p.orientation.y, p.orientation.z, p.orientation.w]
                       for p in m.poses]) for m in (ma, mb)]
     assert quat[0].tobytes() == quat[1].tobytes()
+
+
+def test_a_winchs_padded_samples_go_out_with_their_own_nodes_and_the_drum(tmp_path):
+    """One call's samples of a winch run are padded to the largest node count with NaN
+    (Samples.n_nodes_of): each sample goes out with its own nodes and elements only, and
+    /winch/state says its length out (the boundary's length_out), payout speed and the
+    tension of its top element (the line's pull at the drum; 0 if it would push)."""
+    from rosbags import highlevel, typesys
+    scenario = load_scenario(MODEL1)
+    samples = _fake_samples(np.array([1.0, 0.0, 4.0]), [0.5, 0.0, -math.sqrt(3) / 2])
+    n = len(samples.t)
+    counts = np.array([8, 8, 7, 7, 6, 6, 6, 7, 8, 8, 8])[:n]           # elements of each
+    for k, n_el in enumerate(counts):
+        samples.positions[k, n_el + 1:] = samples.gradients[k, n_el + 1:] = np.nan
+        samples.tension[k, n_el:] = np.nan
+        samples.bodies[k] = (n_el - n_el // 2, n_el // 2)
+        samples.boundary[k, 6:8] = 10.0 - 0.1 * k, -0.5 * (k > 0)
+    samples.tension[3, 0] = -0.2                        # a top element in compression
+    assert [samples.n_nodes_of(k) for k in range(n)] == list(counts + 1)
+    path = tmp_path / "winch.mcap"
+    _record(path, scenario, samples, np.array([1.0, 0.0, 4.0]))
+    store = typesys.get_typestore(typesys.Stores.ROS2_JAZZY)
+    seen = {}
+    with highlevel.AnyReader([path], default_typestore=store) as reader:
+        for conn, _, raw in reader.messages():
+            seen.setdefault(conn.topic, []).append(reader.deserialize(raw, conn.msgtype))
+    for k, n_el in enumerate(counts):
+        poses = seen["/tether/nodes"][k].poses
+        assert len(poses) == n_el + 1 and len(seen["/tether/tension"][k].data) == n_el
+        got = np.array([[p.position.x, p.position.y, p.position.z] for p in poses])
+        assert np.array_equal(got, samples.positions[k, :n_el + 1])
+        state = seen["/winch/state"][k]
+        assert list(state.name) == ["winch"] and state.header.frame_id == "world"
+        assert (state.header.stamp.sec, state.header.stamp.nanosec) == (0, round(k * 1e7))
+        assert list(state.position) == [10.0 - 0.1 * k]
+        assert list(state.velocity) == [-0.5 * (k > 0)]
+        assert list(state.effort) == [max(samples.tension[k, 0], 0.0)]
+    assert list(seen["/winch/state"][3].effort) == [0.0]
+    arr = tether_arrays(path)
+    assert arr["nodes"].shape == (n, 9, 3)
+    assert [int(np.isfinite(arr["nodes"][k, :, 0]).sum()) for k in range(n)] == list(counts + 1)
+    assert arr["boundary_labels"] == list(Samples.BOUNDARY_LABELS)
+    assert list(arr["boundary"][:, 6]) == [10.0 - 0.1 * k for k in range(n)]
 
 
 def test_the_pilots_view_of_a_spatial_recording(spatial_recording):

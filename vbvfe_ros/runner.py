@@ -1,6 +1,7 @@
 """vbvfe-sim: the headless runner.  Reads a scenario file, steps the model and writes the tether
-topics to an MCAP file (ROS 2 profile), the same topics the live node publishes, in world
-coordinates whichever model runs the scene (planar or spatial: outputs, embedding)."""
+and winch topics to an MCAP file (ROS 2 profile), the same topics the live node publishes, in
+world coordinates whichever model runs the scene (planar or spatial: outputs, embedding):
+/winch/state at every sample, and each clamp of the drive on /winch/events at its time."""
 import argparse
 import contextlib
 import json
@@ -12,7 +13,7 @@ import numpy as np
 
 from . import __version__
 from .io import McapRecorder
-from .outputs import sample_messages
+from .outputs import WinchEvents, sample_messages
 from .scenario import ScenarioError, load_scenario
 from .scene import model_dimension
 from .simulation import Simulation
@@ -78,8 +79,14 @@ def run_scenario(scenario, out, progress=None, stop=None):
         rec.add_metadata("scenario", {"yaml": json.dumps(scenario.to_dict()),
                                       "source": str(scenario.source)})
 
+        events = WinchEvents()
+
         def record(samples):
             for k in range(len(samples)):
+                # the clamps that began since the last sample go first: the file in time order
+                for t_event, _, (topic, type_name, data) in events.due(sim.winch_events,
+                                                                        samples.t[k]):
+                    rec.write(topic, type_name, data, int(round(t_event * 1e9)))
                 top, _, _ = sim.top_motion(samples.t[k])
                 log_ns = int(round(samples.t[k] * 1e9))
                 for topic, type_name, data in sample_messages(samples, k, top):

@@ -5,6 +5,12 @@ inputs and the time to step to; it calls ``emit(topic, type, cdr_bytes, t)`` for
 message of every sample (the node publishes and records them).  Between samples it takes the
 live parameters (``set_publish_rate``, ``set_input_limits``, ``set_media``).
 
+The winch's speed command (m/s, + pays out) is checked like the other inputs and handed to the
+drive (``Simulation.set_winch_command``) at once; a commander silent for
+``winch.command_timeout`` s has its command set to 0, so that the drum stops within its limits.
+The drive's clamps go out on /winch/events, each once, before the first sample at or after
+its time.
+
 Inputs come in world coordinates (x, y, z); the model takes them in its own (embedding): the
 planar model's (x, z) or the spatial one's (x, y, z).  With ``method.dimension: auto`` a planar
 start goes on in the spatial model from the first input that leaves the x–z plane (``lift``);
@@ -19,11 +25,13 @@ import numpy as np
 from ..embedding import OUT_OF_PLANE, model_point, to_model, vertical
 from ..model import _kernels as K
 from ..model.tether import _mass_structures
-from ..outputs import TOP_POSE, sample_messages
+from ..model.winch import KINDS as WINCH_CLAMPS
+from ..outputs import TOP_POSE, WinchEvents, sample_messages
 from ..scenario import MAX_CURRENT, MAX_WIND
 from ..simulation import Simulation
-from .inputs import (CURRENT_REASONS, POSE_REASONS, WATER_REASONS, WIND_REASONS, PoseGate,
-                     TopFilter, VectorGate, WaterGate)
+from .inputs import (ABSURD_WINCH_SPEED, CURRENT_REASONS, POSE_REASONS, WATER_REASONS,
+                     WINCH_REASONS, WIND_REASONS, PoseGate, TopFilter, VectorGate, WaterGate,
+                     WinchCommandGate)
 from .messages import clock_cdr
 
 CLOCK = ("/clock", "rosgraph_msgs/msg/Clock")
@@ -80,6 +88,13 @@ class SimCore:
         self.current_gate = VectorGate(MAX_CURRENT, config["frame_id"])
         self.wind_gate = VectorGate(MAX_WIND, config["frame_id"])
         self.current = self.wind = None              # the world vectors applied (None: still)
+        self.winch_gate = WinchCommandGate(config["winch.command_timeout"])
+        #: the payout speed command in effect (m/s); None: none came yet (the drum at rest)
+        self.winch_command = None
+        self._winch_silent = False
+        self._winch_events = WinchEvents()
+        #: the drive's clamps that went out on /winch/events, by kind
+        self.clamps = {}
         self.lifted_at = None                        # when a planar start went spatial
         self.attach_offset = np.array(config["attach_offset"], dtype=float)
         self.period = 1.0 / config["publish_rate"]
@@ -91,6 +106,8 @@ class SimCore:
         self.counts.update({f"water_level.{r}": 0 for r in WATER_REASONS})
         self.counts.update({f"water_current.{r}": 0 for r in CURRENT_REASONS})
         self.counts.update({f"wind.{r}": 0 for r in WIND_REASONS})
+        self.counts.update({f"winch_command.{r}": 0 for r in WINCH_REASONS})
+        self.counts.update({"winch_command.silent": 0, "winch_command.accepted": 0})
         self.counts.update({"pose.silent": 0, "pose.accepted": 0, "water_level.accepted": 0,
                             "water_current.accepted": 0, "wind.accepted": 0})
         # taken, but with their y dropped (method.dimension: 2): not rejections
@@ -242,6 +259,30 @@ class SimCore:
         self.counts["wind.accepted"] += 1
         return None
 
+    def on_winch_command(self, speed):
+        """A payout speed command (m/s, + pays out) from winch/speed_cmd, for the drum from
+        now on (the drive ramps to it within its limits).  Returns the rejection reason or
+        None."""
+        reason = self.winch_gate.check(speed, self.sim.t)
+        if reason is not None:
+            detail = (f"|{speed:g}| m/s is beyond {ABSURD_WINCH_SPEED:g} m/s"
+                      if reason == "absurd" else "")
+            self.reject("winch_command", reason, detail)
+            return reason
+        self._command_winch(float(speed))
+        self.counts["winch_command.accepted"] += 1
+        if self._winch_silent:
+            self._winch_silent = False
+            self.log("info", "winch_command: input is back")
+        return None
+
+    def _command_winch(self, speed):
+        """The drive follows `speed` from now on; the same command again changes nothing (the
+        drive already follows it), so a commander that repeats itself costs no new plan."""
+        if speed != self.winch_command:
+            self.sim.set_winch_command(speed)
+            self.winch_command = speed
+
     # --- live parameters (taken between samples) -----------------------------------------
     def set_publish_rate(self, rate):
         """Samples every 1/rate s from the last sample on."""
@@ -257,6 +298,11 @@ class SimCore:
         self.filter.hold_after = float(timeout)
         self.filter.tau = float(smoothing_time)
         self.water_gate.max_rate = float(water_max_rate)
+
+    def set_winch_timeout(self, timeout):
+        """winch.command_timeout from now on (s): the silence is measured from the last
+        command accepted."""
+        self.winch_gate.timeout = float(timeout)
 
     def set_media(self, values):
         """The water and air properties of MEDIA (node parameter -> value) from the next step on,
@@ -294,6 +340,12 @@ class SimCore:
             self.counts["pose.silent"] += 1
             self.log("warn", f"pose: nothing for {self.config['input.timeout']:g} s; holding "
                              "the last pose")
+        if self.winch_gate.silent(t0) and not self._winch_silent:
+            self._winch_silent = True
+            self.counts["winch_command.silent"] += 1
+            self._command_winch(0.0)
+            self.log("warn", f"winch_command: nothing for {self.winch_gate.timeout:g} s; "
+                             "holding the drum (command 0 m/s: it stops within its limits)")
         if self.sim.water_level is not None:      # the level over this sample, as a ramp
             w0 = self.water_gate.level_at(t0)
             w1 = self.water_gate.predict(t1)
@@ -326,6 +378,14 @@ class SimCore:
     def _emit_sample(self, samples):
         self.last = samples
         t = float(samples.t[0])
+        # the clamps that began since the last sample go first: a recording in time order
+        for t_event, kind, (topic, type_name, data) in self._winch_events.due(
+                self.sim.winch_events, t):
+            self.clamps[kind] = self.clamps.get(kind, 0) + 1
+            if self.clamps[kind] == 1:
+                self.log("info", f"winch: the {kind} clamp acts from t = {t_event:.6g} s "
+                                 "(every clamp goes out on /winch/events)")
+            self.emit(topic, type_name, data, t_event)
         top, _, _ = self.sim.top_motion(t)
         for topic, type_name, data in sample_messages(samples, 0, top, self.frame_id):
             self.emit(topic, type_name, data, t)
@@ -333,8 +393,9 @@ class SimCore:
 
     # --- what /diagnostics says ---------------------------------------------------------
     def status_values(self):
-        la, lb, alpha, sigma, dt, offset = (float(v) for v in self.last.boundary[0])
+        la, lb, alpha, sigma, dt, offset = (float(v) for v in self.last.boundary[0, :6])
         force = self.last.top_force[0]
+        length_out, payout_speed, at_drum = self.sim.winch_state()
         values = {"t": f"{self.sim.t:.6f}", "dt": f"{dt:.4g}", "sigma_star": f"{sigma:.4g}",
                   "L_A": f"{la:.6g}", "L_B": f"{lb:.6g}", "alpha": f"{alpha:.4g}",
                   "junction_offset": f"{offset:.4g}",
@@ -344,7 +405,14 @@ class SimCore:
                   "steps": str(self.sim.steps_taken), "model": self.stopped or "ok",
                   "dimension": str(self.sim.dimension),
                   "lifted_at": "none" if self.lifted_at is None else f"{self.lifted_at:.6f}",
-                  "water_current": _vector_text(self.current), "wind": _vector_text(self.wind)}
+                  "water_current": _vector_text(self.current), "wind": _vector_text(self.wind),
+                  "winch_length_out": f"{length_out:.6g}",
+                  "winch_payout_speed": f"{payout_speed:.4g}",
+                  "winch_tension": f"{at_drum:.6g}",
+                  "winch_command": "none" if self.winch_command is None
+                  else f"{self.winch_command:.4g}"}
+        values.update({f"winch.clamps.{kind}": str(self.clamps.get(kind, 0))
+                       for kind in WINCH_CLAMPS})
         tether = self.sim.tether
         if tether.implicit:
             values["newton_iterations_per_step"] = \
@@ -354,5 +422,7 @@ class SimCore:
 
     def finite_outputs(self):
         s = self.last
-        return all(np.isfinite(getattr(s, f)).all() for f in
-                   ("positions", "tension", "top_force", "boundary")) and math.isfinite(self.sim.t)
+        n = s.n_nodes_of(0)
+        return (np.isfinite(s.positions[0, :n]).all() and np.isfinite(s.tension[0, :n - 1]).all()
+                and np.isfinite(s.top_force).all() and np.isfinite(s.boundary).all()
+                and math.isfinite(self.sim.t))

@@ -5,11 +5,14 @@
   drone's velocity.  Its jerk is held constant over short pieces, so the motion handed to the
   model is a chain of cubics with continuous position, velocity and acceleration.
 * :class:`PoseGate`, :class:`WaterGate` and :class:`VectorGate` (the water's current, the
-  wind) accept or reject each message and say why.
+  wind) accept or reject each message and say why; :class:`WinchCommandGate` does for the
+  winch's speed commands, and says when their commander has fallen silent.
 """
 import math
 
 import numpy as np
+
+from ..scenario import MAX_WINCH_SPEED
 
 #: reasons an input is rejected (the keys of the counters in /diagnostics)
 POSE_REASONS = ("wrong_frame", "non_finite", "absurd", "out_of_order", "from_future",
@@ -19,8 +22,13 @@ WATER_REASONS = ("non_finite", "absurd", "jump")   # a jump is slewed, not dropp
 #: a current for a scene without water
 CURRENT_REASONS = ("wrong_frame", "non_finite", "absurd", "no_water")
 WIND_REASONS = ("wrong_frame", "non_finite", "absurd")
+#: reasons a winch speed command (std_msgs/Float64, m/s) is rejected
+WINCH_REASONS = ("non_finite", "absurd")
 #: coordinates beyond this (m) are absurd for a tethered drone
 ABSURD = 1.0e5
+#: a payout speed command beyond this (m/s, either way) is absurd for a drone's winch (the
+#: scenario's limit of a winch's speed)
+ABSURD_WINCH_SPEED = MAX_WINCH_SPEED
 
 
 class TopFilter:
@@ -186,3 +194,26 @@ class VectorGate:
         if math.hypot(*vector) > self.max_norm:
             return "absurd"
         return None
+
+
+class WinchCommandGate:
+    """Checks payout speed commands (m/s, + pays out) and keeps the time of the last one
+    accepted: a commander is silent when none came for longer than `timeout` (simulated s).
+    Rejected commands do not count as heard: a commander that sends only NaN is silent."""
+
+    def __init__(self, timeout):
+        self.timeout = float(timeout)
+        self.last_t = None
+
+    def check(self, speed, now):
+        """None if accepted (and its time `now` remembered), else a reason of WINCH_REASONS."""
+        if not math.isfinite(speed):
+            return "non_finite"
+        if abs(speed) > ABSURD_WINCH_SPEED:
+            return "absurd"
+        self.last_t = float(now)
+        return None
+
+    def silent(self, t):
+        """True when a command was accepted once and none since for longer than timeout."""
+        return self.last_t is not None and t - self.last_t > self.timeout

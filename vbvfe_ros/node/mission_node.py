@@ -1,9 +1,11 @@
 """mission_node: flies a scenario's top trajectory through the topics a flight stack would use.
 
 On every /clock (the simulator's time t) it publishes drone/pose for t + `lead`, stamped with
-that time, and the water level (`water.level` of the scenario, a number or a [[t, z], ...]
-table) on water_level; the scenario's uniform `water.current` and `air.wind` go out once, on
-water/current and wind, before the first pose.  `drift_y` (m) moves the drone sideways (y)
+that time, the water level (`water.level` of the scenario, a number or a [[t, z], ...]
+table) on water_level, and, when the scenario drives its winch (`winch.speed`, a number or a
+[[t, v], ...] table linear between rows), the payout speed command for t on
+winch/speed_cmd, before the pose; the scenario's uniform `water.current` and `air.wind` go
+out once, on water/current and wind, before the first pose.  `drift_y` (m) moves the drone sideways (y)
 by that much over the trajectory, on top of the scenario's (a smooth step: at rest at both
 ends).  Both names are relative, like sim_node's: in a namespace (`-r
 __ns:=/uav1`) it flies the sim_node of that namespace.  Useful to drive sim_node without a flight stack, and for tests.  It
@@ -21,20 +23,22 @@ from scipy.interpolate import CubicSpline
 from ..scenario import ScenarioError, load_scenario
 
 NAME = "mission_node"
+#: the mission flown when none is named: the winch lowers a water sampler through the surface
+DEFAULT_MISSION = "winch_sampling"
 
 
-def default_scenario():
-    """drone_lowering.yaml of the installed package (or of the source tree)."""
+def default_scenario(name=DEFAULT_MISSION):
+    """config/scenarios/<name>.yaml of the installed package (or of the source tree)."""
     try:
         from ament_index_python.packages import get_package_share_directory
         share = get_package_share_directory("vbvfe_ros")
-        path = os.path.join(share, "config", "scenarios", "drone_lowering.yaml")
+        path = os.path.join(share, "config", "scenarios", f"{name}.yaml")
         if os.path.isfile(path):
             return path
     except Exception:                          # noqa: BLE001 - not in an ament prefix
         pass
     here = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-    return os.path.join(here, "config", "scenarios", "drone_lowering.yaml")
+    return os.path.join(here, "config", "scenarios", f"{name}.yaml")
 
 
 def smooth_step(u):
@@ -69,6 +73,10 @@ class Mission:
         self.current = None if current is None or self.current_table else tuple(current)
         air = getattr(scenario, "air", None)
         self.wind = None if air is None or air.wind is None else tuple(air.wind)
+        winch = getattr(scenario, "winch", None)
+        #: the winch's speed command as a table (m, 2) of [t, v], or None: no winch driven
+        self._winch = None if winch is None else np.atleast_2d(np.asarray(
+            [[0.0, winch.speed]] if np.ndim(winch.speed) == 0 else winch.speed, dtype=float))
 
     def position(self, t):
         if self._spline is None or t >= self.t_end:
@@ -78,6 +86,13 @@ class Mission:
         if self.drift_y and self.t_end > 0.0:
             p[1] += self.drift_y * smooth_step(t / self.t_end)
         return p
+
+    def winch_speed(self, t):
+        """The payout speed command (m/s, + pays out) for t, or None without one: the table
+        linear between its rows, held beyond its ends."""
+        if self._winch is None:
+            return None
+        return float(np.interp(t, self._winch[:, 0], self._winch[:, 1]))
 
     def water_level(self, t):
         if self._level is None:
@@ -115,7 +130,8 @@ def _fly(args):
     scenario_path = node.declare_parameter(
         "scenario", default_scenario(),
         ParameterDescriptor(description="scenario file whose top.trajectory, water.level, "
-                                        "water.current and air.wind are flown")).value
+                                        "water.current, air.wind and winch.speed are "
+                                        "flown")).value
     lead = node.declare_parameter(
         "lead", 0.01, ParameterDescriptor(description="each pose is for /clock + lead (s)")).value
     linger = node.declare_parameter(
@@ -135,6 +151,8 @@ def _fly(args):
         return 2
     pose_pub = node.create_publisher(PoseStamped, "drone/pose", 10)
     water_pub = node.create_publisher(Float64, "water_level", 10)
+    winch_pub = (node.create_publisher(Float64, "winch/speed_cmd", 10)
+                 if mission.winch_speed(0.0) is not None else None)
     # the environment's velocities, once (they are uniform and constant in a scenario)
     once = {topic: (node.create_publisher(Vector3Stamped, topic, 10), vector)
             for topic, vector in (("water/current", mission.current), ("wind", mission.wind))
@@ -147,6 +165,7 @@ def _fly(args):
     def on_clock(msg):
         t = msg.clock.sec + 1e-9 * msg.clock.nanosec
         if pose_pub.get_subscription_count() == 0 or water_pub.get_subscription_count() == 0 \
+                or (winch_pub is not None and winch_pub.get_subscription_count() == 0) \
                 or any(pub.get_subscription_count() == 0 for pub, _ in once.values()):
             return                              # nobody listens yet: the pose would be lost
         now = time.monotonic()
@@ -162,6 +181,8 @@ def _fly(args):
         level = mission.water_level(t)
         if level is not None:
             water_pub.publish(Float64(data=level))
+        if winch_pub is not None:
+            winch_pub.publish(Float64(data=mission.winch_speed(t)))
         tp = t + float(lead)
         pose = PoseStamped()
         pose.header.frame_id = frame_id

@@ -11,7 +11,8 @@ the model is built from them (its mass matrices, its mesh, its step) or they nam
 from dataclasses import dataclass
 import math
 
-from ..scenario import ScenarioError, parse_scenario
+from ..model.winch import MAX_ACCELERATION, MAX_SPEED
+from ..scenario import MAX_WINCH_ACCELERATION, MAX_WINCH_SPEED, ScenarioError, parse_scenario
 
 #: the node runs until it is stopped; the scenario layer wants a duration
 OPEN_ENDED = 1.0e9
@@ -92,6 +93,18 @@ PARAMETERS = (
     _P("method.dimension", "auto", "the model: auto (planar while every input stays in the "
        "x-z plane, spatial from the first one that leaves it) | 2 (planar: a y is dropped and "
        "counted) | 3 (spatial from the start)", "int_or_str", choices=("auto", "2", "3")),
+    # the winch at the drone: the drive's limits (the drum follows winch/speed_cmd within them)
+    _P("winch.max_speed", MAX_SPEED, "largest payout speed of the drum, either way (m/s)",
+       "float", 1e-6, MAX_WINCH_SPEED),
+    _P("winch.max_acceleration", MAX_ACCELERATION, "largest change of the payout speed "
+       "(m/s^2): a step of the command is followed at this rate", "float", 1e-6,
+       MAX_WINCH_ACCELERATION),
+    _P("winch.min_length", "auto", "shortest line out (m, at most tether.length): the drum "
+       "brakes to stop there; "
+       "auto: 0.5 m, or tether.length if shorter", "float_or_str", 1e-6, 1e5,
+       choices=("auto",)),
+    _P("winch.max_length", "auto", "longest line out (m, at least tether.length): the drum "
+       "brakes to stop there; auto: 3 x tether.length", "float_or_str", 1e-6, 1e5, choices=("auto",)),
     # the node itself
     _P("real_time_factor", 1.0, "simulated seconds per wall second; 0: as fast as possible",
        "float", 0.0, 1e4, scene=False, live=True),
@@ -119,6 +132,9 @@ PARAMETERS = (
        0.0, 1e6, scene=False, live=True),
     _P("input.smoothing_time", 0.1, "time constant of the filter that turns poses into a smooth "
        "top motion (s)", "float", 1e-3, 100.0, scene=False, live=True),
+    _P("winch.command_timeout", 0.5, "no winch/speed_cmd for this long (simulated s): the "
+       "command is set to 0 (the drum stops within its limits) and a warning logged", "float",
+       1e-3, 1e6, scene=False, live=True),
     _P("water.max_rate", 2.0, "a water level that jumps faster than this is moved there at "
        "this rate (m/s)", "float", 1e-9, 1e6, scene=False, live=True),
 )
@@ -180,6 +196,9 @@ def check(name, value):
             value = float(value)
         elif not isinstance(value, str):
             raise ParameterError(name, f"must be a number or a word, got {value!r}")
+        elif p.choices and value not in p.choices:
+            raise ParameterError(name, f"must be a number or one of {', '.join(p.choices)}, "
+                                       f"got {value!r}")
     vals = value if isinstance(value, list) else [value]
     for v in vals:
         if _is_number(v) and p.low is not None and not p.low <= v <= p.high:
@@ -231,6 +250,12 @@ def scenario_mapping(values):
             # auto: planar when top.fixed has y = 0 (scene.model_dimension), else spatial;
             # 2 refuses a y != 0 there, naming the key
             "method.dimension": v["method.dimension"]}
+    # the node always has a winch (winch/speed_cmd may turn it at any time); at rest until then
+    flat["winch.max_speed"] = v["winch.max_speed"]
+    flat["winch.max_acceleration"] = v["winch.max_acceleration"]
+    for key in ("winch.min_length", "winch.max_length"):
+        if v[key] != "auto":                        # auto: the drive's default
+            flat[key] = v[key]
     if v["method.integrator"] == "generalized-alpha":
         flat["method.rho_inf"] = v["method.rho_inf"]
         flat["method.newton_tol"] = v["method.newton_tol"]
@@ -256,6 +281,34 @@ def scenario_mapping(values):
     else:
         flat["method.dimensionless"] = False
     return _nest(flat)
+
+
+def _flat(mapping, prefix=""):
+    out = {}
+    for key, value in mapping.items():
+        if isinstance(value, dict):
+            out.update(_flat(value, f"{prefix}{key}."))
+        else:
+            out[f"{prefix}{key}"] = value
+    return out
+
+
+def scene_parameters(scenario):
+    """{parameter: value} of the scene of a scenario (a Scenario): every scene key that is a
+    node parameter, except ``method.*`` (how to simulate stays the node's), with the top's
+    start as ``top.fixed`` and a water level table's first level as ``water.level`` (the
+    mission sends the rest).  What vbvfe-fly gives sim_node over its parameter file, so that
+    the node simulates the scene the mission flies."""
+    flat = _flat(scenario.to_dict())
+    values = {"top.fixed": [float(c) for c in scenario.top.start]}
+    if scenario.water is not None:
+        values["water.level"] = float(scenario.water.level_at(0.0))
+    for name, value in flat.items():
+        p = BY_NAME.get(name)
+        if p is None or not p.scene or name.startswith("method.") or name in values:
+            continue
+        values[name] = check(name, value)
+    return values
 
 
 def configure(raw):

@@ -1,17 +1,17 @@
 """vbvfe-replay: republish a recording's inputs (/drone/pose, /water_level, /water/current,
-/wind) to a live sim_node.
+/wind, /winch/speed_cmd) to a live sim_node.
 
 The bytes go out exactly as they were received, in the order they were received.  Without
 --lockstep they are paced by their log times (simulated time) at --rate × wall time.  With
 --lockstep (for a node started with `lockstep: true`) each pose is followed by a wait for the
 node to have handled it (its /clock at the pose's stamp, or its /diagnostics counting the
-pose), and each water level, current or wind by a short pause, so the node sees the same
-inputs in the same order at the same simulated times: its outputs repeat the recorded ones bit
-for bit.
+pose), and each water level, current, wind or winch command by a short pause, so the node sees
+the same inputs in the same order at the same simulated times: its outputs repeat the recorded
+ones bit for bit.
 
-The inputs go out on drone/pose, water_level, water/current and wind, relative names like the
-node's: ROS arguments after the others (`vbvfe-replay BAG --lockstep --ros-args -r
-__ns:=/uav1`) send them to the node of a namespace.
+The inputs go out on drone/pose, water_level, water/current, wind and winch/speed_cmd,
+relative names like the node's: ROS arguments after the others (`vbvfe-replay BAG --lockstep
+--ros-args -r __ns:=/uav1`) send them to the node of a namespace.
 """
 import argparse
 import os
@@ -24,7 +24,8 @@ from .messages import message_class
 
 INPUTS = {"/drone/pose": "geometry_msgs/msg/PoseStamped", "/water_level": "std_msgs/msg/Float64",
           "/water/current": "geometry_msgs/msg/Vector3Stamped",
-          "/wind": "geometry_msgs/msg/Vector3Stamped"}
+          "/wind": "geometry_msgs/msg/Vector3Stamped",
+          "/winch/speed_cmd": "std_msgs/msg/Float64"}
 
 
 def split_ros_args(argv):
@@ -122,9 +123,9 @@ def main(argv=None):
             if not args.lockstep:
                 continue
             if topic != "/drone/pose":
-                # a head start for the level (current, wind): the node takes one and a pose
-                # that wait together in that order (its subscription order), this keeps them
-                # apart
+                # a head start for the level (current, wind, winch command): the node takes
+                # one and a pose that wait together in that order (its subscription order),
+                # this keeps them apart
                 spin_until(lambda: False, 0.02)
                 continue
             st = deserialize_message(data, pose_cls).header.stamp

@@ -1,9 +1,10 @@
 """sim_node: the live ROS 2 node.  `ros2 run vbvfe_ros sim_node --ros-args --params-file F`.
 
 Subscribes drone/pose (geometry_msgs/PoseStamped), water_level (std_msgs/Float64),
-water/current and wind (geometry_msgs/Vector3Stamped); publishes tether/nodes, tether/tension,
-tether/top_force, tether/boundary, tether/bodies, tether/top_pose, tether/markers, /clock and
-/diagnostics.  The model is planar or spatial (method.dimension; a planar start goes spatial at
+water/current and wind (geometry_msgs/Vector3Stamped) and winch/speed_cmd (std_msgs/Float64,
+the drum's payout speed, m/s); publishes tether/nodes, tether/tension, tether/top_force,
+tether/boundary, tether/bodies, tether/top_pose, tether/markers, winch/state
+(sensor_msgs/JointState), winch/events (std_msgs/String), /clock and /diagnostics.  The model is planar or spatial (method.dimension; a planar start goes spatial at
 the first input off the x-z plane): the outputs are in world coordinates either way.  The
 names are relative, so that `-r __ns:=/uav1` (or a launch file's namespace) moves them;
 /clock and /diagnostics stay absolute, as ROS expects them.  Records every stream (the inputs
@@ -48,6 +49,8 @@ OUTPUT_TYPES = {
     "/tether/bodies": "std_msgs/msg/Float64MultiArray",
     "/tether/top_pose": "geometry_msgs/msg/PoseStamped",
     "/tether/markers": "visualization_msgs/msg/MarkerArray",
+    "/winch/state": "sensor_msgs/msg/JointState",
+    "/winch/events": "std_msgs/msg/String",
     "/clock": "rosgraph_msgs/msg/Clock",
     "/diagnostics": "diagnostic_msgs/msg/DiagnosticArray",
 }
@@ -55,6 +58,7 @@ INPUT_TYPES = {
     "/water_level": "std_msgs/msg/Float64",
     "/water/current": "geometry_msgs/msg/Vector3Stamped",
     "/wind": "geometry_msgs/msg/Vector3Stamped",
+    "/winch/speed_cmd": "std_msgs/msg/Float64",
     "/drone/pose": "geometry_msgs/msg/PoseStamped",
 }
 #: topics that stay absolute in any namespace: sim time is /clock for every node that uses it,
@@ -85,6 +89,8 @@ def descriptor(p):
         else:
             desc.floating_point_range = [FloatingPointRange(from_value=float(p.low),
                                                             to_value=float(p.high), step=0.0)]
+        if p.choices:                        # a number in the range, or a word (auto)
+            extra += " or " + ", ".join(p.choices)
     elif p.choices:
         extra = "one of " + ", ".join(p.choices)
     desc.additional_constraints = extra + ("" if p.live else
@@ -170,15 +176,17 @@ class SimNode:
         from geometry_msgs.msg import PoseStamped, Vector3Stamped
         from std_msgs.msg import Float64
         self._pose_cls, self._float_cls, self._vector_cls = PoseStamped, Float64, Vector3Stamped
-        # the environment first: when several wait, the executor takes them in this order,
-        # and a mission (mission_node, vbvfe-replay) sends the level (current, wind) before
-        # the pose it goes with
+        # the environment and the winch first: when several wait, the executor takes them in
+        # this order, and a mission (mission_node, vbvfe-replay) sends the level (current,
+        # wind, winch command) before the pose it goes with
         node.create_subscription(Float64, ros_name("/water_level"), self._on_water, INPUT_DEPTH,
                                  raw=True)
         node.create_subscription(Vector3Stamped, ros_name("/water/current"), self._on_current,
                                  INPUT_DEPTH, raw=True)
         node.create_subscription(Vector3Stamped, ros_name("/wind"), self._on_wind, INPUT_DEPTH,
                                  raw=True)
+        node.create_subscription(Float64, ros_name("/winch/speed_cmd"), self._on_winch,
+                                 INPUT_DEPTH, raw=True)
         node.create_subscription(PoseStamped, ros_name("/drone/pose"), self._on_pose,
                                  INPUT_DEPTH, raw=True)
         self.steady = Clock(clock_type=ClockType.STEADY_TIME)
@@ -283,8 +291,8 @@ class SimNode:
     def _publish_markers(self, t):
         core = self.core
         s = core.last
-        points = to_world(s.positions[0])
-        na, nb = core.sim.elements                 # (N_A, 0) or (0, N_B): one body
+        points = to_world(s.positions[0, :s.n_nodes_of(0)])     # (a winch changes the count)
+        na, nb = (int(n) for n in s.bodies[0])    # (N_A, 0) or (0, N_B): one body
         junction = points[na] if na and nb else None
         payload = points[-1] if self.config["bottom.type"] == "payload" else None
         level = core.sim.water_level if core.sim.water_level is not None else -1e9
@@ -324,6 +332,20 @@ class SimNode:
         self._record("/water_level", "std_msgs/msg/Float64", data, self.core.sim.t)
         msg = deserialize_message(data, self._float_cls)
         self.core.on_water_level(float(msg.data))
+
+    @_guarded
+    def _on_winch(self, data):
+        """A payout speed command (m/s, + pays out): recorded as received, then checked and
+        handed to the drive (SimCore.on_winch_command)."""
+        from rclpy.serialization import deserialize_message
+        self._apply_pending()
+        self._record("/winch/speed_cmd", INPUT_TYPES["/winch/speed_cmd"], data, self.core.sim.t)
+        try:
+            msg = deserialize_message(data, self._float_cls)
+        except Exception as exc:                  # noqa: BLE001 - undecodable bytes
+            self.core.reject("winch_command", "non_finite", f"undecodable message: {exc}")
+            return
+        self.core.on_winch_command(float(msg.data))
 
     def _on_vector(self, topic, kind, data, take):
         """A Vector3Stamped of the environment (world frame, m/s): recorded as received, then
@@ -475,6 +497,8 @@ class SimNode:
                                   values["water.max_rate"])
         if set(MEDIA) & set(changed):
             core.set_media(values)
+        if "winch.command_timeout" in changed:
+            core.set_winch_timeout(values["winch.command_timeout"])
         words = ", ".join(f"{k} {old[k]!r} -> {v!r}" for k, v in changed.items())
         self.log.info(f"parameters set at t = {core.sim.t:.6g} s: {words}")
         if self.recorder is not None and not self.recorder.closed:
