@@ -16,13 +16,14 @@ from .tether import Tether
 
 def _element_dofs(tether, s, k):
     """(ξ of s on element k, its length l and rate l̇ (n,), e and ė (n, 4, d)): the coordinates
-    with the slopes scaled by l (Eq. 4), and their rates with l̇ (the element grows at
-    l̇ = α/N_A in A, −α/N_B in B)."""
+    with the slopes scaled by l (Eq. 4), and their rates with l̇ (Tether.mesh_rates: the
+    element grows at α/N_A in A and (L̇ − α)/N_B in B, at L̇/N in one body)."""
     la, lb, alpha = tether.body_lengths()
+    lda, ldb, _ = tether.mesh_rates()
     nodes = tether.node_arclength()
     in_a = k < tether.n_a
     l = np.where(in_a, la / tether.n_a, lb / max(tether.n_b, 1))
-    ld = np.where(in_a, alpha / tether.n_a, -alpha / max(tether.n_b, 1))
+    ld = np.where(in_a, lda, ldb)
     q, v = tether.q, tether.v
     i0 = 2 * k
     sl = l[:, None]
@@ -62,13 +63,14 @@ def remeshed(tether, elements_a):
         lmin = min(la / elements_a, lb / (n - elements_a))
         dt = tether.courant_dt * lmin / tether.courant_length
     p = dataclasses.replace(tether.params, elements=(elements_a, n - elements_a), length_a=la,
-                            alpha=alpha, dt=dt)
+                            alpha=alpha, dt=dt, length=la + lb, winch=tether.winch_rows)
     new = Tether(p)
     new.courant_length, new.courant_dt = tether.courant_length, tether.courant_dt
     new.P[K.P_LA0] = tether.P[K.P_LA0]            # σ* keeps the run's initial L_A
     new.P[K.P_SLACK_SEEN] = tether.P[K.P_SLACK_SEEN]
     new.P[K.P_WIND:K.NP_FLOAT] = tether.P[K.P_WIND:K.NP_FLOAT]   # the wind and the current
     new.t = tether.t
+    new._load_winch()
     new.set_alpha(alpha, length_a=la)
     new.steps_taken = tether.steps_taken
     r, dr, rd, drd = field_at(tether, new.node_arclength())
@@ -96,22 +98,25 @@ def balanced_elements(tether, ratio, la, lb):
     if 1.0 / ratio <= rel <= ratio:
         return None
     n = tether.n_elements
-    na = int(min(max(round(n * la / tether.params.length), 1), n - 1))
+    na = int(min(max(round(n * la / (la + lb)), 1), n - 1))
     return None if na == tether.n_a else na
 
 
 # --- the material field (ALE convention) and the state mapping at a change of topology -----
 
 def mesh_speed(tether, s):
-    """ṡ of the mesh point at material coordinate s: the nodes of a VFE body slide along the
-    material as the body stretches (α s / L_A in A, α (L − s) / L_B in B, both α at the
-    junction); 0 on a single body (the nodes are material points)."""
+    """ṡ of the mesh point at material coordinate s (from the top): the nodes of a VFE body
+    slide along the material as the body stretches (ṡ_0 + α s / L_A in A, α (L − s) / L_B
+    in B, both ṡ_0 + α at the junction; ṡ_0 = −L̇ the top's, the winch); on a single body
+    ṡ_0 (1 − s/L), 0 without a winch (the nodes are material points)."""
     s = np.asarray(s, dtype=float)
-    if tether.n_b == 0:
-        return np.zeros_like(s)
     la, lb, alpha = tether.body_lengths()
-    length = tether.params.length
-    return np.where(s <= la, alpha * s / la, alpha * (length - s) / lb)
+    lda, ldb, s0 = tether.mesh_rates()
+    if tether.n_b == 0:
+        return s0 + lda * s / (la / tether.n_a)
+    length = la + lb
+    return np.where(s <= la, s0 + lda * s / (la / tether.n_a),
+                    ldb * (s - length) / (lb / tether.n_b))
 
 
 def _element_eval(tether, s, k):
@@ -141,7 +146,7 @@ def material_field(tether, s):
     ne = tether.n_elements
     k = np.clip(np.searchsorted(nodes, s, side="right") - 1, 0, ne - 1)
     out = _element_eval(tether, s, k)
-    tol = 1e-12 * tether.params.length
+    tol = 1e-12 * tether.length_out()[0]
     at_node = (k > 0) & (np.abs(s - nodes[k]) <= tol)
     if at_node.any():
         left = _element_eval(tether, s[at_node], k[at_node] - 1)

@@ -17,7 +17,7 @@ def static_residual(tether, q):
     lens = np.zeros(K.NW)
     K._body_lengths(tether.t, tether.P, tether.I, tether.sch_t, tether.sch_la, tether.sch_alpha,
                     lens)
-    lens[K.W_LDA] = lens[K.W_LDB] = 0.0
+    lens[K.W_LDA] = lens[K.W_LDB] = lens[K.W_PAY] = lens[K.W_PAYA] = 0.0   # at rest
     f = np.zeros_like(q)
     K._element_forces(q, np.zeros_like(q), tether.P, tether.I, lens, f, tether.tension,
                       tether.work, False)

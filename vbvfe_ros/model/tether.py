@@ -125,6 +125,12 @@ class TetherParams:
     # generalized-α: the local position error a step may leave, × the shortest element
     # (_ga_step); 0: no error control (only Newton's convergence)
     ga_error: float = 1e-3
+    # the winch at the top: None (the drum locked: the length out is `length`) or the drum's
+    # profile, rows [t, v, L] (model.winch.WinchDrive.plan): the payout speed v (m/s, > 0 pays
+    # out) linear in t between rows, L the length out at each row's t, the last speed held
+    # after the last row.  The top's material point moves at −v along the line (ALE form
+    # only: the paper's VFE form has no material velocity to carry the line that enters)
+    winch: object = None
 
     @property
     def area(self):
@@ -302,6 +308,17 @@ class Tether:
         P[K.P_LC] = min(la0 / na, (p.length - la0) / nb) if nb else p.length / na
         P[K.P_GA_ERR] = p.ga_error * P[K.P_LC]
         self.set_top(p.top)
+        self._winch_rows = None
+        self._winch_until = math.inf      # the loaded window of the winch's rows ends here
+        if p.winch is not None:
+            if p.vfe != "ale":
+                raise ValueError("winch: needs vfe 'ale' (the paper's VFE form has no material "
+                                 "velocity to carry the line that enters at the drum)")
+            if p.bottom == "pinned":
+                raise ValueError("winch: a line pinned at the bottom cannot be paid out")
+            self._winch_rows = np.zeros((0, 3))
+            self.t = 0.0
+            self.set_winch(p.winch)
 
         self.t = 0.0
         self.q = np.zeros((n, nd))
@@ -387,6 +404,49 @@ class Tether:
         P[K.P_CUR_TAB:K.P_CUR_TAB + tab.size] = tab.ravel()
         P[K.P_CUR_N] = len(c)
 
+    def set_winch(self, rows):
+        """The drum's profile from now on: rows [t, v, L] (TetherParams.winch), or None (the
+        drum locked at the length out now).  Rows before now are dropped, except the one the
+        profile is in now.  More rows than the kernel holds (K.WINCH_ROWS_MAX) are loaded a
+        window at a time (_load_winch)."""
+        if rows is None:
+            length, _ = self.length_out()
+            self._winch_rows = np.array([[self.t, 0.0, length]])
+        else:
+            tab = np.asarray(rows, dtype=float)
+            if tab.ndim != 2 or tab.shape[1] != 3 or len(tab) < 1 or not np.all(np.isfinite(tab)):
+                raise ValueError(f"winch: rows [t, v, L], got shape {np.shape(tab)}")
+            if np.any(np.diff(tab[:, 0]) <= 0.0):
+                raise ValueError("winch: the rows' times must increase")
+            if np.any(tab[:, 2] <= 0.0):
+                raise ValueError("winch: the length out must stay > 0")
+            self._winch_rows = tab.copy()
+        self._load_winch()
+        if hasattr(self, "W"):
+            self.W[K.W_E_SET] = 0.0
+
+    def _load_winch(self):
+        """The window of the winch's rows that starts at the row the profile is in now into
+        P; the run must reload at _winch_until (the window's last row, while rows follow)."""
+        rows = self._winch_rows
+        if rows is None:
+            return
+        i0 = max(int(np.searchsorted(rows[:, 0], self.t, side="right")) - 1, 0)
+        win = rows[i0:i0 + K.WINCH_ROWS_MAX]
+        self.P[K.P_WINCH_TAB:K.P_WINCH_TAB + win.size] = win.ravel()
+        self.P[K.P_WINCH_N] = len(win)
+        self._winch_until = win[-1, 0] if i0 + len(win) < len(rows) else math.inf
+
+    @property
+    def winch_rows(self):
+        """The drum's profile rows [t, v, L] (None: the drum locked since the start)."""
+        return None if self._winch_rows is None else self._winch_rows.copy()
+
+    def length_out(self, t=None):
+        """(L, L̇): the length out (m) and the payout speed (m/s) at t (default now)."""
+        length, pay, _ = K._winch_at(self.t if t is None else t, self.P)
+        return float(length), float(pay)
+
     def water_level_at(self, t):
         return float(np.interp(t, self.lv_t, self.lv_z))
 
@@ -402,7 +462,7 @@ class Tether:
         """Node velocities of a material at rest: with α ≠ 0 the VFE nodes slide along the
         material, node k of a body at l̇ j_k along r' (j_k counted from the body's fixed end).
         The gradient rows are left at rest (exact for a straight line)."""
-        if self.n_b == 0:
+        if self.n_b == 0 and self.length_out()[1] == 0.0:
             return
         j = self._node_speeds(self.body_lengths()[2])
         self.v[0::2] = self.gradients * j[:, None]
@@ -435,9 +495,23 @@ class Tether:
                 self._mark_ga_state()
 
     def _node_speeds(self, alpha):
-        """ṡ of every node for the boundary speed α (0 at the top and the bottom)."""
-        return np.r_[np.arange(self.n_a + 1) * (alpha / self.n_a),
-                     (np.arange(1, self.n_b + 1) - self.n_b) * (-alpha / self.n_b)]
+        """ṡ of every node for the boundary speed α and the winch's payout speed now (−L̇ at
+        the top, 0 at the bottom)."""
+        rates = self.mesh_rates()
+        if self.n_b == 0:
+            return rates[2] + np.arange(self.n_a + 1) * rates[0]
+        pay = self.length_out()[1]
+        return np.r_[-pay + np.arange(self.n_a + 1) * (alpha / self.n_a),
+                     (np.arange(1, self.n_b + 1) - self.n_b) * ((pay - alpha) / self.n_b)]
+
+    def mesh_rates(self, t=None):
+        """(l̇_A, l̇_B, ṡ_0): the bodies' element length rates and the top's material speed
+        (−L̇, the winch) at t (default now); node j of A moves along the material at
+        ṡ_0 + l̇_A j, node j of B (counted from the bottom, negative) at l̇_B j."""
+        w = np.zeros(K.NW)
+        K._body_lengths(self.t if t is None else t, self.P, self.I, self.sch_t, self.sch_la,
+                        self.sch_alpha, w)
+        return float(w[K.W_LDA]), float(w[K.W_LDB]), -float(w[K.W_PAY])
 
     def top_motion(self, t):
         out = np.zeros(12)
@@ -485,6 +559,8 @@ class Tether:
         for name in ("q", "v", "react", "_ga_q", "_ga_v", "_ga"):
             np.copyto(getattr(new, name), up(getattr(self, name)))
         np.copyto(new.tension, self.tension)
+        new._winch_rows = None if self._winch_rows is None else self._winch_rows.copy()
+        new._winch_until = self._winch_until
         for name in ("t", "_ga_t", "status", "failure", "steps_taken", "courant_dt",
                      "courant_length", "_next_check"):
             setattr(new, name, getattr(self, name))
@@ -493,7 +569,7 @@ class Tether:
     # --- geometry -----------------------------------------------------------------------
     def body_lengths(self, t=None):
         """(L_A, L_B, alpha) at t (default: now)."""
-        w = np.zeros(7)
+        w = np.zeros(K.NW)
         K._body_lengths(self.t if t is None else t, self.P, self.I, self.sch_t, self.sch_la,
                         self.sch_alpha, w)
         return w[K.W_LEN_A], w[K.W_LEN_B], w[K.W_ALPHA]
@@ -560,24 +636,42 @@ class Tether:
         return self.I[K.I_INTEGRATOR] == K.GALPHA
 
     def _step(self, ts, out):
-        """K._advance through ts into out's arrays; returns the samples written."""
+        """K._advance through ts into out's arrays; returns the samples written.  A winch
+        profile longer than the kernel's window is stepped a window at a time."""
+        done = 0
+        while True:
+            if self.status != "ok":
+                return done               # a run that went wrong stays stopped where it was
+            self._load_winch()
+            until = self._winch_until
+            stop = len(ts) if ts[-1] <= until else int(np.searchsorted(ts, until, side="right"))
+            if stop == done:              # no sample before the window ends: step to it
+                self._step_part(np.array([until]), self._scratch_sample, 0, 1)
+                continue
+            done = self._step_part(ts, out, done, stop)
+            if done == len(ts) or self.status != "ok":
+                return done
+
+    def _step_part(self, ts, out, done, stop):
+        """K._advance through ts[done:stop] into out's rows from done; returns the index
+        after the last sample written."""
         if self.status != "ok":
-            return 0                      # a run that went wrong stays stopped where it was
+            return done
         implicit = self.implicit
         if not self._ga_current():
             self.I[K.I_GA_VALID] = 0
             self.W[K.W_E_SET] = 0.0       # changed from outside: the energy guard afresh
         if not implicit and self.t >= self._next_check and not self._check_step():
-            return 0
-        done = 0
+            return done
         status = K.STATUS_YIELD
         while status == K.STATUS_YIELD:     # the kernel hands control back every so often
             status, t, k, nsteps = K._advance(
                 self.t, self.q, self.v, self.P, self.I, self.sch_t, self.sch_la,
                 self.sch_alpha, self.tr_t, self.tr_c, self.W, self.mass, self.work,
-                self.tension, self.react, *self._scratch, ts[done:], out.positions[done:],
-                out.gradients[done:], out.tension[done:], out.top_force[done:],
-                out.boundary[done:], self.lv_t, self.lv_z, self._ga, self._band, self._fac)
+                self.tension, self.react, *self._scratch, ts[done:stop],
+                out.positions[done:stop], out.gradients[done:stop], out.tension[done:stop],
+                out.top_force[done:stop], out.boundary[done:stop], self.lv_t, self.lv_z,
+                self._ga, self._band, self._fac)
             self.t = t
             done += k
             self.steps_taken += nsteps
@@ -848,9 +942,12 @@ def _mass_structures(tether):
 class Samples:
     """Output rows: t (ns,), positions and gradients (ns, n_nodes, d), tension (ns, n_el),
     top_force (ns, d): force of the tether on the top support (model coordinates: (x, z) in
-    the planar model, (x, y, z) in the spatial one), boundary (ns, 6):
-    [L_A, L_B, alpha, sigma_star, dt, junction_offset] (junction_offset: the junction's height
-    above the water line, m; 0 with one body or without water)."""
+    the planar model, (x, y, z) in the spatial one), boundary (ns, 8):
+    [L_A, L_B, alpha, sigma_star, dt, junction_offset, length_out, payout_speed]
+    (junction_offset: the junction's height above the water line, m; 0 with one body or
+    without water; length_out the length out L = L_A + L_B, m; payout_speed L̇, m/s, > 0
+    paying out).  With a winch the element count changes in a run: samples of several node
+    counts are padded with NaN to the largest (n_nodes_of(i) says how many are sample i's)."""
     t: np.ndarray
     positions: np.ndarray
     gradients: np.ndarray
@@ -859,12 +956,13 @@ class Samples:
     boundary: np.ndarray
     bodies: np.ndarray = None      # (ns, 2) int: (N_A, N_B) of the sample (see model.topology)
 
-    BOUNDARY_LABELS = ("L_A", "L_B", "alpha", "sigma_star", "dt", "junction_offset")
+    BOUNDARY_LABELS = ("L_A", "L_B", "alpha", "sigma_star", "dt", "junction_offset",
+                       "length_out", "payout_speed")
 
     @classmethod
     def empty(cls, ns, nn, ne, nd=2):
         return cls(np.zeros(ns), np.zeros((ns, nn, nd)), np.zeros((ns, nn, nd)),
-                   np.zeros((ns, ne)), np.zeros((ns, nd)), np.zeros((ns, 6)),
+                   np.zeros((ns, ne)), np.zeros((ns, nd)), np.zeros((ns, 8)),
                    np.zeros((ns, 2), dtype=np.int64))
 
     def head(self, n):
@@ -873,10 +971,25 @@ class Samples:
 
     @classmethod
     def concat(cls, parts):
+        """The samples of parts one after the other; node and element arrays of different
+        counts (a winch changed the element count) padded with NaN to the largest."""
         def cat(f):
             arrays = [getattr(p, f) for p in parts]
-            return None if any(a is None for a in arrays) else np.concatenate(arrays)
+            if any(a is None for a in arrays):
+                return None
+            if f in ("positions", "gradients", "tension"):
+                width = max(a.shape[1] for a in arrays)
+                arrays = [a if a.shape[1] == width else np.concatenate(
+                    [a, np.full((a.shape[0], width - a.shape[1]) + a.shape[2:], np.nan)],
+                    axis=1) for a in arrays]
+            return np.concatenate(arrays)
         return cls(*(cat(f) for f in cls._fields()))
+
+    def n_nodes_of(self, i):
+        """The node count of sample i (its elements + 1; the arrays may be padded beyond)."""
+        if self.bodies is None:
+            return self.positions.shape[1]
+        return int(self.bodies[i].sum()) + 1
 
     @staticmethod
     def _fields():

@@ -27,6 +27,11 @@ Changes, each checked at every control point (every ``control_period`` s and eve
   round(N L_A / L), at the same junction and α, mapped the same way.  So no element is ever
   shorter than about L/(ratio N) except the single element of a body about to be absorbed
   (down to absorb × L/N), and the Courant step is bounded below by that.
+* the element count by length (a winch: the length out L changes): when L/N leaves
+  ``element_range`` × the nominal element length l_0 (the scene's L/N at the start), N
+  becomes round(L/l_0) (at least one a body), the bodies' shares in proportion to their
+  lengths, at the same junction and α, mapped the same way (kind 'resize').  Without a winch
+  N stays what it is; with one, l_0 sets every length rule above (birth, absorption).
 """
 import dataclasses
 
@@ -37,25 +42,30 @@ from .remesh import balanced_elements, map_state
 from .tether import Samples, Tether
 from .tracking import crossing_arclength
 
+#: the element lengths a winch keeps, × the nominal element length (the scene's L/N at t = 0)
+ELEMENT_RANGE = (0.5, 2.0)
+
 
 def rebuilt(old, elements, length_a=None, alpha=0.0):
-    """A tether like old (parameters, inputs (top, water level, wind, current), time, step per
-    element) with another topology:
-    elements (N,) or (N_A, N_B) of the same N, L_A = length_a; the state is NOT set."""
-    n = old.n_elements
+    """A tether like old (parameters, inputs (top, water level, wind, current, the winch),
+    time, step per element) with another topology: elements (N,) or (N_A, N_B) (N of any
+    count), L_A = length_a, the length out as now (its `length` is the length out now: the
+    winch's rows carry L(t) on); the state is NOT set."""
+    length, _ = old.length_out()
     two = len(elements) == 2
-    lmin = min(length_a / elements[0], (old.params.length - length_a) / elements[1]) if two \
-        else old.params.length / n
+    lmin = min(length_a / elements[0], (length - length_a) / elements[1]) if two \
+        else length / elements[0]
+    courant = old.I[K.I_STEP] == K.STEP_COURANT or old.params.step in ("courant", "reanchored")
     # the step per shortest element of the run's first step (a fixed step stays fixed)
-    dt = old.params.dt if old.params.step == "fixed" else \
-        old.courant_dt * lmin / old.courant_length
+    dt = old.courant_dt * lmin / old.courant_length if courant else old.params.dt
     p = dataclasses.replace(old.params, elements=tuple(int(e) for e in elements),
-                            length_a=float(length_a) if two else None,
+                            length=length, length_a=float(length_a) if two else None,
                             alpha=float(alpha) if two else 0.0, dt=dt,
-                            step="courant" if old.params.step in ("courant", "reanchored")
-                            else old.params.step)
+                            step="courant" if courant else old.params.step,
+                            winch=old.winch_rows)
     new = Tether(p)
     new.t = old.t
+    new._load_winch()                     # the window of the winch's rows now
     new.tr_t, new.tr_c = old.tr_t, old.tr_c
     new.lv_t, new.lv_z = old.lv_t, old.lv_z
     new.P[K.P_HW] = old.P[K.P_HW]
@@ -73,7 +83,7 @@ def split(one, k):
     in the same state (nodes, element lengths and velocities unchanged: exact)."""
     if one.n_b != 0 or not 1 <= k <= one.n_elements - 1:
         raise ValueError(f"need one body and 1 <= k <= {one.n_elements - 1}, got {k}")
-    l0 = one.params.length / one.n_elements
+    l0 = one.length_out()[0] / one.n_elements
     new = rebuilt(one, (k, one.n_elements - k), length_a=k * l0, alpha=0.0)
     new.q[:] = one.q
     new.v[:] = one.v
@@ -87,47 +97,92 @@ def merged(two):
     return new
 
 
-def moved(two, elements_a):
-    """The two bodies with N_A = elements_a, at the same junction and α, in the mapped state."""
+def moved(two, elements_a, elements_b=None):
+    """The two bodies with N_A = elements_a (and N_B = elements_b, default N − N_A), at the
+    same junction and α, in the mapped state."""
     la, _, alpha = two.body_lengths()
-    new = rebuilt(two, (elements_a, two.n_elements - elements_a), length_a=la, alpha=alpha)
+    nb = two.n_elements - elements_a if elements_b is None else elements_b
+    new = rebuilt(two, (elements_a, nb), length_a=la, alpha=alpha)
     new.P[K.P_LA0] = two.P[K.P_LA0]
     map_state(two, new)
     return new
 
 
+def resized(one, elements):
+    """The single body with N = elements, in the mapped state."""
+    new = rebuilt(one, (int(elements),))
+    map_state(one, new)
+    return new
+
+
+def counts_for_length(tether, element_length, element_range):
+    """The element count(s) of the tether for its length out now: None while L/N lies within
+    element_range × element_length, else N = round(L / element_length) (at least one a
+    body) as (N,) or, with two bodies, (N_A, N_B) in proportion to their lengths."""
+    length, _ = tether.length_out()
+    n = tether.n_elements
+    lo, hi = element_range
+    if lo * element_length <= length / n <= hi * element_length:
+        return None
+    two = tether.n_b > 0
+    n_new = max(int(round(length / element_length)), 2 if two else 1)
+    if n_new == n:
+        return None
+    if not two:
+        return (n_new,)
+    la, _, _ = tether.body_lengths()
+    na = int(min(max(round(n_new * la / length), 1), n_new - 1))
+    return (na, n_new - na)
+
+
 class AirWaterTether:
     """The tether of the air–water scene: one or two bodies as the water line asks, the
-    junction on the water line while there are two.  Its ``tether`` is the current form (it is
-    replaced at every change); ``advance`` steps through sample times and makes the changes.
+    junction on the water line while there are two; with a winch, the element count that
+    follows the length out.  Its ``tether`` is the current form (it is replaced at every
+    change); ``advance`` steps through sample times and makes the changes.  tracker: the
+    water line's (model.tracking.WaterLineTracker), or None (no water topology: only the
+    element count by length).
 
     events: (t, kind, (N_A, N_B) before, (N_A, N_B) after) of every change, kind 'birth',
-    'absorption' or 'move'."""
+    'absorption', 'move' or 'resize'."""
 
     def __init__(self, tether, tracker, birth=1.5, absorb=0.5, ratio=1.5,
-                 control_period=0.005):
+                 control_period=0.005, element_range=ELEMENT_RANGE):
         if not birth >= absorb + 1.0 > 1.0:
             raise ValueError("need birth >= absorb + 1 and absorb > 0 (hysteresis)")
+        lo, hi = (float(x) for x in element_range)
+        if not 0.0 < lo < 1.0 < hi or hi < 2.0 * lo:
+            raise ValueError(f"element_range: need 0 < lo < 1 < hi and hi >= 2 lo (room for "
+                             f"one element more or less), got {element_range}")
         self.tether = tether
         self.tracker = tracker
         self.birth, self.absorb, self.ratio = float(birth), float(absorb), float(ratio)
         self.control_period = float(control_period)
-        self.n_elements = tether.n_elements
-        self.n_nodes = tether.n_nodes
-        self.element_length = tether.params.length / tether.n_elements
-        # the tracker never drives a body below half the absorption length: absorbed first
-        tracker.min_length = 0.5 * self.absorb * self.element_length
+        self.element_range = (lo, hi)
+        #: the nominal element length l_0: the scene's L/N at the start
+        self.element_length = tether.length_out()[0] / tether.n_elements
+        if tracker is not None:
+            # the tracker never drives a body below half the absorption length: absorbed first
+            tracker.min_length = 0.5 * self.absorb * self.element_length
         self.events = []
         self._wet = False
-        if tether.n_b == 0:
+        if tether.n_b == 0 and tracker is not None:
             sc = crossing_arclength(tether, tether.P[K.P_HW])
-            self._wet = sc < 0.5 * tether.params.length
+            self._wet = sc < 0.5 * tether.length_out()[0]
+
+    @property
+    def n_elements(self):
+        return self.tether.n_elements
+
+    @property
+    def n_nodes(self):
+        return self.tether.n_nodes
 
     def body_lengths(self):
         """(L_A, L_B, α): L_B = 0 for one body in air, L_A = 0 for one body in water."""
         la, lb, alpha = self.tether.body_lengths()
         if self.tether.n_b == 0:
-            length = self.tether.params.length
+            length = self.tether.length_out()[0]
             return (0.0, length, 0.0) if self._wet else (length, 0.0, 0.0)
         return la, lb, alpha
 
@@ -148,14 +203,22 @@ class AirWaterTether:
     def update_topology(self):
         """Make the change the current state asks for (at most one); returns its kind or None."""
         t = self.tether
-        length = t.params.length
+        if t.winch_rows is not None:
+            counts = counts_for_length(t, self.element_length, self.element_range)
+            if counts is not None:
+                new = resized(t, counts[0]) if len(counts) == 1 else moved(t, *counts)
+                self._change("resize", new)
+                return "resize"
+        if self.tracker is None:
+            return None
+        length = t.length_out()[0]
         l0 = self.element_length
         level = t.water_level_at(t.t)
         t.P[K.P_HW] = level
         if t.n_b == 0:
             sc = crossing_arclength(t, level)
             if min(sc, length - sc) >= self.birth * l0:
-                k = int(np.clip(round(sc / l0), 1, self.n_elements - 1))
+                k = int(np.clip(round(sc * t.n_elements / length), 1, t.n_elements - 1))
                 self._change("birth", split(t, k))
                 self.tracker.restart(t.t)         # α ramps from 0 at the slew rate
                 return "birth"
@@ -175,7 +238,7 @@ class AirWaterTether:
     def control(self):
         """One control point: the water level now, the topology, then α (two bodies)."""
         self.update_topology()
-        if self.tether.n_b:
+        if self.tether.n_b and self.tracker is not None:
             t = self.tether
             self.tracker.update(t, t.P[K.P_HW], t.water_level_rate(t.t))
 

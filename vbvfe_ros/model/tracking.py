@@ -50,8 +50,8 @@ class WaterLineTracker:
     def update(self, tether, level, level_rate=0.0):
         """Set the tether's α from now on; returns (α, s_c).  level_rate: dh/dt of the water
         (m/s), fed forward with the top's motion."""
-        la, _, alpha_now = tether.body_lengths()
-        length = tether.params.length
+        la, lb, alpha_now = tether.body_lengths()
+        length = la + lb                           # the length out now (a winch changes it)
         lo = self.min_fraction * length if self.min_length is None else float(self.min_length)
         hi = length - lo
         s = tether.node_arclength()

@@ -8,7 +8,8 @@ from ._layout import (AXIAL_MEAN_LENGTH, BENDING_CURVATURE, BOTTOM_PAYLOAD, ENER
     I_BOTTOM, I_NA, I_NB, I_SLACK, I_VFE, I_WATER, P_DIAM, P_EA, P_EI, P_G, P_L, P_LA0, P_MP,
     P_RHOA, P_RHOA_B, P_RHOW, P_SLACK_SEEN, P_SPEED_MAX, P_STRAIN_MAX, VFE_ALE, WATER_BODY_B,
     WATER_NONE, W_ALPHA, W_E_MAX, W_E_OUT, W_E_POWER, W_E_REF, W_E_SET, W_E_T0, W_E_WORK,
-    W_GUARD, W_LA, W_LB, W_LDA, W_LDB, W_LEN_A, W_LEN_B, W_TOP_V, _FAST, _G4W, _G4X)
+    W_GUARD, W_LA, W_LB, W_LDA, W_LDB, W_LEN, W_LEN_A, W_LEN_B, W_PAY, W_TOP_V, _FAST, _G4W,
+    _G4X)
 from ._inputs import _body_lengths
 from ._internal import _curvature_energy
 
@@ -73,9 +74,10 @@ def _unphysical(q, v, P, I, W, tension, limit):
     na = I[I_NA]
     worst = 0.0
     for k in range(ne + 1):
-        # the material's speed: a VFE node slides along it at ṡ = l̇ j (j from the body's
-        # fixed end; W[W_LDA], W[W_LDB] the bodies' l̇ of the last right-hand side)
-        slide = W[W_LDA] * k if k <= na else W[W_LDB] * (k - ne)
+        # the material's speed: a VFE node slides along it at ṡ = ṡ_0 + l̇ j (j from the
+        # body's end j = 0, ṡ_0 its speed: −L̇ at the top (the winch), 0 at the bottom;
+        # W[W_LDA], W[W_LDB] the bodies' l̇ of the last right-hand side)
+        slide = W[W_LDA] * k - W[W_PAY] if k <= na else W[W_LDB] * (k - ne)
         sp = 0.0
         for c in range(nd):
             u = v[2 * k, c] - slide * q[2 * k + 1, c]
@@ -116,17 +118,34 @@ def _energy_watched(P, I):
 
 
 @njit(cache=True, **_FAST, error_model="numpy")
-def _top_power(react, W, nd):
-    """The power the top puts into the line: −(the line's pull on the top) · the top's
-    velocity, both of the last right-hand side."""
+def _top_power(q, P, react, tension, W, nd):
+    """The power the top puts into the line, of the last right-hand side: −(the line's pull
+    on the top) · the top's velocity; with the winch running (L̇ = W[W_PAY] ≠ 0) also the
+    drum's, −L̇ (pull · r'_0) (it brakes the line it pays out against its tension and works
+    reeling it in), and the energy of the line that crosses the top into the domain,
+    L̇ (½ ρA |v_0|² + ½ N_0²/EA + ρA g z_0) with v_0 = ṙ_0 + L̇ r'_0 the material's velocity
+    there (docs/winch.md; the bending energy's density is left out: the top carries no
+    moment)."""
     pw = 0.0
     for c in range(nd):
         pw -= react[c] * W[W_TOP_V + c]
+    pay = W[W_PAY]
+    if pay != 0.0:
+        brake = 0.0
+        v2 = 0.0
+        for c in range(nd):
+            brake += react[c] * q[1, c]
+            vm = W[W_TOP_V + c] + pay * q[1, c]
+            v2 += vm * vm
+        n0 = tension[0]
+        rhoa = P[P_RHOA]
+        pw += pay * (-brake + 0.5 * rhoa * v2 + 0.5 * n0 * n0 / P[P_EA]
+                     + rhoa * P[P_G] * q[0, nd - 1])
     return pw
 
 
 @njit(cache=True, **_FAST, error_model="numpy")
-def _energy_gained(t, q, v, P, I, sch_t, sch_la, sch_alpha, W, react):
+def _energy_gained(t, q, v, P, I, sch_t, sch_la, sch_alpha, W, react, tension):
     """The energy guard: True (and the guard's slots set) when the line's energy has grown
     by more than ENERGY_GAIN_MAX × (its scale + |work at the top|) beyond the work done at the
     top since W[W_E_T0]; with W[W_E_SET] = 0 it starts counting from the state now.  The
@@ -139,18 +158,19 @@ def _energy_gained(t, q, v, P, I, sch_t, sch_la, sch_alpha, W, react):
         W[W_E_MAX] = enp
         W[W_E_REF] = e
         W[W_E_WORK] = 0.0
-        W[W_E_POWER] = _top_power(react, W, q.shape[1])
+        W[W_E_POWER] = _top_power(q, P, react, tension, W, q.shape[1])
         W[W_E_T0] = t
         W[W_E_SET] = 1.0
         return False
     mp = P[P_MP] if I[I_BOTTOM] == BOTTOM_PAYLOAD else 0.0
     W[W_E_MAX] = max(W[W_E_MAX], enp)
-    scale = (P[P_RHOA] * P[P_L] + mp) * P[P_G] * P[P_L] + W[W_E_MAX]
+    length = W[W_LEN]
+    scale = (P[P_RHOA] * length + mp) * P[P_G] * length + W[W_E_MAX]
     gain = e - W[W_E_REF] - W[W_E_WORK]
     # and round-off: the energy's terms are summed from |E| down, and a line at rest without
     # weight has none to speak of (2e-23 J tripped one): the strain energy of a 1e-6 strain
     limit = (ENERGY_GAIN_MAX * (scale + abs(W[W_E_WORK])) + 1e-12 * abs(W[W_E_REF])
-             + 0.5e-12 * P[P_EA] * P[P_L])
+             + 0.5e-12 * P[P_EA] * length)
     if gain > limit:
         W[W_GUARD] = GUARD_ENERGY
         W[W_GUARD + 1] = W[W_E_T0]
@@ -164,8 +184,9 @@ def _energy(t, q, v, P, I, sch_t, sch_la, sch_alpha, W, out):
     """out <- [kinetic, axial strain, bending, gravity potential] of the material in the
     domain at the state (in water with added mass, and the weight less the line's buoyancy;
     the payload's buoyancy is left out).  The kinetic energy is the material's,
-    ½ m ∫₀¹ |ṙ|² dξ with the material velocity ṙ = S ė − c(ξ) S_ξ e, c = (l̇/l)(j + ξ) (j the
-    element's index from its body's fixed end, _ale_rows), not the mesh points' S ė: a VFE
+    ½ m ∫₀¹ |ṙ|² dξ with the material velocity ṙ = S ė − c(ξ) S_ξ e, c = u + (l̇/l)(j + ξ) (j
+    the element's index from its body's end j = 0, u that end's speed −L̇/l on A, 0 on B,
+    _ale_rows), not the mesh points' S ė: a VFE
     node slides along the material (4-point Gauss, exact for the degree-6 integrand).
     Bending: ½ (EI/l³) eᵀK̄_t e, or the curvature's energy (_curvature_energy)."""
     _body_lengths(t, P, I, sch_t, sch_la, sch_alpha, W)
@@ -186,6 +207,7 @@ def _energy(t, q, v, P, I, sch_t, sch_la, sch_alpha, W, out):
         m = rhoa * l if k < na else P[P_RHOA_B] * l         # inertia, with added mass in B
         mw = rhoa * l if k < na else (rhoa - buoy) * l      # weight, less buoyancy in B
         j = float(k if k < na else k - ne)
+        u = -W[W_PAY] / l if k < na else 0.0
         i0 = 2 * k
         s2 = 0.0
         for c in range(nd):
@@ -199,7 +221,7 @@ def _energy(t, q, v, P, I, sch_t, sch_la, sch_alpha, W, out):
                 d0, d1, d2, d3 = -6 * x + 6 * x * x, 1 - 4 * x + 3 * x * x, 6 * x - 6 * x * x, \
                     -2 * x + 3 * x * x
                 vm = (s0 * ed[0] + s1 * ed[1] + s2_ * ed[2] + s3 * ed[3]
-                      - (ld / l) * (j + x) * (d0 * e[0] + d1 * e[1] + d2 * e[2] + d3 * e[3]))
+                      - (u + (ld / l) * (j + x)) * (d0 * e[0] + d1 * e[1] + d2 * e[2] + d3 * e[3]))
                 ke += 0.5 * m * _G4W[gp] * vm * vm
             dl = e[2] - e[0]
             s2 += (36.0 * dl * dl - 6.0 * dl * (e[1] + e[3]) + 4.0 * (e[1] * e[1] + e[3] * e[3])

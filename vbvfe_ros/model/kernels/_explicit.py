@@ -12,11 +12,13 @@ __all__ = ['_nominal_dt', '_rk4_step', '_verlet_step']
 def _nominal_dt(t, P, I, W):
     """Dimensional step at time t: fixed, or Δt* under the time map t = T_R t* (DESIGN §2.3)."""
     mode = I[I_STEP]
-    if mode == STEP_FIXED or I[I_NB] == 0:
-        return P[P_DT0]
     if mode == STEP_COURANT:
         # a constant Courant number: the step follows the shortest element of either body
-        return P[P_DT0] * min(W[W_LA], W[W_LB]) / P[P_LC]
+        # (of the one body too: its elements change with the length out, the winch)
+        shortest = W[W_LA] if I[I_NB] == 0 else min(W[W_LA], W[W_LB])
+        return P[P_DT0] * shortest / P[P_LC]
+    if mode == STEP_FIXED or I[I_NB] == 0:
+        return P[P_DT0]
     la = W[W_LEN_A]
     lb = W[W_LEN_B]
     alpha = W[W_ALPHA]

@@ -5,10 +5,11 @@ from numba import literally, njit
 
 from ._layout import (AXIAL_PAPER, BENDING_CURVATURE, BOTTOM_PAYLOAD, DAMP_CFL, I_AXIAL,
     I_BENDING, I_BOTTOM, I_NA, I_NB, I_SLACK, I_WATER, P_DAMP, P_DIAM, P_EA, P_EI, P_G,
-    P_HSTAB, P_L, P_MP, P_RHOA, P_RHOA_B, P_RHOW, ROW_R0X, ROW_R0Z, ROW_R1X, ROW_R1Z, ROW_R2Z,
+    P_HSTAB, P_MP, P_RHOA, P_RHOA_B, P_RHOW, ROW_R0X, ROW_R0Z, ROW_R1X, ROW_R1Z, ROW_R2Z,
     ROW_R3X, ROW_R3Z, ROW_X, ROW_XS, ROW_Z, ROW_ZS, TAUT, WATER_BODY_B, W_DAMP, W_LA, W_LB,
-    W_LDA, W_LDB, W_STEP, _BQ, _BU, _BW, _FAST, row_ale, row_el, row_grad, row_s, row_v)
-from ._vfe import _ale_rows
+    W_LDA, W_LDB, W_LDDA, W_LDDB, W_LEN, W_PAY, W_PAYA, W_STEP, _BQ, _BU, _BW, _FAST, row_ale,
+    row_el, row_grad, row_s, row_v)
+from ._vfe import (_ale_accel_rows, _ale_rows)
 
 __all__ = ['_chord_and_mean_sq', '_axial_lengths', '_row_factors', '_axial_rows', '_curvature_rows',
            '_curvature_energy', '_curvature_tangent', '_stretch_rate', '_row_sum',
@@ -265,10 +266,10 @@ def _curvature_tangent(band, k, l, ei, bp, ex, ez):
 
 @njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
 def _stretch_rate(w, k0, k1, l, ld, paper, slack, d):
-    """Σ ṡ_k over the elements [k0, k1) of one body that carry axial force (with slack,
-    those longer than TAUT × their rest length l; else all): ṡ the rate of the element's
-    length measure s (the mean length √(eᵀK̄_l e), or the chord with paper), from the node
-    arrays of q in w[0:2d] and of v in w[row_v(d):row_v(d) + 2d];
+    """Σ l ε̇_k = Σ (ṡ_k − s_k l̇/l) over the elements [k0, k1) of one body that carry axial
+    force (with slack, those longer than TAUT × their rest length l; else all): ṡ the rate of
+    the element's length measure s (the mean length √(eᵀK̄_l e), or the chord with paper), from
+    the node arrays of q in w[0:2d] and of v in w[row_v(d):row_v(d) + 2d];
     ė = (v_k, l̇ r'_k + l v'_k, …); s into w[row_s(d), k] on the way (_axial_rows takes it
     from there).  Unit-stride and branch-free; each element's ṡ goes to the row of r2
     (free until _axial_rows) and is summed in a loop of its own (_row_sum), so the order of
@@ -279,6 +280,7 @@ def _stretch_rate(w, k0, k1, l, ld, paper, slack, d):
     rv = row_v(d)
     rr = row_el(d) + 3 * d
     pf = 1.0 if paper else 0.0
+    rl = ld / l
     for kk in range(k0, k1):
         k = np.uint64(kk)
         k1u = k + np.uint64(1)
@@ -305,7 +307,10 @@ def _stretch_rate(w, k0, k1, l, ld, paper, slack, d):
         s = np.sqrt(pf * d2 + (1.0 - pf) * s2)
         w[rs, k] = s                             # for _axial_rows
         on = 1.0 - slack * (0.0 if s > TAUT * l else 1.0)
-        w[rr, k] = on * (pf * dd + (1.0 - pf) * ds2) / s
+        # l d(s/l)/dt = ṡ − s l̇/l: the element's strain rate × l, not its growth (the rest
+        # length grows at l̇: a winch paying out at L̇ read as a stretch rate L̇ / L was a
+        # dashpot force c L̇ / L, the whole pull of a payload at ζ = 0.3 and 0.5 m/s)
+        w[rr, k] = on * ((pf * dd + (1.0 - pf) * ds2) / s - s * rl)
     return _row_sum(w, rr, k0, k1)
 
 
@@ -426,8 +431,8 @@ def _damping_limit(q, P, I, W, w, h):
     if P[P_HSTAB] > 0.0:
         h = P[P_HSTAB]
     damp = P[P_DAMP]
-    if h * damp * mob > DAMP_CFL * P[P_L]:
-        damp = DAMP_CFL * P[P_L] / (h * mob)
+    if h * damp * mob > DAMP_CFL * W[W_LEN]:
+        damp = DAMP_CFL * W[W_LEN] / (h * mob)
     return damp
 
 
@@ -561,7 +566,7 @@ def _line_forces(q, v, P, I, lens, f, tension, w, ale, d):
         # an explicit step holds c to what it can take (_damping_limit, once a step)
         if lens[W_STEP] > 0.0:
             damp = lens[W_DAMP]
-        nv = damp * rate / P[P_L]
+        nv = damp * rate / lens[W_LEN]
     else:
         _axial_lengths(w, 0, na, la, paper, d)
         if ne > na:
@@ -578,20 +583,30 @@ def _line_forces(q, v, P, I, lens, f, tension, w, ale, d):
         if d == 2 and curv:
             _curvature_rows(w, na, ne, lb, ei)
     if ale:
-        # a body at rest (l̇ = 0) gives r = 0: zero rows
+        # a body at rest (l̇ = 0, its ends fixed in the material) gives zero rows
         # (one call a direction, written out: a loop over them around the calls cost 5 %
-        # of a VB-VFE step)
+        # of a VB-VFE step).  The top of A moves in the material at the winch's −L̇.
         ma = rhoa * la
-        _ale_rows(w, 0, 0, na, 0, la, lens[W_LDA], ma, d)
-        _ale_rows(w, 1, 0, na, 0, la, lens[W_LDA], ma, d)
+        ua = -lens[W_PAY] / la
+        _ale_rows(w, 0, 0, na, 0, la, lens[W_LDA], ua, ma, d)
+        _ale_rows(w, 1, 0, na, 0, la, lens[W_LDA], ua, ma, d)
         if d == 3:
-            _ale_rows(w, 2, 0, na, 0, la, lens[W_LDA], ma, d)
+            _ale_rows(w, 2, 0, na, 0, la, lens[W_LDA], ua, ma, d)
+        accel = lens[W_PAYA] != 0.0
+        if accel:
+            uaa = -lens[W_PAYA] / la
+            for c in range(d):
+                _ale_accel_rows(w, c, 0, na, 0, la, lens[W_LDDA], uaa, ma, d)
         if ne > na:
             mb = P[P_RHOA_B] * lens[W_LB]
-            _ale_rows(w, 0, na, ne, na - ne, lens[W_LB], lens[W_LDB], mb, d)
-            _ale_rows(w, 1, na, ne, na - ne, lens[W_LB], lens[W_LDB], mb, d)
+            _ale_rows(w, 0, na, ne, na - ne, lens[W_LB], lens[W_LDB], 0.0, mb, d)
+            _ale_rows(w, 1, na, ne, na - ne, lens[W_LB], lens[W_LDB], 0.0, mb, d)
             if d == 3:
-                _ale_rows(w, 2, na, ne, na - ne, lens[W_LB], lens[W_LDB], mb, d)
+                _ale_rows(w, 2, na, ne, na - ne, lens[W_LB], lens[W_LDB], 0.0, mb, d)
+            if accel:
+                for c in range(d):
+                    _ale_accel_rows(w, c, na, ne, na - ne, lens[W_LB], lens[W_LDDB], 0.0, mb,
+                                    d)
         _gather_rows_ale(f, w, ne, d)
     else:
         _gather_rows(f, w, ne, d)

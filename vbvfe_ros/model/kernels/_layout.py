@@ -10,7 +10,8 @@ __all__ = ['_without_refcounts', '_FAST', 'P_EA', 'P_EI', 'P_RHOA', 'P_G', 'P_L'
            'P_RHOW', 'P_WCDN', 'P_WCDT', 'P_HW', 'P_AIR_RHO', 'P_ACDN', 'P_ACDT', 'P_PVOL',
            'P_PAREA', 'P_PCD', 'P_DIAM', 'P_JB', 'P_RHOINF', 'P_GA_TOL', 'TAUT', 'P_DAMP',
            'P_STRAIN_MAX', 'P_SPEED_MAX', 'P_GA_ERR', 'P_HSTAB', 'P_SLACK_SEEN', 'P_WIND',
-           'P_CUR', 'P_CUR_N', 'P_CUR_TAB', 'CUR_ROW', 'CUR_ROWS_MAX', 'NP_FLOAT', 'I_NA',
+           'P_CUR', 'P_CUR_N', 'P_CUR_TAB', 'CUR_ROW', 'CUR_ROWS_MAX', 'P_WINCH_N', 'P_WINCH_TAB',
+           'WINCH_ROW', 'WINCH_ROWS_MAX', 'NP_FLOAT', 'I_NA',
            'I_NB', 'I_AXIAL', 'I_BOTTOM', 'I_STEP', 'I_JA', 'I_WATER', 'I_INTEGRATOR', 'I_VFE',
            'I_GA_VALID', 'I_SLACK', 'I_MAX_STEPS', 'I_BENDING', 'NP_INT', 'AXIAL_MEAN_LENGTH',
            'AXIAL_PAPER', 'BOTTOM_FREE', 'BOTTOM_PINNED', 'BOTTOM_PAYLOAD', 'STEP_FIXED',
@@ -20,7 +21,8 @@ __all__ = ['_without_refcounts', '_FAST', 'P_EA', 'P_EI', 'P_RHOA', 'P_G', 'P_L'
            'GUARD_STRAIN', 'GUARD_SPEED', 'GUARD_ENERGY', 'W_E_REF', 'W_E_WORK', 'W_E_MAX',
            'W_E_POWER', 'W_E_SET', 'W_E_STEPS', 'W_E_T0', 'W_E_OUT', 'ENERGY_EVERY',
            'ENERGY_EVERY_GA', 'ENERGY_GAIN_MAX', 'W_STEP', 'W_DAMP', 'W_LA', 'W_LB', 'W_LDA',
-           'W_LDB', 'W_LEN_A', 'W_LEN_B', 'W_ALPHA', 'W_TOP_ROW', 'TOP_V', 'TOP_A', 'W_TOP_R',
+           'W_LDB', 'W_LEN_A', 'W_LEN_B', 'W_ALPHA', 'W_LEN', 'W_PAY', 'W_PAYA', 'W_LDDA',
+           'W_LDDB', 'W_TOP_ROW', 'TOP_V', 'TOP_A', 'W_TOP_R',
            'W_TOP_V', 'W_TOP_A', 'W_JA', 'W_JB', 'W_XJ', 'NW', 'ROW_Q', 'ROW_X', 'ROW_Z',
            'ROW_XS', 'ROW_ZS', 'ROW_EL', 'ROW_R0X', 'ROW_R0Z', 'ROW_R1X', 'ROW_R1Z', 'ROW_R3X',
            'ROW_R3Z', 'ROW_R2Z', 'ROW_S', 'ROW_V', 'ROW_VX', 'ROW_VZ', 'ROW_VXS', 'ROW_VZS',
@@ -95,7 +97,15 @@ P_CUR_N = 70
 P_CUR_TAB = 72
 CUR_ROW = 3
 CUR_ROWS_MAX = 16
-NP_FLOAT = P_CUR_TAB + CUR_ROW * CUR_ROWS_MAX
+# the winch (a drum at the top that pays the line out, v > 0, or reels it in): with
+# P[P_WINCH_N] > 0 rows (t, v, L) at P[P_WINCH_TAB + WINCH_ROW × row], t increasing: the
+# payout speed v linear in t between rows, L the length out at the row's t (its integral),
+# the last row's speed held after it (_winch_at); 0 rows: the drum locked, L = P[P_L]
+P_WINCH_N = P_CUR_TAB + CUR_ROW * CUR_ROWS_MAX
+P_WINCH_TAB = P_WINCH_N + 1
+WINCH_ROW = 3
+WINCH_ROWS_MAX = 64
+NP_FLOAT = P_WINCH_TAB + WINCH_ROW * WINCH_ROWS_MAX
 # int parameter slots
 I_NA, I_NB, I_AXIAL, I_BOTTOM, I_STEP, I_JA, I_WATER, I_INTEGRATOR, I_VFE = range(9)
 # 1 while the generalized-α state (q̈_n, a_n) belongs to (t, q, v); the caller clears it
@@ -154,7 +164,11 @@ W_LDA = 2              # l̇_A = α / N_A
 W_LDB = 3              # l̇_B = −α / N_B (0 without body B)
 W_LEN_A = 4            # L_A(t), the length of body A
 W_LEN_B = 5            # L_B(t) = L − L_A(t)
-W_ALPHA = 6            # α(t) = dL_A/dt
+W_ALPHA = 6            # α(t) = dL_A/dt (0 with one body)
+# the length out L(t) = L_A + L_B, its rate L̇ (the payout speed: the top's material point
+# moves at ṡ_0 = −L̇ in s from the top) and L̈; l̈ of the bodies (A: L̈/N_A with one body, 0
+# with two, whose α is piecewise constant; B: L̈/N_B)
+W_LEN, W_PAY, W_PAYA, W_LDDA, W_LDDB = 36, 37, 38, 39, 40
 # W[W_TOP_ROW:W_TOP_ROW + 4]: the mass matrix's top-position row M[0, 0:4] before it becomes
 # an identity row (_accel, from P_TOP_ROW; _split_mass across the water line)
 W_TOP_ROW = 16

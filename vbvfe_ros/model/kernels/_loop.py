@@ -5,8 +5,8 @@ from numba import njit
 from ._layout import (DAMP_EVERY, ENERGY_EVERY, ENERGY_EVERY_GA, GALPHA, GUARD_NONE,
     I_GA_VALID, I_INTEGRATOR, I_MAX_STEPS, I_NA, I_NB, I_WATER, P_DAMP, P_HW, P_L,
     STATUS_BODY_VANISHED, STATUS_DIVERGED, STATUS_NEWTON, STATUS_OK, STATUS_YIELD, VERLET,
-    WATER_BODY_B, W_ALPHA, W_DAMP, W_E_POWER, W_E_SET, W_E_STEPS, W_E_WORK, W_LEN_A, W_LEN_B,
-    W_STEP, _FAST)
+    WATER_BODY_B, W_ALPHA, W_DAMP, W_E_POWER, W_E_SET, W_E_STEPS, W_E_WORK, W_LEN, W_LEN_A,
+    W_LEN_B, W_PAY, W_STEP, _FAST)
 from ._inputs import (_body_lengths, _level_at)
 from ._internal import _damping_limit
 from ._rhs import _accel
@@ -67,7 +67,8 @@ def _advance(t, q, v, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work,
                     return STATUS_YIELD, t, s, nsteps      # the caller calls again
             if watch and (W[W_E_SET] == 0.0 or W[W_E_STEPS] >= every):
                 W[W_E_STEPS] = 0.0
-                if _energy_gained(t, q, v, P, I, sch_t, sch_la, sch_alpha, W, react):
+                if _energy_gained(t, q, v, P, I, sch_t, sch_la, sch_alpha, W, react,
+                                  tension):
                     return STATUS_DIVERGED, t, s, nsteps
             if table:
                 P[P_HW] = _level_at(t, lv_t, lv_z)
@@ -103,7 +104,7 @@ def _advance(t, q, v, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work,
             t = ts if h == rem else t + h
             nsteps += 1
             if watch:                              # the work at the top: trapezoids
-                pw = _top_power(react, W, nd)
+                pw = _top_power(q, P, react, tension, W, nd)
                 W[W_E_WORK] += 0.5 * h * (W[W_E_POWER] + pw)
                 W[W_E_POWER] = pw
                 W[W_E_STEPS] += 1.0
@@ -130,6 +131,8 @@ def _advance(t, q, v, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work,
         # one body, whose loads are split at the crossing itself, and without water)
         out_bnd[s, 5] = (q[2 * I[I_NA], nd - 1] - P[P_HW]) if (
             I[I_NB] > 0 and I[I_WATER] == WATER_BODY_B) else 0.0
+        out_bnd[s, 6] = W[W_LEN]
+        out_bnd[s, 7] = W[W_PAY]
         # at every sample too: a caller that steps a few steps a call (the node's real-time
         # loop) never reaches the 64 steps of the check above, and Verlet met the snap
         # without its margin (diverged at t = 1.86 s stepped at 1 kHz)

@@ -252,7 +252,8 @@ def _mass_solve(a, P, I, W, mass, q, v, ra, rb):
     and hold the prescribed acceleration on entry.  The D⁻¹ scalings ride in the sweeps of
     _solve and in the final per-body loops (one pass a body for both columns), and so does
     ȳ, the VFE terms of _vfe_velocity_terms (body i: r_i v on position rows, 3 r_i v' +
-    r_i² q' on gradient rows, r_i = l̇_i / l_i; ra = rb = 0: none).  One body: no ȳ.
+    r_i² q' on gradient rows, r_i = l̇_i / l_i; ra = rb = 0: none).  One body: ȳ of ra (its
+    elements grow only with the winch).
     Two bodies without a payload: _mass_solve_twisted (no Z, no final per-body loops)."""
     n = a.shape[0]
     nd = a.shape[1]
@@ -276,6 +277,10 @@ def _mass_solve(a, P, I, W, mass, q, v, ra, rb):
                     a[i, c] = (a[i, c] - y * mass[i, M_W]) * f
         else:
             _solve(mass, a, 0, n, il, il, il * il)
+        if ra != 0.0:
+            for c in range(nd):
+                for i in range(n):
+                    a[i, c] -= _ybar(q, v, i, c, ra)
         return
     if not pay:
         _mass_solve_twisted(a, P, I, W, mass, q, v, ra, rb)

@@ -7,7 +7,8 @@ from numba import literally, njit
 from ._layout import (BOTTOM_PAYLOAD, BOTTOM_PINNED, CUR_ROW, FLUID_AIR, FLUID_WATER, I_BOTTOM,
     I_NA, I_NB, I_WATER, M_BAND, P_ACDN, P_ACDT, P_AIR_RHO, P_CUR, P_CUR_N, P_CUR_TAB, P_DIAM,
     P_G, P_HW, P_MP, P_PAREA, P_PCD, P_PVOL, P_RHOA, P_RHOA_B, P_RHOW, P_WCDN, P_WCDT, P_WIND,
-    WATER_NONE, W_LA, W_LB, W_LDA, W_LDB, W_TOP_ROW, _FAST, _G4W, _G4X, _GW, _GX, _M, row_wet)
+    WATER_NONE, W_LA, W_LB, W_LDA, W_LDB, W_PAY, W_TOP_ROW, _FAST, _G4W, _G4X, _GW, _GX, _M,
+    row_wet)
 from ._mass import _factor
 
 __all__ = ['_shape4', '_dshape4', '_fluid_at', '_element_rates', '_drag_segment',
@@ -63,22 +64,23 @@ def _element_rates(q, v, i0, l, ld, c):
 
 
 @njit(cache=True, **_FAST, error_model="numpy")
-def _drag_segment(q, v, P, k, l, ld, joff, xa, xb, rho, cdn, cdt, fluid, f):
+def _drag_segment(q, v, P, k, l, ld, joff, s0, xa, xb, rho, cdn, cdt, fluid, f):
     """_drag_segment_d for the dimension of q."""
     if q.shape[1] == 2:
-        _drag_segment_d(q, v, P, k, l, ld, joff, xa, xb, rho, cdn, cdt, fluid, f, 2)
+        _drag_segment_d(q, v, P, k, l, ld, joff, s0, xa, xb, rho, cdn, cdt, fluid, f, 2)
     else:
-        _drag_segment_d(q, v, P, k, l, ld, joff, xa, xb, rho, cdn, cdt, fluid, f, 3)
+        _drag_segment_d(q, v, P, k, l, ld, joff, s0, xa, xb, rho, cdn, cdt, fluid, f, 3)
 
 
 @njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
-def _drag_segment_d(q, v, P, k, l, ld, joff, xa, xb, rho, cdn, cdt, fluid, f, d):
+def _drag_segment_d(q, v, P, k, l, ld, joff, s0, xa, xb, rho, cdn, cdt, fluid, f, d):
     """Morison drag per unit length, −½ρD C_dn |u_n| u_n − ½ρπD C_dt |u_t| u_t, on the part
     ξ ∈ [xa, xb] of element k, u = the material's velocity relative to the fluid (the wind or
     the current, _fluid_at) split into its parts normal and tangential to the line, by
     3-point Gauss quadrature; the material's velocity is S ė − c(ξ) S_ξ e
-    (ė = Ṫ q + T q̇; c = (l̇/l)(j + ξ), j = k + joff the element's index from its body's fixed
-    end, as in _ale_rows): the nodes of a body whose length changes slide along the
+    (ė = Ṫ q + T q̇; c = (s0 + l̇ (j + ξ))/l, j = k + joff the element's index from its body's
+    end j = 0 and s0 that end's material speed (−L̇ at the top, the winch), as in
+    _ale_rows): the nodes of a body whose length changes slide along the
     material, and a drag on the mesh point's velocity would pull on a line at rest (0.08 N,
     2.5 % of a hovering pull, under 0.5 m waves).  Every direction of q: the columns a, b, c
     are (x, z, −) in the planar model and (x, y, z) in the spatial one (the missing one
@@ -106,7 +108,7 @@ def _drag_segment_d(q, v, P, k, l, ld, joff, xa, xb, rho, cdn, cdt, fluid, f, d)
         x = xa + span * _GX[gp]
         s = _shape4(x)
         sd = _dshape4(x)
-        cm = (ld / l) * (k + joff + x)
+        cm = (s0 + ld * (k + joff + x)) / l
         ta = sd[0] * ea[0] + sd[1] * ea[1] + sd[2] * ea[2] + sd[3] * ea[3]
         tb = sd[0] * eb[0] + sd[1] * eb[1] + sd[2] * eb[2] + sd[3] * eb[3]
         va = s[0] * eda[0] + s[1] * eda[1] + s[2] * eda[2] + s[3] * eda[3] - cm * ta
@@ -159,14 +161,14 @@ def _drag_segment_d(q, v, P, k, l, ld, joff, xa, xb, rho, cdn, cdt, fluid, f, d)
 
 
 @njit(cache=True, **_FAST, error_model="numpy")
-def _drag(q, v, P, k0, k1, l, ld, joff, rho, cdn, cdt, fluid, f):
+def _drag(q, v, P, k0, k1, l, ld, joff, s0, rho, cdn, cdt, fluid, f):
     """Drag on the whole of the elements [k0, k1) (see _drag_segment)."""
     if q.shape[1] == 2:
         for k in range(k0, k1):
-            _drag_segment_d(q, v, P, k, l, ld, joff, 0.0, 1.0, rho, cdn, cdt, fluid, f, 2)
+            _drag_segment_d(q, v, P, k, l, ld, joff, s0, 0.0, 1.0, rho, cdn, cdt, fluid, f, 2)
     else:
         for k in range(k0, k1):
-            _drag_segment_d(q, v, P, k, l, ld, joff, 0.0, 1.0, rho, cdn, cdt, fluid, f, 3)
+            _drag_segment_d(q, v, P, k, l, ld, joff, s0, 0.0, 1.0, rho, cdn, cdt, fluid, f, 3)
 
 
 @njit(cache=True, **_FAST, error_model="numpy")
@@ -242,21 +244,21 @@ def _buoyancy_segment(q, k, l, xa, xb, c, f):
 
 
 @njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
-def _split_element_loads(q, v, P, k, l, ld, joff, a, b, f):
+def _split_element_loads(q, v, P, k, l, ld, joff, s0, a, b, f):
     """The loads of element k split at the water line (DESIGN §2.5): buoyancy and water drag
     on its wet part [a, b], air drag on the rest."""
     if b > a:
         _buoyancy_segment(q, k, l, a, b, P[P_RHOW] * np.pi * P[P_DIAM] ** 2 / 4.0 * P[P_G] * l,
                           f)
-        _drag_segment(q, v, P, k, l, ld, joff, a, b, P[P_RHOW], P[P_WCDN], P[P_WCDT],
+        _drag_segment(q, v, P, k, l, ld, joff, s0, a, b, P[P_RHOW], P[P_WCDN], P[P_WCDT],
                       FLUID_WATER, f)
     if P[P_AIR_RHO] > 0.0:
         if a > 0.0:
-            _drag_segment(q, v, P, k, l, ld, joff, 0.0, a, P[P_AIR_RHO], P[P_ACDN],
+            _drag_segment(q, v, P, k, l, ld, joff, s0, 0.0, a, P[P_AIR_RHO], P[P_ACDN],
                           P[P_ACDT], FLUID_AIR, f)
         if b < 1.0:
-            _drag_segment(q, v, P, k, l, ld, joff, max(a, b), 1.0, P[P_AIR_RHO], P[P_ACDN],
-                          P[P_ACDT], FLUID_AIR, f)
+            _drag_segment(q, v, P, k, l, ld, joff, s0, max(a, b), 1.0, P[P_AIR_RHO],
+                          P[P_ACDN], P[P_ACDT], FLUID_AIR, f)
 
 
 @njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
@@ -281,9 +283,9 @@ def _medium_by_position(q, v, P, I, lens, f):
         # off: the buoyancy folded into its weight and the water drag of _drag
         _buoyancy_segment(q, k, l, 0.0, 1.0, -P[P_RHOW] * np.pi * P[P_DIAM] ** 2 / 4.0
                           * P[P_G] * l, f)
-        _drag_segment(q, v, P, k, l, lens[W_LDB], -ne, 0.0, 1.0, -P[P_RHOW], P[P_WCDN],
-                      P[P_WCDT], FLUID_WATER, f)
-        _split_element_loads(q, v, P, k, l, lens[W_LDB], -ne, a, b, f)
+        _drag_segment(q, v, P, k, l, lens[W_LDB], -ne, 0.0, 0.0, 1.0, -P[P_RHOW],
+                      P[P_WCDN], P[P_WCDT], FLUID_WATER, f)
+        _split_element_loads(q, v, P, k, l, lens[W_LDB], -ne, 0.0, a, b, f)
     for kk in range(na):                        # body A, up from the junction
         k = na - 1 - kk
         l = lens[W_LA]
@@ -291,9 +293,9 @@ def _medium_by_position(q, v, P, I, lens, f):
         if b <= a:
             break
         if rair > 0.0:                          # off: the air drag of _drag
-            _drag_segment(q, v, P, k, l, lens[W_LDA], 0, 0.0, 1.0, -rair, P[P_ACDN],
-                          P[P_ACDT], FLUID_AIR, f)
-        _split_element_loads(q, v, P, k, l, lens[W_LDA], 0, a, b, f)
+            _drag_segment(q, v, P, k, l, lens[W_LDA], 0, -lens[W_PAY], 0.0, 1.0, -rair,
+                          P[P_ACDN], P[P_ACDT], FLUID_AIR, f)
+        _split_element_loads(q, v, P, k, l, lens[W_LDA], 0, -lens[W_PAY], a, b, f)
 
 
 @njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
@@ -310,7 +312,7 @@ def _split_loads(q, v, P, I, lens, f, w):
         a, b = _submerged_interval(q, k, l, h)
         w[rw, k] = a
         w[rw + 1, k] = b
-        _split_element_loads(q, v, P, k, l, 0.0, 0, a, b, f)
+        _split_element_loads(q, v, P, k, l, lens[W_LDA], 0, -lens[W_PAY], a, b, f)
 
 
 @njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")

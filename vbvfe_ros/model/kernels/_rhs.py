@@ -4,7 +4,7 @@ from numba import njit
 from ._layout import (BOTTOM_PAYLOAD, BOTTOM_PINNED, FLUID_AIR, FLUID_WATER, I_BOTTOM, I_NA,
     I_NB, I_VFE, I_WATER, P_ACDN, P_ACDT, P_AIR_RHO, P_BX, P_BY, P_BZ, P_G, P_MP, P_RHOW,
     P_TOP_ROW, P_WCDN, P_WCDT, VFE_ALE, WATER_BODY_B, WATER_SPLIT, W_LA, W_LB, W_LDA, W_LDB,
-    W_TOP_A, W_TOP_R, W_TOP_ROW, W_TOP_V, _FAST)
+    W_PAY, W_TOP_A, W_TOP_R, W_TOP_ROW, W_TOP_V, _FAST)
 from ._inputs import (_body_lengths, _top_motion)
 from ._mass import (_mass_solve, _solve, _ybar)
 from ._vfe import _vfe_velocity_terms
@@ -33,17 +33,17 @@ def _element_forces(q, v, P, I, lens, f, tension, w, ale):
     if I[I_WATER] == WATER_SPLIT:
         _split_loads(q, v, P, I, lens, f, w)
     elif P[P_AIR_RHO] > 0.0:
-        _drag(q, v, P, 0, na, la, lens[W_LDA], 0, P[P_AIR_RHO], P[P_ACDN], P[P_ACDT],
-              FLUID_AIR, f)
+        _drag(q, v, P, 0, na, la, lens[W_LDA], 0, -lens[W_PAY], P[P_AIR_RHO], P[P_ACDN],
+              P[P_ACDT], FLUID_AIR, f)
     if ne > na:
         lb = lens[W_LB]
         if water:
-            _drag(q, v, P, na, ne, lb, lens[W_LDB], -ne, P[P_RHOW], P[P_WCDN], P[P_WCDT],
+            _drag(q, v, P, na, ne, lb, lens[W_LDB], -ne, 0.0, P[P_RHOW], P[P_WCDN], P[P_WCDT],
                   FLUID_WATER, f)
             _medium_by_position(q, v, P, I, lens, f)
         elif P[P_AIR_RHO] > 0.0:
-            _drag(q, v, P, na, ne, lb, lens[W_LDB], -ne, P[P_AIR_RHO], P[P_ACDN], P[P_ACDT],
-                  FLUID_AIR, f)
+            _drag(q, v, P, na, ne, lb, lens[W_LDB], -ne, 0.0, P[P_AIR_RHO], P[P_ACDN],
+                  P[P_ACDT], FLUID_AIR, f)
     if I[I_BOTTOM] == BOTTOM_PAYLOAD:
         f[2 * ne, q.shape[1] - 1] -= P[P_MP] * P[P_G]
         _payload_forces(q, v, P, I, f)
@@ -88,7 +88,7 @@ def _accel(t, q, v, a, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work
         _pin_bottom(q, v, P, ib)
     # the VFE terms (a body of changing length; one body never changes): the ALE rows in
     # the force pass, ȳ in the mass solve's passes (see _vfe_velocity_terms)
-    vfe = W[W_LDA] != 0.0 or W[W_LDB] != 0.0
+    vfe = W[W_LDA] != 0.0 or W[W_LDB] != 0.0 or W[W_PAY] != 0.0
     _element_forces(q, v, P, I, W, a, tension, work, vfe and I[I_VFE] == VFE_ALE)
     split = I[I_WATER] == WATER_SPLIT
     if split:
@@ -106,9 +106,13 @@ def _accel(t, q, v, a, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work
             a[j, c] -= W[W_TOP_ROW + j] * ac
         a[0, c] = ac
         if pinned:
-            a[ib, c] = _ybar(q, v, ib, c, rb)
+            a[ib, c] = _ybar(q, v, ib, c, rb if I[I_NB] > 0 else ra)
     if split:
         _solve(mass, a, 0, a.shape[0], 1.0, 1.0, 1.0)
+        if ra != 0.0:                           # the one body grows with the winch
+            for c in range(nd):
+                for i in range(a.shape[0]):
+                    a[i, c] -= _ybar(q, v, i, c, ra)
     else:
         _mass_solve(a, P, I, W, mass, q, v, ra, rb)
     for c in range(nd):

@@ -5,7 +5,7 @@ from numba import literally, njit
 from ._layout import (BOTTOM_PAYLOAD, I_BOTTOM, I_NA, I_NB, P_JB, P_MP, W_LB, _FAST, row_ale,
     row_v)
 
-__all__ = ['_vfe_velocity_terms', '_ale_rows']
+__all__ = ['_vfe_velocity_terms', '_ale_rows', '_ale_accel_rows']
 
 
 @njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
@@ -37,46 +37,50 @@ def _vfe_velocity_terms(q, v, P, I, lens, f, ra, rb):
 
 
 @njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
-def _ale_rows(w, c, k0, k1, j0, l, ld, m, d):
+def _ale_rows(w, c, k0, k1, j0, l, ld, u, m, d):
     """The terms that the material's kinetic energy adds to Eq. (16) when the nodes slide
     along the material (vfe: ale): the material velocity is v = S ė − c(ξ) S_ξ e with
-    c = (l̇/l)(j + ξ), j the element's index counted from the body's fixed end (the top for
-    A, the bottom for B, negative there).  T = ½ m ∫|v|² dξ gives, on the right-hand side,
-    m (C1 − C1ᵀ) ė + m C2 e with C1 = ∫ c Sᵀ S_ξ, C2 = ∫ c² S_ξᵀ S_ξ (the terms in ṁ and Ċ1
-    cancel for a constant α).
+    c = u + (l̇/l)(j + ξ) (element lengths a second), j the element's index counted from the
+    body's end j = 0 (the top for A, the bottom for B, negative there) and u that end's own
+    material speed ṡ_0/l (the winch's −L̇/l at the top of A; 0 at the bottom of B, a material
+    point).  T = ½ m ∫|v|² dξ gives, on the right-hand side, m (C1 − C1ᵀ) ė + m C2 e with
+    C1 = ∫ c Sᵀ S_ξ, C2 = ∫ c² S_ξᵀ S_ξ (the terms in ṁ and Ċ1 cancel while the ends move at
+    constant speeds; _ale_accel_rows adds them otherwise).
     Here: the rows of direction c of the elements [k0, k1) of one body into
     w[row_ale(d) + 4c:+4] (the slope rows already × l; gathered by _gather_rows_ale), from
     the node arrays of q in w[0:2d] and of v in w[row_v(d):+2d] (d a literal);
-    j = j0 + (k − k0).  Per element the matrices
-    r (j CA0 + CA1) (antisymmetric: 6 entries, a..) and r² (j² CB0 + 2 j CB1 + CB2) (b..) are
-    formed from their integer entries (420 × the matrices of element.CONV_A, CONV_B: the
-    equivalence test checks them); rows 0 and 2 of the CB matrices are opposite, so their
-    product depends on e through (e0 − e2, e1, e3) only.  Unit-stride, branch-free: the loop
-    is vectorised over the elements (one direction a call: with both in one loop the
-    compiler gives up on the many runtime alias checks; 0.49 µs -> 0.15 µs for 20+20)."""
+    j = j0 + (k − k0).  On each element c = p + r ξ with r = l̇/l and p = u + r j, and the
+    matrices (p CA0 + r CA1) (antisymmetric: 6 entries, a..) and (p² CB0 + 2 p r CB1 +
+    r² CB2) (b..) are formed from their integer entries (420 × the matrices of
+    element.CONV_A, CONV_B: the equivalence test checks them); rows 0 and 2 of the CB
+    matrices are opposite, so their product depends on e through (e0 − e2, e1, e3) only.
+    Unit-stride, branch-free: the loop is vectorised over the elements (one direction a call:
+    with both in one loop the compiler gives up on the many runtime alias checks; 0.49 µs ->
+    0.15 µs for 20+20)."""
     d = literally(d)
     rv = row_v(d)
     ra = row_ale(d) + 4 * c
     r = ld / l
-    ca = m * r / 420.0                    # the matrices below are 420 × CA, 420 × CB
-    cb = m * r * r / 420.0
+    k420 = m / 420.0                      # the matrices below are 420 × CA, 420 × CB
+    rr = r * r
     for kk in range(k0, k1):
         k = np.uint64(kk)                 # unsigned: no wraparound select, the loop vectorises
         k1u = k + np.uint64(1)
-        j = float(j0 + (kk - k0))
-        jj = j * j
-        a01 = ca * (84.0 * j + 14.0)
-        a02 = ca * (420.0 * j + 210.0)
-        a03 = ca * (-84.0 * j - 35.0)
-        a12 = ca * (84.0 * j + 49.0)
-        a13 = ca * (-14.0 * j - 7.0)
-        a23 = ca * (84.0 * j + 70.0)
-        b00 = cb * (504.0 * jj + 504.0 * j + 144.0)
-        b01 = cb * (42.0 * jj + 84.0 * j + 30.0)
-        b03 = cb * (42.0 * jj - 12.0)
-        b11 = cb * (56.0 * jj + 28.0 * j + 8.0)
-        b13 = cb * (-14.0 * jj - 14.0 * j - 6.0)
-        b33 = cb * (56.0 * jj + 84.0 * j + 36.0)
+        p = u + r * float(j0 + (kk - k0))
+        pp = p * p
+        pr = p * r
+        a01 = k420 * (84.0 * p + 14.0 * r)
+        a02 = k420 * (420.0 * p + 210.0 * r)
+        a03 = k420 * (-84.0 * p - 35.0 * r)
+        a12 = k420 * (84.0 * p + 49.0 * r)
+        a13 = k420 * (-14.0 * p - 7.0 * r)
+        a23 = k420 * (84.0 * p + 70.0 * r)
+        b00 = k420 * (504.0 * pp + 504.0 * pr + 144.0 * rr)
+        b01 = k420 * (42.0 * pp + 84.0 * pr + 30.0 * rr)
+        b03 = k420 * (42.0 * pp - 12.0 * rr)
+        b11 = k420 * (56.0 * pp + 28.0 * pr + 8.0 * rr)
+        b13 = k420 * (-14.0 * pp - 14.0 * pr - 6.0 * rr)
+        b33 = k420 * (56.0 * pp + 84.0 * pr + 36.0 * rr)
         # e = (r_k, l r'_k, r_k+1, l r'_k+1), ė = (v_k, l̇ r'_k + l v'_k, …) of direction c
         e1 = l * w[d + c, k]
         e3 = l * w[d + c, k1u]
@@ -93,3 +97,34 @@ def _ale_rows(w, c, k0, k1, j0, l, ld, m, d):
         w[ra + 1, k] = l * g1
         w[ra + 2, k] = g2
         w[ra + 3, k] = l * g3
+
+
+@njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
+def _ale_accel_rows(w, c, k0, k1, j0, l, ldd, ua, m, d):
+    """What _ale_rows leaves out while a body's ends accelerate in the material (a winch that
+    speeds up or slows down; α is piecewise constant): + d(m C1)/dt e = m ∫ c̃ Sᵀ S_ξ dξ e with
+    c̃ = d(l c)/dt / l = ũ + (l̈/l)(j + ξ) (ũ = s̈_0/l of the end j = 0), and − m M̄ T̈ q from
+    ë = T q̈ + 2 Ṫ q̇ + T̈ q (T scales the slopes by l: T̈ q = (0, l̈ r'_k, 0, l̈ r'_k+1)), added
+    to the ALE rows of _ale_rows (same rows, same scaling).  On each element c̃ = p + r ξ with
+    r = l̈/l, p = ũ + r j; the integer matrices are 420 ∫ Sᵀ S_ξ and 420 ∫ ξ Sᵀ S_ξ less
+    420 M̄ on the slope columns (columns 0 and 2 opposite: the product depends on e through
+    (e0 − e2, e1, e3))."""
+    d = literally(d)
+    ra = row_ale(d) + 4 * c
+    r = ldd / l
+    k420 = m / 420.0
+    for kk in range(k0, k1):
+        k = np.uint64(kk)
+        k1u = k + np.uint64(1)
+        p = ua + r * float(j0 + (kk - k0))
+        e1 = l * w[d + c, k]
+        e3 = l * w[d + c, k1u]
+        s = w[c, k] - w[c, k1u]
+        g0 = p * (-210.0 * s + 42.0 * e1 - 42.0 * e3) + r * (-78.0 * s - 26.0 * e1 + 2.0 * e3)
+        g1 = p * (-42.0 * s - 7.0 * e3) + r * (-18.0 * s - 6.0 * e1 + e3)
+        g2 = p * (-210.0 * s - 42.0 * e1 + 42.0 * e3) + r * (-132.0 * s - 44.0 * e1 + 68.0 * e3)
+        g3 = p * (42.0 * s + 7.0 * e1) + r * (24.0 * s + 8.0 * e1 - 6.0 * e3)
+        w[ra, k] += k420 * g0
+        w[ra + 1, k] += k420 * l * g1
+        w[ra + 2, k] += k420 * g2
+        w[ra + 3, k] += k420 * l * g3
