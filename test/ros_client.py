@@ -20,8 +20,11 @@ _claimed = []
 def new_domain():
     """A ROS_DOMAIN_ID of this test alone, among the pytest processes of this machine too: each
     domain of 1..101 (valid ids, localhost discovery) has a lock file in the temp directory,
-    and the domain is this test's while this process holds an exclusive lock on it."""
-    start = os.getpid() % 101
+    and the domain is this test's while this process holds an exclusive lock on it.  The
+    search starts at ROS_DOMAIN_ID when it is set (a block of domains given to this run),
+    else at one of this process's own."""
+    given = os.environ.get("ROS_DOMAIN_ID", "")
+    start = int(given) - 1 if given.isdigit() and 1 <= int(given) <= 101 else os.getpid() % 101
     for i in range(101):
         domain = 1 + (start + i) % 101
         if any(d == domain for d, _ in _claimed):

@@ -574,15 +574,21 @@ def _events(messages):
     return [(t, parse_event(data[8:-1].decode())) for t, data in messages["/winch/events"]]
 
 
+def _command(core, speed, t_end, every=0.1):
+    """A commander sending `speed` every `every` s (simulated) from now until t_end."""
+    while core.sim.t < t_end - 1e-9:
+        assert core.on_winch_command(speed) is None
+        core.run_until(min(core.sim.t + every, t_end))
+
+
 def test_a_speed_command_pays_the_line_out_ramping_at_the_drives_acceleration():
-    """0.8 m/s from t = 0.2 s (max_acceleration 0.5 m/s^2): /winch/state's speed ramps at
-    exactly 0.5 m/s^2 to 0.8 m/s and its length is the integral; the payload goes down with
-    the line; the effort is the pull of the line at the drum (the payload's and the line's
-    weight at constant speed), the tension sim.winch_state says."""
+    """0.8 m/s from t = 0.2 s (max_acceleration 0.5 m/s^2), sent every 0.1 s: /winch/state's
+    speed ramps at exactly 0.5 m/s^2 to 0.8 m/s and its length is the integral; the payload
+    goes down with the line; the effort is the pull of the line at the drum (the payload's
+    and the line's weight at constant speed), the tension sim.winch_state says."""
     core, messages, logs = _winch_core()
     core.run_until(0.2)
-    assert core.on_winch_command(0.8) is None
-    core.run_until(3.2)
+    _command(core, 0.8, 3.2)
     t, length, speed, tension = _winch_states(messages)
     assert len(t) == 161 and np.all(np.diff(t) > 0)
     ramp = np.clip(0.5 * (t - 0.2), 0.0, 0.8)
@@ -600,13 +606,15 @@ def test_a_speed_command_pays_the_line_out_ramping_at_the_drives_acceleration():
     area = math.pi * 1e-6 / 4
     weight = 9.81 * (0.5 + 1780.0 * area * length[t > 2.2])
     assert np.mean(tension[t > 2.2] / weight) == pytest.approx(1.0, abs=0.01)
-    assert core.finite_outputs() and core.counts["winch_command.accepted"] == 1
+    assert core.finite_outputs() and core.counts["winch_command.accepted"] == 30
+    assert not [text for _, text in logs if "winch" in text and "clamp" not in text]
 
 
 def test_bad_winch_commands_are_rejected_counted_logged_once_and_the_drum_goes_on():
     """NaN, ±inf and speeds beyond 20 m/s are rejected, counted by kind and logged once a
-    kind; the drum keeps following the last command accepted and the simulation goes on."""
-    core, messages, logs = _winch_core()
+    kind; the drum keeps following the last command accepted and the simulation goes on.
+    (A commander that stays silent this long would be held: not here.)"""
+    core, messages, logs = _winch_core(**{"winch.command_timeout": 100.0})
     core.run_until(0.2)
     assert core.on_winch_command(-0.4) is None
     nan, inf = float("nan"), float("inf")
@@ -651,10 +659,11 @@ def test_a_silent_commander_holds_the_drum():
     assert len(warned) == 1 and "0.5 s" in warned[0], logs
     assert core.status_values()[0]["input.winch_command.silent"] == "1"
     assert core.status_values()[0]["winch_command"] == "0"
-    assert core.on_winch_command(-0.2) is None
-    core.run_until(5.0)
-    assert any("input is back" in text for _, text in logs)
+    _command(core, -0.2, 5.0)
+    assert [text for _, text in logs if "input is back" in text] == ["winch_command: input "
+                                                                      "is back"]
     assert _winch_states(messages)[2][-1] == pytest.approx(-0.2, abs=1e-12)
+    assert core.status_values()[0]["input.winch_command.silent"] == "1"
 
 
 def test_the_drives_clamps_go_out_on_winch_events_once_each_in_time():
@@ -662,7 +671,8 @@ def test_the_drives_clamps_go_out_on_winch_events_once_each_in_time():
     "t kind text" once, logged at its own time and emitted before the first sample at or
     after it; reeling in at 1 m/s against min_length 3 m: the drum brakes to stop at exactly
     3 m (a min_length event); every clamp is counted in /diagnostics."""
-    core, messages, logs = _winch_core(**{"winch.min_length": 3.0})
+    core, messages, logs = _winch_core(**{"winch.min_length": 3.0,
+                                          "winch.command_timeout": 100.0})
     order = []
     emit = core.emit
     core.emit = lambda topic, type_name, data, t: (order.append((topic, t)),

@@ -297,3 +297,63 @@ def test_an_interrupted_run_leaves_a_complete_recording(tmp_path, sig):
     for topic, messages in msgs.items():                     # every sample whole
         assert [t for t, _ in messages] == [round(i * 1e6) for i in range(n)], topic
     assert float(stop.group(1)) == pytest.approx((n - 1) / 1000.0, abs=1e-9)
+
+
+WINCH_SCENE = """\
+duration: 3.5
+tether: {length: 2.0, diameter: 0.001, density: 1780.0, youngs_modulus: 1.3e9}
+top: {fixed: [0.0, 0.0, 8.0]}
+bottom: {type: payload, mass: 0.5, volume: 2.0e-4, drag_area: 0.005, drag_coefficient: 1.0}
+initial: {shape: equilibrium}
+water: {level: 0.0}
+winch:
+  speed: [[0, 0], [0.2, 0], [0.4, 2.0], [2.6, 2.0], [2.8, 0]]
+  max_speed: 1.0
+  max_acceleration: 2.0
+method: {formulation: vb-vfe, elements: [5, 5], alpha: track, dt: auto}
+output: {rate: 100}
+"""
+
+
+def test_the_runner_records_the_drum_at_every_sample_and_its_clamps_at_their_times(tmp_path):
+    """A winch pays 2.5 m out to 4.5 m (its command ramps faster than max_acceleration and
+    beyond max_speed): /winch/state at every sample is the drum's profile (length out, payout
+    speed), /winch/events holds each clamp of the plan once, at its time and in time order,
+    with its words; the element count grows (the 10 elements would pass twice their length),
+    and every sample's nodes and elements are its own (rosbags reads them)."""
+    from vbvfe_ros.model.winch import profile_at
+    from vbvfe_ros.scene import winch_plan
+    src = tmp_path / "winch.yaml"
+    src.write_text(WINCH_SCENE)
+    out = tmp_path / "winch.mcap"
+    assert runner.main(["run", str(src), "--out", str(out)]) == 0
+    rows, events = winch_plan(load_scenario(src))
+    assert [kind for _, kind, _ in events] == ["max_acceleration", "max_speed",
+                                               "max_acceleration"]
+    typestore = typesys.get_typestore(typesys.Stores.ROS2_JAZZY)
+    seen, order = {}, []
+    with highlevel.AnyReader([out], default_typestore=typestore) as reader:
+        for conn, log_ns, raw in reader.messages():
+            seen.setdefault(conn.topic, []).append((log_ns, reader.deserialize(raw,
+                                                                               conn.msgtype)))
+            order.append((log_ns, conn.topic))
+    assert set(seen) == set(TOPICS) | {"/winch/events"}
+    states = seen["/winch/state"]
+    assert len(states) == 351
+    t = np.array([log_ns * 1e-9 for log_ns, _ in states])
+    length, speed, _ = profile_at(rows, t)
+    assert np.abs(np.array([m.position[0] for _, m in states]) - length).max() < 1e-9
+    assert np.abs(np.array([m.velocity[0] for _, m in states]) - speed).max() < 1e-9
+    assert length[-1] == pytest.approx(4.5, abs=1e-9)
+    got = [(log_ns, m.data) for log_ns, m in seen["/winch/events"]]
+    assert got == [(round(te * 1e9), f"{te:.6f} {kind} {text}") for te, kind, text in events]
+    assert [log_ns for log_ns, _ in order] == sorted(log_ns for log_ns, _ in order)
+    bodies = np.array([m.data for _, m in seen["/tether/bodies"]]).sum(axis=1).astype(int)
+    assert bodies[0] == 10 and bodies[-1] > 10 and np.all(np.diff(bodies) >= 0)
+    for (_, nodes), (_, tension), n_el in zip(seen["/tether/nodes"], seen["/tether/tension"],
+                                              bodies):
+        assert len(nodes.poses) == n_el + 1 and len(tension.data) == n_el
+    # the payload goes down with the line (and its few cm of stretch)
+    bottom = seen["/tether/nodes"][-1][1].poses[-1].position
+    assert bottom.z == pytest.approx(8.0 - 4.5, abs=0.05)
+    assert read_metadata(out)["run"]["status"] == "ok"

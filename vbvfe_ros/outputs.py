@@ -71,18 +71,25 @@ def event_text(t, kind, text):
 
 
 class WinchEvents:
-    """The drive's clamp events (Simulation.winch_events: (t, kind, text)) as /winch/events
-    messages, each once and in time order, when the run has reached its time: a clamp that a
-    later command made void before it acted never goes out."""
+    """The drive's clamp events (t, kind, text) as /winch/events messages, each once and in
+    time order, when the run has reached its time.  A new command plans the drum afresh:
+    the clamps the old plan had ahead will not happen, and are dropped (replan)."""
 
-    def __init__(self):
-        self._sent = set()
+    def __init__(self, events=()):
+        self._pending = sorted((float(t), str(kind), str(text)) for t, kind, text in events)
 
-    def due(self, events, t):
-        """[(t_event, kind, (topic, type, cdr bytes))] of the events not sent yet at or
-        before t (s), in time order."""
-        new = sorted({(float(e[0]), str(e[1]), str(e[2])) for e in events
-                      if e[0] <= t + 1e-9} - self._sent)
-        self._sent.update(new)
+    def replan(self, events, now):
+        """The events of a plan that begins at `now` (s) replace those of the old plan after
+        now (the ones at or before now have gone out already, at their sample)."""
+        self._pending = sorted([e for e in self._pending if e[0] <= now]
+                               + [(float(t), str(kind), str(text)) for t, kind, text in events])
+
+    def due(self, t):
+        """[(t_event, kind, (topic, type, cdr bytes))] of the events at or before t (s), in
+        time order; they are not given again."""
+        k = 0
+        while k < len(self._pending) and self._pending[k][0] <= t + 1e-9:
+            k += 1
+        out, self._pending = self._pending[:k], self._pending[k:]
         return [(te, kind, (WINCH_EVENTS, EVENT_TYPE, cdr.string(event_text(te, kind, text))))
-                for te, kind, text in new]
+                for te, kind, text in out]

@@ -79,13 +79,12 @@ def run_scenario(scenario, out, progress=None, stop=None):
         rec.add_metadata("scenario", {"yaml": json.dumps(scenario.to_dict()),
                                       "source": str(scenario.source)})
 
-        events = WinchEvents()
+        events = WinchEvents(sim.winch_events)          # the scenario's drum: one plan
 
         def record(samples):
             for k in range(len(samples)):
                 # the clamps that began since the last sample go first: the file in time order
-                for t_event, _, (topic, type_name, data) in events.due(sim.winch_events,
-                                                                        samples.t[k]):
+                for t_event, _, (topic, type_name, data) in events.due(samples.t[k]):
                     rec.write(topic, type_name, data, int(round(t_event * 1e9)))
                 top, _, _ = sim.top_motion(samples.t[k])
                 log_ns = int(round(samples.t[k] * 1e9))

@@ -92,7 +92,7 @@ class SimCore:
         #: the payout speed command in effect (m/s); None: none came yet (the drum at rest)
         self.winch_command = None
         self._winch_silent = False
-        self._winch_events = WinchEvents()
+        self._winch_events = WinchEvents(self.sim.winch_events)
         #: the drive's clamps that went out on /winch/events, by kind
         self.clamps = {}
         self.lifted_at = None                        # when a planar start went spatial
@@ -280,7 +280,7 @@ class SimCore:
         """The drive follows `speed` from now on; the same command again changes nothing (the
         drive already follows it), so a commander that repeats itself costs no new plan."""
         if speed != self.winch_command:
-            self.sim.set_winch_command(speed)
+            self._winch_events.replan(self.sim.set_winch_command(speed), self.sim.t)
             self.winch_command = speed
 
     # --- live parameters (taken between samples) -----------------------------------------
@@ -379,8 +379,7 @@ class SimCore:
         self.last = samples
         t = float(samples.t[0])
         # the clamps that began since the last sample go first: a recording in time order
-        for t_event, kind, (topic, type_name, data) in self._winch_events.due(
-                self.sim.winch_events, t):
+        for t_event, kind, (topic, type_name, data) in self._winch_events.due(t):
             self.clamps[kind] = self.clamps.get(kind, 0) + 1
             if self.clamps[kind] == 1:
                 self.log("info", f"winch: the {kind} clamp acts from t = {t_event:.6g} s "

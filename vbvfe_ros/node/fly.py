@@ -70,7 +70,8 @@ def summarize(bag):
             "peak_tension": float(tension[k]), "peak_tension_t": float(tension_t[k]),
             "length_out": (float(np.nanmin(winch["length_out"])),
                            float(np.nanmax(winch["length_out"]))) if len(winch["t"]) else None,
-            "clamps": len(winch["events"]),
+            "clamps": {kind: sum(1 for _, k, _ in winch["events"] if k == kind)
+                       for kind in dict.fromkeys(k for _, k, _ in winch["events"])},
             "wet_spans": wet_spans(t, bottom_z, _water_levels(path, t)),
             "finite": bool(all(np.isfinite(nodes[i, :count[i]]).all() for i in range(len(t)))
                            and (count > 0).all())}
@@ -155,7 +156,8 @@ def summary_line(out, wall):
             + (f", line out to |y| = {s['max_abs_y']:.3f} m" if s["max_abs_y"] > 0 else "")
             + f"\nline: peak tension {s['peak_tension']:.3f} N at t = {s['peak_tension_t']:.2f} s"
             + (f", length out {length[0]:.3f}-{length[1]:.3f} m" if length else "")
-            + (f", {s['clamps']} winch clamps" if s["clamps"] else "")
+            + (", winch clamps: " + ", ".join(f"{kind} {n}" for kind, n in s["clamps"].items())
+               if s["clamps"] else "")
             + f"  |  sampler wet: {wet}"), s
 
 

@@ -201,6 +201,8 @@ def _fly(args):
     node.create_subscription(Clock, "/clock", on_clock, 10)
     node.get_logger().info(f"flying {scenario_path} (trajectory to t = {mission.t_end:g} s"
                            + (f", drifting {mission.drift_y:g} m along y" if mission.drift_y
+                              else "")
+                           + (", the winch's speed on winch/speed_cmd" if winch_pub is not None
                               else "") + ")")
     try:
         while rclpy.ok() and not state["done"]:
