@@ -155,17 +155,20 @@ def material_field(tether, s):
     return out
 
 
-def map_state(old, new):
+def map_state(old, new, positions=True):
     """Set new's nodes (positions, gradients and their rates) from old's material field at
     new's material points, in new's velocity convention: the node of a VFE body moves along
     the material at ṡ (mesh_speed), so its velocity is v + ṡ r_s and its gradient's rate
-    ∂v/∂s + ṡ r_ss.  Material velocities are mapped, not node velocities."""
+    ∂v/∂s + ṡ r_ss.  Material velocities are mapped, not node velocities.  positions=False:
+    new's positions and gradients are old's already (the same nodes): only the rates."""
     s = new.node_arclength()
     r, rs, rss, vel, vs = material_field(old, s)
     c = mesh_speed(new, s)[:, None]
-    new.q[0::2], new.q[1::2] = r, rs
+    if positions:
+        new.q[0::2], new.q[1::2] = r, rs
     new.v[0::2], new.v[1::2] = vel + c * rs, vs + c * rss
-    restretch(old, new)
+    if positions:
+        restretch(old, new)
 
 
 def element_stretch(tether):

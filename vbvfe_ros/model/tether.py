@@ -311,12 +311,6 @@ class Tether:
         self._winch_rows = None
         self._winch_until = math.inf      # the loaded window of the winch's rows ends here
         if p.winch is not None:
-            if p.vfe != "ale":
-                raise ValueError("winch: needs vfe 'ale' (the paper's VFE form has no material "
-                                 "velocity to carry the line that enters at the drum)")
-            if p.bottom == "pinned":
-                raise ValueError("winch: a line pinned at the bottom cannot be paid out")
-            self._winch_rows = np.zeros((0, 3))
             self.t = 0.0
             self.set_winch(p.winch)
 
@@ -350,6 +344,8 @@ class Tether:
         self.courant_dt = p.dt
         self.courant_length = P[K.P_LC]
         self._next_check = 0.0            # when the explicit step is next checked (_check_step)
+        if p.winch is not None:
+            self._follow_elements()
 
     # --- inputs -------------------------------------------------------------------------
     def set_top(self, top):
@@ -409,6 +405,12 @@ class Tether:
         drum locked at the length out now).  Rows before now are dropped, except the one the
         profile is in now.  More rows than the kernel holds (K.WINCH_ROWS_MAX) are loaded a
         window at a time (_load_winch)."""
+        p = self.params
+        if p.vfe != "ale":
+            raise ValueError("winch: needs vfe 'ale' (the paper's VFE form has no material "
+                             "velocity to carry the line that enters at the drum)")
+        if p.bottom == "pinned":
+            raise ValueError("winch: a line pinned at the bottom cannot be paid out")
         if rows is None:
             length, _ = self.length_out()
             self._winch_rows = np.array([[self.t, 0.0, length]])
@@ -424,6 +426,20 @@ class Tether:
         self._load_winch()
         if hasattr(self, "W"):
             self.W[K.W_E_SET] = 0.0
+            self._follow_elements()
+
+    def _follow_elements(self):
+        """A winch changes the element lengths: the step follows the shortest element from
+        now on (step 'courant', at the step and shortest element of now), whatever the rule."""
+        if self.I[K.I_STEP] == K.STEP_COURANT:
+            return
+        h = self.nominal_step()
+        la, lb, _ = self.body_lengths()
+        shortest = la / self.n_a if self.n_b == 0 else min(la / self.n_a, lb / self.n_b)
+        self.P[K.P_DT0] = h
+        self.P[K.P_LC] = shortest
+        self.I[K.I_STEP] = K.STEP_COURANT
+        self.courant_dt, self.courant_length = h, shortest
 
     def _load_winch(self):
         """The window of the winch's rows that starts at the row the profile is in now into

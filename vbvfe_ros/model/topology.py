@@ -80,13 +80,18 @@ def rebuilt(old, elements, length_a=None, alpha=0.0):
 
 def split(one, k):
     """The single body split at its node k: bodies A (elements 0..k-1) and B (k..N-1), α = 0,
-    in the same state (nodes, element lengths and velocities unchanged: exact)."""
+    in the same state (nodes, element lengths and velocities unchanged: exact).  With the
+    winch running the nodes of the two bodies slide along the material otherwise than the
+    one body's did (A's top end and B's bottom end are its ends, each body's nodes in
+    proportion): the same nodes, the same material velocities (remesh.map_state)."""
     if one.n_b != 0 or not 1 <= k <= one.n_elements - 1:
         raise ValueError(f"need one body and 1 <= k <= {one.n_elements - 1}, got {k}")
     l0 = one.length_out()[0] / one.n_elements
     new = rebuilt(one, (k, one.n_elements - k), length_a=k * l0, alpha=0.0)
     new.q[:] = one.q
     new.v[:] = one.v
+    if one.length_out()[1] != 0.0:
+        map_state(one, new, positions=False)
     return new
 
 
