@@ -283,3 +283,41 @@ def test_reeled_in_to_half_a_metre_and_out_again_the_pull_stays_the_weight(water
         m = (out.t >= t0) & (out.t < t1)
         assert m.sum() > 4000
         assert abs(pull[m].mean() / weight[m].mean() - 1.0) < 5e-3, (t0, t1)
+
+
+def test_a_slow_payout_into_the_water_pulls_the_weight_less_the_buoyancy():
+    """A 0.5 kg sampler (0.2 l) lowered at 0.1 m/s from 2 m to 9 m out, into water 5 m below
+    the drum, the junction tracking the water line (body B born when the payload is 0.75 m
+    in): the pull at the drum is the weight of the payload and the line less the buoyancy
+    of what is under water and the drag on what moves through it at L̇,
+    (m_p − ρ_w V_p φ)(g − L̈) + ρA L (g − L̈) − ρ_w A g L_wet − φ ½ ρ_w C_d A_p L̇²
+    − ½ ρ_w π D C_t L̇² L_wet, within 0.5 % at every sample of the run, φ the submerged part
+    of a sphere of the payload's volume about its node (a spherical cap's volume), except
+    while the sampler goes under and 5 s after: its buoyancy (40 % of its weight) arrives
+    within 0.7 s, two periods of the payload's axial mode, and rings it (ζ = 0.02: 2.4 s an
+    e-fold)."""
+    line = FLUORO
+    rhoa = line["density"] * _area(line)
+    rows = _ramps(0.0, 2.0, [(10.0, 0.1, 60.0), (10.0, 0.0, 0.0)])
+    tether = _hanging(line, 2.0, 4, rows, 0.5, water_level=-5.0, payload_volume=2e-4,
+                      payload_drag_area=0.005)
+    model = AirWaterTether(tether, WaterLineTracker(alpha_max=8.0, time_constant=0.3,
+                                                    slew=50.0, integral_time=1.2))
+    out = model.advance(np.arange(1, 801) * 0.1)
+    assert model.tether.status == "ok", model.tether.failure
+    kinds = [e[1] for e in model.events]
+    assert "birth" in kinds and "resize" in kinds
+    length, rate, acc = _profile_at(rows, out.t)
+    bottom = np.array([out.positions[i, out.n_nodes_of(i) - 1, -1] for i in range(len(out))])
+    wet = np.clip(-5.0 - bottom, 0.0, None)
+    radius = (3.0 * 2e-4 / (4.0 * np.pi)) ** (1.0 / 3.0)
+    h = np.clip(-5.0 - bottom + radius, 0.0, 2.0 * radius)      # the sphere's depth in water
+    phi = h * h * (3.0 * radius - h) / (4.0 * radius ** 3)
+    expected = ((0.5 + rhoa * length) * (G - acc) - 1025.0 * (2e-4 * phi + _area(line) * wet) * G
+                - 0.5 * 1025.0 * rate ** 2 * (phi * 1.0 * 0.005
+                                              + np.pi * line["diameter"] * 0.008 * wet))
+    assert phi[-1] == pytest.approx(1.0) and bottom[-1] < -8.0
+    going = out.t[(phi > 0.0) & (phi < 1.0)]
+    m = (out.t < going[0]) | (out.t > going[-1] + 5.0)
+    assert m.sum() > 650
+    assert np.abs(_top_pull(out)[m] / expected[m] - 1.0).max() < 5e-3
