@@ -9,7 +9,7 @@ import pytest
 import yaml
 
 from vbvfe_ros.scenario import (
-    AirSpec, BottomSpec, InitialSpec, OutputSpec, ScenarioError, TopSpec, WaterSpec,
+    AirSpec, BottomSpec, InitialSpec, OutputSpec, ScenarioError, TopSpec, WaterSpec, WinchSpec,
     load_scenario, parse_scenario,
 )
 
@@ -74,7 +74,7 @@ def test_the_paper_cases_are_all_shipped():
         "model1_ancf.yaml", "model1_vbvfe_alpha0.1.yaml", "model1_vbvfe_alpha0.2.yaml",
         "model2_ancf.yaml", "model2_vbvfe_alpha0.01.yaml", "model2_vbvfe_alpha0.02.yaml",
         "fig5_dimensional.yaml", "fig5_dimensionless.yaml", "hanging_payload_tracking.yaml",
-        "drone_lowering.yaml",
+        "drone_lowering.yaml", "winch_sampling.yaml",
     }
 
 
@@ -90,6 +90,11 @@ EXPECTED = {
                             "bottom.mass": 0.5, "water.level": 0.0, "method.alpha": "track",
                             "method.dt": "auto", "initial.shape": "equilibrium",
                             "duration": 41.0},
+    "winch_sampling.yaml": {"tether.length": 4.0, "bottom.mass": 0.5, "water.level": 0.0,
+                            "air.density": 1.225, "air.wind": (2.0, 1.0, 0.0),
+                            "method.alpha": "track", "method.dt": "auto",
+                            "method.integrator": "rk4", "winch.max_length": 12.0,
+                            "duration": 60.0},
     "hanging_payload_tracking.yaml": {"method.alpha": "track", "method.alpha_max": 0.5,
                                       "water.level": 0.0, "bottom.volume": 2.0e-4,
                                       "initial.shape": "equilibrium"},
@@ -173,6 +178,25 @@ def test_water_air_and_payload_keys_are_read():
     assert s.air == AirSpec(1.225, 1.1, 0.002)
     b = s.bottom
     assert (b.mass, b.volume, b.drag_area, b.drag_coefficient) == (0.5, 2.0e-4, 0.005, 0.9)
+
+
+def test_the_winch_is_read_and_its_limits_left_out_are_none():
+    s = parse_scenario(scenario_dict(winch={}))
+    assert s.winch == WinchSpec(speed=0.0) and not s.winch.moves
+    assert s.winch.to_dict() == {"speed": 0.0}
+    assert parse_scenario(scenario_dict()).winch is None
+    assert "winch" not in parse_scenario(scenario_dict()).to_dict()
+    s = parse_scenario(scenario_dict(winch={"speed": [[0, 0], [1, 0.5]], "min_length": 2,
+                                            "max_length": 10, "max_speed": 1,
+                                            "max_acceleration": 0.5}))
+    w = s.winch
+    assert w.moves and w.speed.shape == (2, 2) and w.speed.dtype == np.float64
+    assert not w.speed.flags.writeable
+    assert (w.min_length, w.max_length, w.max_speed, w.max_acceleration) == (2.0, 10.0, 1.0, 0.5)
+    assert all(type(x) is float for x in (w.min_length, w.max_length, w.max_speed,
+                                          w.max_acceleration))
+    assert parse_scenario(scenario_dict(winch={"speed": [[0, 0.0], [3, 0.0]]})).winch.moves is False
+    assert parse_scenario(scenario_dict(winch={"speed": 1e-3})).winch.moves
 
 
 def test_payload_keys_are_none_unless_the_bottom_is_a_payload():
@@ -269,6 +293,11 @@ ROUND_TRIP_CASES = [
                   air={"density": 1.225, "wind": [0, 0, 0]}),
     scenario_dict(bottom={"type": "pinned", "point": [1, 2, -3]}, initial=DELETE,
                   method__dimension="auto"),
+    # the winch: a constant command with the limits left to the drive, and a table with all
+    scenario_dict(winch={"speed": -0.25}),
+    scenario_dict(bottom={"type": "payload", "mass": 0.5},
+                  winch={"speed": [[0, 0.0], [2, 0.5], [6.5, -0.5]], "min_length": 1.0,
+                         "max_length": 20.0, "max_speed": 1.5, "max_acceleration": 0.5}),
 ]
 
 
@@ -581,6 +610,49 @@ BAD = {
     "drag area on a pinned end": (scenario_dict(bottom={"type": "pinned", "point": [1, 0, -9],
                                                         "drag_area": 0.01}),
                                   "bottom.drag_area", "only allowed with bottom.type: payload"),
+    # winch
+    "winch not a mapping": (scenario_dict(winch=0.5), "winch", "must be a mapping"),
+    "unknown key under winch": (scenario_dict(winch={"sped": 0.5}), "winch.sped",
+                                "did you mean 'speed'"),
+    "winch speed as a string": (scenario_dict(winch={"speed": "0.5"}), "winch.speed",
+                                "without quotes"),
+    "winch speed nan": (scenario_dict(winch={"speed": float("nan")}), "winch.speed", "finite"),
+    "winch speed of 25 m/s": (scenario_dict(winch={"speed": 25}), "winch.speed",
+                              "at most 20 m/s either way"),
+    "winch speed row of -21 m/s": (scenario_dict(winch={"speed": [[0, 0], [1, 0.5], [2, -21]]}),
+                                   "winch.speed[2][1]", "at most 20 m/s either way"),
+    "empty winch speed table": (scenario_dict(winch={"speed": []}), "winch.speed",
+                                "at least 1 rows [t, v]"),
+    "winch speed table not starting at 0": (scenario_dict(winch={"speed": [[1, 0.5]]}),
+                                            "winch.speed[0][0]", "first time must be 0"),
+    "winch speed table times not increasing": (
+        scenario_dict(winch={"speed": [[0, 0], [2, 0.5], [2, 0.0]]}), "winch.speed[2][0]",
+        "strictly increasing"),
+    "winch speed row too long": (scenario_dict(winch={"speed": [[0, 0, 1]]}), "winch.speed[0]",
+                                 "2 numbers [t, v]"),
+    "winch speed row with inf": (scenario_dict(winch={"speed": [[0, 0], [1, float("inf")]]}),
+                                 "winch.speed[1][1]", "finite"),
+    "zero min_length": (scenario_dict(winch={"min_length": 0}), "winch.min_length", "> 0"),
+    "min_length beyond the line out": (scenario_dict(winch={"min_length": 10.5}),
+                                       "winch.min_length", "<= tether.length (10.0)"),
+    "max_length short of the line out": (scenario_dict(winch={"max_length": 9.5}),
+                                         "winch.max_length", "at least the length out at t = 0"),
+    "max_length of 1000 km": (scenario_dict(winch={"max_length": 1e6}), "winch.max_length",
+                              "at most the longest tether"),
+    "zero winch max_speed": (scenario_dict(winch={"max_speed": 0.0}), "winch.max_speed", "> 0"),
+    "winch max_speed of 30 m/s": (scenario_dict(winch={"max_speed": 30}), "winch.max_speed",
+                                  "must be <= 20 m/s"),
+    "negative winch max_acceleration": (scenario_dict(winch={"max_acceleration": -1}),
+                                        "winch.max_acceleration", "> 0"),
+    "winch max_acceleration of 10 g": (scenario_dict(winch={"max_acceleration": 98.1}),
+                                       "winch.max_acceleration", "must be <= 50 m/s^2"),
+    "winch max_acceleration as a bool": (scenario_dict(winch={"max_acceleration": True}),
+                                         "winch.max_acceleration", "must be a number"),
+    "winch with a pinned bottom": (scenario_dict(bottom={"type": "pinned", "point": [1, 0, -9]},
+                                                 initial=DELETE, winch={"speed": 0.5}),
+                                   "winch", "not allowed with bottom.type: pinned"),
+    "winch with the paper's vfe": (scenario_dict(method__vfe="paper", winch={"speed": 0.5}),
+                                   "winch", "not allowed with method.vfe: paper"),
 }
 
 
@@ -611,6 +683,9 @@ def test_bad_input_names_the_key(case):
      "water.current[1][1]", "finite"),
     (BASE_YAML + "air: {wind: [3, 0, .inf]}\n", "air.wind[2]", "finite"),
     (BASE_YAML + "  dimension: three\n", "method.dimension", "auto, 2, 3"),
+    (BASE_YAML + "winch:\n  speed:\n    - [0, 0.0]\n    - [1, 0.5 m/s]\n", "winch.speed[1][1]",
+     "string"),
+    (BASE_YAML + "winch: {speed: 0.5, max_length: .inf}\n", "winch.max_length", "finite"),
 ])
 def test_bad_yaml_values_name_the_key(tmp_path, text, key, fragment):
     path = write(tmp_path, text)

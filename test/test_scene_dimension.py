@@ -18,6 +18,8 @@ from vbvfe_ros.scenario import ScenarioError, first_off_plane, load_scenario, pa
 
 ROOT = Path(__file__).resolve().parents[1]
 SHIPPED = sorted((ROOT / "config" / "scenarios").glob("*.yaml"))
+#: the shipped scenes that leave the x–z plane, and the first key that does
+SHIPPED_SPATIAL = {"winch_sampling.yaml": "air.wind[1]"}       # the wind blows across
 
 BASE = {
     "duration": 1.0,
@@ -44,8 +46,12 @@ def scenario(**sections):
 # --------------------------------------------------------------------------- model_dimension
 
 @pytest.mark.parametrize("path", SHIPPED, ids=lambda p: p.name)
-def test_every_shipped_scenario_is_planar(path):
+def test_every_shipped_scenario_is_planar_but_the_spatial_ones(path):
     s = load_scenario(path)
+    if path.name in SHIPPED_SPATIAL:
+        assert first_off_plane(s)[0] == SHIPPED_SPATIAL[path.name]
+        assert scene.model_dimension(s) == 3
+        return
     assert first_off_plane(s) is None
     assert scene.model_dimension(s) == 2
 
@@ -136,6 +142,8 @@ def test_a_planar_scene_hands_the_model_what_it_did_before(spatial_params):
         assert not set(SPATIAL_FIELDS) & set(kw)
         assert kw["top"] == (0.0, 12.0)
     for path in SHIPPED:
+        if path.name in SHIPPED_SPATIAL:
+            continue
         s = load_scenario(path)
         assert not set(SPATIAL_FIELDS) & set(spatial_params(s)), path.name
 

@@ -7,7 +7,7 @@ Every key is checked.  An unknown key, a missing required key, a wrong type or a
 out-of-range value raises ``ScenarioError`` whose text starts with the full dotted key path,
 e.g. ``tether.length: must be > 0 (got -1.0)``.  The keys are documented in docs/scenario.md.
 
-Adding a section (as ``water`` and ``air`` were added): write a frozen ``XxxSpec`` with a
+Adding a section (as ``water``, ``air`` and ``winch`` were added): write a frozen ``XxxSpec`` with a
 ``to_dict``, a ``_parse_xxx(node, path, ...)`` built from the field readers below, add its name
 to ``_TOP_LEVEL_KEYS`` and a field (with a default, after the existing ones) to ``Scenario``.
 """
@@ -30,8 +30,8 @@ from .embedding import AXIS_NAMES, OUT_OF_PLANE
 
 __all__ = [
     "AirSpec", "BottomSpec", "InitialSpec", "MethodSpec", "OutputSpec", "Scenario",
-    "ScenarioError", "TetherSpec", "TopSpec", "WaterSpec", "first_off_plane", "load_scenario",
-    "parse_scenario",
+    "ScenarioError", "TetherSpec", "TopSpec", "WaterSpec", "WinchSpec", "first_off_plane",
+    "load_scenario", "parse_scenario",
 ]
 
 FORMULATIONS = ("vb-vfe", "ancf")
@@ -328,6 +328,33 @@ class AirSpec:
         return d
 
 
+@dataclass(frozen=True, eq=False)
+class WinchSpec(_ArrayFields):
+    """The winch at the drone: a drum that pays the line out (or reels it in) at the top.
+    ``speed`` is the payout speed command (m/s, > 0 pays out), one number or a read-only
+    table of rows (t, v), linear between rows and held beyond its last; the drum follows it
+    within its limits (model.winch.WinchDrive).  A limit left as None is the drive's default
+    (scene.winch_drive), as ``tether.damping_ratio`` is.  ``tether.length`` is the length out
+    at t = 0."""
+    speed: Union[float, np.ndarray] = 0.0     # m/s, or rows (t, v)
+    min_length: Optional[float] = None        # m
+    max_length: Optional[float] = None        # m
+    max_speed: Optional[float] = None         # m/s
+    max_acceleration: Optional[float] = None  # m/s^2
+
+    @property
+    def moves(self) -> bool:
+        """True if the command is nonzero anywhere (else the drum stays locked)."""
+        speed = np.asarray(self.speed, dtype=float)
+        return bool(np.any(speed[:, 1] != 0.0) if speed.ndim == 2 else speed != 0.0)
+
+    def to_dict(self) -> dict:
+        d = _drop_none(dataclasses.asdict(self))
+        if isinstance(self.speed, np.ndarray):
+            d["speed"] = self.speed.tolist()
+        return d
+
+
 @dataclass(frozen=True)
 class Scenario:
     duration: float
@@ -341,11 +368,13 @@ class Scenario:
     source: str = field(default="<string>", compare=False)
     water: Optional[WaterSpec] = None   # None: no water, the whole tether is in air
     air: Optional[AirSpec] = None       # None: no air drag
+    winch: Optional[WinchSpec] = None   # None: no winch (the drum locked)
 
     def to_dict(self) -> dict:
         """Plain, JSON-serialisable dict with every value resolved (defaults filled in);
         ``parse_scenario`` accepts it back and gives an equal Scenario.  ``source`` is not
-        included (it is not a scenario key); ``water`` and ``air`` are left out when None."""
+        included (it is not a scenario key); ``water``, ``air`` and ``winch`` are left out
+        when None."""
         d = {
             "duration": self.duration,
             "gravity": self.gravity,
@@ -360,6 +389,8 @@ class Scenario:
             d["water"] = self.water.to_dict()
         if self.air is not None:
             d["air"] = self.air.to_dict()
+        if self.winch is not None:
+            d["winch"] = self.winch.to_dict()
         return d
 
 
@@ -537,7 +568,7 @@ def _time_table(value, where: str, columns: str, min_rows: int) -> np.ndarray:
 # --------------------------------------------------------------------------- sections
 
 _TOP_LEVEL_KEYS = ("duration", "gravity", "tether", "top", "bottom", "initial", "method",
-                   "output", "water", "air")
+                   "output", "water", "air", "winch")
 
 
 def _parse_tether(root: Mapping) -> TetherSpec:
@@ -820,6 +851,70 @@ def _parse_air(root: Mapping) -> Optional[AirSpec]:
     )
 
 
+#: the largest payout speed (a command's, and max_speed) and acceleration of a winch,
+#: docs/scenario.md "Limits"
+MAX_WINCH_SPEED = 20.0
+MAX_WINCH_ACCELERATION = 50.0
+_WINCH_SPEED_SPAN = "beyond any winch on a drone (the drive's default max_speed is 2 m/s)"
+_WINCH_ACCELERATION_SPAN = ("about 5 g, beyond any winch on a drone (the drive's default is "
+                            "1 m/s^2)")
+
+
+def _parse_winch(root: Mapping, tether: TetherSpec, bottom: BottomSpec,
+                 method: MethodSpec) -> Optional[WinchSpec]:
+    path = "winch"
+    if path not in root:
+        return None
+    node = _section(root, path, "", ("speed", "min_length", "max_length", "max_speed",
+                                     "max_acceleration"))
+    if bottom.type == "pinned":
+        raise ScenarioError(path, "not allowed with bottom.type: pinned: a line pinned at both "
+                                  "ends cannot be paid out or reeled in")
+    if method.vfe == "paper":
+        raise ScenarioError(path, "not allowed with method.vfe: paper: its kinetic energy has "
+                                  "no material velocity, so it cannot carry the line that "
+                                  "enters at the drum; use method.vfe: ale")
+    where = _join(path, "speed")
+    speed = _get(node, "speed", path, 0.0)
+    if _is_sequence(speed):
+        speed = _time_table(speed, where, "t, v", min_rows=1)
+        for i, row in enumerate(speed):
+            _check_winch_speed(float(row[1]), f"{where}[{i}][1]")
+    else:
+        speed = _number(speed, where)
+        _check_winch_speed(speed, where)
+    length = tether.length
+    min_length = _float(node, "min_length", path, None, gt=0.0)
+    if min_length is not None and min_length > length:
+        raise ScenarioError(_join(path, "min_length"), f"must be <= tether.length ({length!r}), "
+                            f"the length out at t = 0 (got {min_length!r})")
+    max_length = _float(node, "max_length", path, None, gt=0.0)
+    if max_length is not None:
+        low, high = length, RANGES["tether.length"][1]
+        if not low <= max_length <= high:
+            raise ScenarioError(_join(path, "max_length"), f"must be in [tether.length, "
+                                f"{_short(high)}] m = [{low!r}, {_short(high)}] m: at least the "
+                                f"length out at t = 0, at most the longest tether (got "
+                                f"{max_length!r})")
+    max_speed = _float(node, "max_speed", path, None, gt=0.0)
+    if max_speed is not None and max_speed > MAX_WINCH_SPEED:
+        raise ScenarioError(_join(path, "max_speed"), f"must be <= {MAX_WINCH_SPEED:g} m/s, "
+                            f"{_WINCH_SPEED_SPAN} (got {max_speed!r})")
+    max_acceleration = _float(node, "max_acceleration", path, None, gt=0.0)
+    if max_acceleration is not None and max_acceleration > MAX_WINCH_ACCELERATION:
+        raise ScenarioError(_join(path, "max_acceleration"), f"must be <= "
+                            f"{MAX_WINCH_ACCELERATION:g} m/s^2, {_WINCH_ACCELERATION_SPAN} (got "
+                            f"{max_acceleration!r})")
+    return WinchSpec(speed=speed, min_length=min_length, max_length=max_length,
+                     max_speed=max_speed, max_acceleration=max_acceleration)
+
+
+def _check_winch_speed(v: float, where: str) -> None:
+    if abs(v) > MAX_WINCH_SPEED:
+        raise ScenarioError(where, f"a payout speed of at most {MAX_WINCH_SPEED:g} m/s either "
+                                   f"way, {_WINCH_SPEED_SPAN} (got {v!r})")
+
+
 # --------------------------------------------------------------------------- the x–z plane
 
 def first_off_plane(scenario) -> Optional[tuple]:
@@ -992,9 +1087,10 @@ def _parse(root: Mapping, source: str) -> Scenario:
                                             "section")
     air = _parse_air(root)
     _check_limits(duration, gravity, tether, bottom, method)
+    winch = _parse_winch(root, tether, bottom, method)
     scenario = Scenario(duration=duration, gravity=gravity, tether=tether, top=top,
                         bottom=bottom, initial=initial, method=method, output=output,
-                        source=source, water=water, air=air)
+                        source=source, water=water, air=air, winch=winch)
     if method.dimension == 2:
         _check_planar(scenario)
     return scenario

@@ -3,7 +3,8 @@
 The scene is in world coordinates (x, y, z, z up); the model in its own, planar (x, z) or
 spatial (x, y, z) as model_dimension picks, converted through embedding.  TetherParams gets
 ``dimension``, ``current`` and ``wind`` only when they differ from the planar model in still
-water and still air (so a model without those fields runs every planar scene as before)."""
+water and still air (so a model without those fields runs every planar scene as before), and
+``winch`` only when the scenario's winch moves."""
 import dataclasses
 
 import numpy as np
@@ -11,6 +12,7 @@ import numpy as np
 from .embedding import model_point, to_model, vertical
 from .model import Tether, TetherParams, axial_damping, initial, solve_equilibrium
 from .model.tracking import WaterLineTracker, crossing_arclength
+from .model.winch import WinchDrive
 from .scenario import ScenarioError, first_off_plane
 
 #: a tracking scenario starts with two bodies when both parts are this many elements long
@@ -34,6 +36,29 @@ def water_tracker(scenario):
     m = scenario.method
     return WaterLineTracker(alpha_max=m.alpha_max, time_constant=m.track_time,
                             slew=m.alpha_slew, integral_time=4.0 * m.track_time)
+
+
+def winch_drive(scenario) -> WinchDrive:
+    """The drum of a scenario, at tether.length out at t = 0: its winch's limits, the drive's
+    defaults (model.winch) for those it leaves out and for a scenario without a winch."""
+    winch = getattr(scenario, "winch", None)
+    limits = {}
+    if winch is not None:
+        for name in ("min_length", "max_length", "max_speed", "max_acceleration"):
+            if getattr(winch, name) is not None:
+                limits[name] = getattr(winch, name)
+    return WinchDrive(scenario.tether.length, **limits)
+
+
+def winch_plan(scenario):
+    """(rows, events) of the scenario's winch.speed followed by its drum from t = 0 (at rest,
+    tether.length out): rows [t, v, L] for TetherParams.winch and the clamps it meets, or
+    (None, []) when there is no winch or its command is 0 throughout (the drum locked).  The
+    rows run until the drum is at rest for good, so they hold over [0, duration] and on."""
+    winch = getattr(scenario, "winch", None)
+    if winch is None or not winch.moves:
+        return None, []
+    return winch_drive(scenario).plan(0.0, scenario.tether.length, 0.0, winch.speed)
 
 
 #: tether.damping_ratio when a payload hangs on the line and the scenario gives none: the
@@ -139,11 +164,16 @@ def tether_params(scenario) -> TetherParams:
     else:
         top = model_point(scenario.top.fixed, dim)
     vbvfe = m.formulation == "vb-vfe"
-    if vbvfe and m.dimensionless:
+    if getattr(scenario, "winch", None) is not None:
+        # the drum adds and removes elements and their lengths change: the step follows the
+        # shortest element (a constant Courant number), whatever the method's step rule
+        step = "courant"
+    elif vbvfe and m.dimensionless:
         # with tracking, elements move between the bodies: the step keeps its Courant number
         step = "courant" if _tracking(scenario) else m.time_map
     else:
         step = "fixed"
+    winch, _ = winch_plan(scenario)
     dt = m.dt
     if dt == "auto":       # explicit: the stable step of the state, set by build_tether
         dt = min(1.0 / scenario.output.rate, IMPLICIT_AUTO_DT) if m.integrator == \
@@ -162,6 +192,7 @@ def tether_params(scenario) -> TetherParams:
                       if scenario.bottom.point is not None else None),
         payload_mass=scenario.bottom.mass or 0.0, step=step,
         compression=tether.compression, bending=tether.bending, damping=_damping(scenario),
+        **({} if winch is None else {"winch": winch}),
         **_media(scenario), **_spatial(scenario, dim))
 
 
