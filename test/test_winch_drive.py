@@ -366,3 +366,18 @@ def test_the_scene_hands_the_model_the_plan_and_the_courant_step(params_keywords
 def test_todays_model_takes_a_scenario_whose_winch_stays_locked():
     params = scene.tether_params(scene_with({"speed": 0.0}))
     assert params.step == "courant" and params.length == 10.0
+
+
+def test_the_shipped_winch_scene_builds_with_its_drum_profile():
+    """The model holds the plan the scene made: the length out and the payout speed that
+    Tether.length_out gives are the profile's, at t = 0 and along the lowering."""
+    sampling = load_scenario(SAMPLING_SCENE)
+    tether = scene.build_tether(sampling)
+    rows, _ = scene.winch_plan(sampling)
+    assert np.array_equal(tether.winch_rows, rows)
+    assert tether.params.step == "courant" and tether.n_elements == 20
+    assert tether.length_out() == (4.0, 0.0)
+    for t in (12.5, 18.0, 24.6):
+        L, v, _ = profile_at(rows, t)
+        assert tether.length_out(t) == pytest.approx((L, v), abs=1e-12)
+    assert tether.length_out(18.0) == pytest.approx((6.75, 0.5), abs=1e-12)
