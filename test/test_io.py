@@ -353,15 +353,16 @@ def test_a_joint_state_with_empty_fields_reads_alike_in_rclpy_rosbags_and_mcap_r
     sensor = pytest.importorskip("sensor_msgs.msg")
     from mcap_ros2._dynamic import generate_dynamic
     from rosbags.typesys import Stores, get_typestore
-    decode = generate_dynamic("sensor_msgs/msg/JointState",
-                              schema_text("sensor_msgs/msg/JointState"))["sensor_msgs/msg/JointState"]
+    name = "sensor_msgs/msg/JointState"
+    decode = generate_dynamic(name, schema_text(name))[name]
     store = get_typestore(Stores.ROS2_JAZZY)
-    cases = [(["winch"], [4.0], [], [5.5]), (["a", "bc", "def"], [1.0, 2.0, 3.0], [4.0, 5.0, 6.0], []),
+    cases = [(["winch"], [4.0], [], [5.5]),
+             (["a", "bc", "def"], [1.0, 2.0, 3.0], [4.0, 5.0, 6.0], []),
              (["a"], [], [], [2.0]), ([], [], [], [])]
     for names, position, velocity, effort in cases:
         data = cdr.joint_state(T0, "world", names, position, velocity, effort)
         for msg in (serialization.deserialize_message(data, sensor.JointState), decode(data),
-                    store.deserialize_cdr(data, "sensor_msgs/msg/JointState")):
+                    store.deserialize_cdr(data, name)):
             assert list(msg.name) == names
             assert msg.header.stamp.nanosec == 123_456_789
             assert [list(msg.position), list(msg.velocity), list(msg.effort)] == \
@@ -674,8 +675,9 @@ def test_tether_arrays_edge_cases(tmp_path):
     assert [np.isfinite(arrays["nodes"][k, :, 2]).sum() for k in range(3)] == list(n_nodes)
     wider = tmp_path / "wider.mcap"
     with McapRecorder(wider) as rec:
-        rec.write("/tether/boundary", "std_msgs/msg/Float64MultiArray", cdr.float64_multiarray([1.0]), 1)
-        rec.write("/tether/boundary", "std_msgs/msg/Float64MultiArray", cdr.float64_multiarray([1.0, 2.0]), 2)
+        for t, row in ((1, [1.0]), (2, [1.0, 2.0])):
+            rec.write("/tether/boundary", "std_msgs/msg/Float64MultiArray",
+                      cdr.float64_multiarray(row), t)
     with pytest.raises(ValueError, match="length changed"):
         tether_arrays(wider)
 

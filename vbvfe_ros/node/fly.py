@@ -18,6 +18,7 @@ import signal
 import subprocess
 import sys
 import time
+from collections import Counter
 
 import numpy as np
 
@@ -44,8 +45,9 @@ def node_env(domain_id):
 def summarize(bag):
     """Peak top force (N), final alpha, max sigma* and the simulated span of a recording; the
     peak line tension at the drum (N, /winch/state's effort; the top element's tension in a
-    recording without it) and when; the spans the bottom node (the sampler) was below the
-    water level (wet_spans [(t0, t1)])."""
+    recording without it) and when; the range of the length out, the winch's clamps by kind,
+    and the spans the bottom node (the sampler) was below the water level (wet_spans
+    [(t0, t1)])."""
     from ..io.reader import mcap_file, tether_arrays, winch_track
     path = mcap_file(bag)
     arrays = tether_arrays(path)
@@ -70,8 +72,7 @@ def summarize(bag):
             "peak_tension": float(tension[k]), "peak_tension_t": float(tension_t[k]),
             "length_out": (float(np.nanmin(winch["length_out"])),
                            float(np.nanmax(winch["length_out"]))) if len(winch["t"]) else None,
-            "clamps": {kind: sum(1 for _, k, _ in winch["events"] if k == kind)
-                       for kind in dict.fromkeys(k for _, k, _ in winch["events"])},
+            "clamps": dict(Counter(kind for _, kind, _ in winch["events"])),
             "wet_spans": wet_spans(t, bottom_z, _water_levels(path, t)),
             "finite": bool(all(np.isfinite(nodes[i, :count[i]]).all() for i in range(len(t)))
                            and (count > 0).all())}

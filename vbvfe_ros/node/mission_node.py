@@ -1,16 +1,16 @@
 """mission_node: flies a scenario's top trajectory through the topics a flight stack would use.
 
 On every /clock (the simulator's time t) it publishes drone/pose for t + `lead`, stamped with
-that time, the water level (`water.level` of the scenario, a number or a [[t, z], ...]
-table) on water_level, and, when the scenario drives its winch (`winch.speed`, a number or a
-[[t, v], ...] table linear between rows), the payout speed command for t on
-winch/speed_cmd, before the pose; the scenario's uniform `water.current` and `air.wind` go
-out once, on water/current and wind, before the first pose.  `drift_y` (m) moves the drone sideways (y)
+that time, the water level (`water.level` of the scenario, a number or a [[t, z], ...] table)
+on water_level, and, when the scenario drives its winch (`winch.speed`, a number or a
+[[t, v], ...] table linear between rows), the payout speed command for t on winch/speed_cmd,
+before the pose; the scenario's uniform `water.current` and `air.wind` go out once, on
+water/current and wind, before the first pose.  `drift_y` (m) moves the drone sideways (y)
 by that much over the trajectory, on top of the scenario's (a smooth step: at rest at both
-ends).  Both names are relative, like sim_node's: in a namespace (`-r
-__ns:=/uav1`) it flies the sim_node of that namespace.  Useful to drive sim_node without a flight stack, and for tests.  It
-exits `linger` s after the trajectory's end.  With sim_node in lockstep the pair runs as fast as
-the simulation can, deterministically.
+ends).  The names are relative, like sim_node's: in a namespace (`-r __ns:=/uav1`) it flies
+the sim_node of that namespace.  Useful to drive sim_node without a flight stack, and for
+tests.  It exits `linger` s after the trajectory's end.  With sim_node in lockstep the pair
+runs as fast as the simulation can, deterministically.
 """
 import os
 import signal

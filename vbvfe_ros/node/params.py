@@ -100,11 +100,11 @@ PARAMETERS = (
        "(m/s^2): a step of the command is followed at this rate", "float", 1e-6,
        MAX_WINCH_ACCELERATION),
     _P("winch.min_length", "auto", "shortest line out (m, at most tether.length): the drum "
-       "brakes to stop there; "
-       "auto: 0.5 m, or tether.length if shorter", "float_or_str", 1e-6, 1e5,
-       choices=("auto",)),
+       "brakes to stop there; auto: 0.5 m, or tether.length if shorter", "float_or_str",
+       1e-6, 1e5, choices=("auto",)),
     _P("winch.max_length", "auto", "longest line out (m, at least tether.length): the drum "
-       "brakes to stop there; auto: 3 x tether.length", "float_or_str", 1e-6, 1e5, choices=("auto",)),
+       "brakes to stop there; auto: 3 x tether.length", "float_or_str", 1e-6, 1e5,
+       choices=("auto",)),
     # the node itself
     _P("real_time_factor", 1.0, "simulated seconds per wall second; 0: as fast as possible",
        "float", 0.0, 1e4, scene=False, live=True),

@@ -4,11 +4,12 @@ Subscribes drone/pose (geometry_msgs/PoseStamped), water_level (std_msgs/Float64
 water/current and wind (geometry_msgs/Vector3Stamped) and winch/speed_cmd (std_msgs/Float64,
 the drum's payout speed, m/s); publishes tether/nodes, tether/tension, tether/top_force,
 tether/boundary, tether/bodies, tether/top_pose, tether/markers, winch/state
-(sensor_msgs/JointState), winch/events (std_msgs/String), /clock and /diagnostics.  The model is planar or spatial (method.dimension; a planar start goes spatial at
-the first input off the x-z plane): the outputs are in world coordinates either way.  The
-names are relative, so that `-r __ns:=/uav1` (or a launch file's namespace) moves them;
-/clock and /diagnostics stay absolute, as ROS expects them.  Records every stream (the inputs
-as the bytes received) to a rosbag2 directory when `record` is set.  The parameters marked
+(sensor_msgs/JointState), winch/events (std_msgs/String), /clock and /diagnostics.  The model
+is planar or spatial (method.dimension; a planar start goes spatial at the first input off
+the x-z plane): the outputs are in world coordinates either way.  The names are relative, so
+that `-r __ns:=/uav1` (or a launch file's namespace) moves them; /clock and /diagnostics stay
+absolute, as ROS expects them.  Records every stream (the inputs as the bytes received) to a
+rosbag2 directory when `record` is set.  The parameters marked
 live in params.py take `ros2 param set`; ~/reset (std_srvs/Trigger) and ~/pause
 (std_srvs/SetBool) control the run.  See docs/node.md.
 """
