@@ -288,11 +288,23 @@ def test_a_planar_run_lifted_to_the_spatial_model_goes_on_without_a_jump(integra
 
 SCENARIOS = sorted(p.name for p in (Path(__file__).parent.parent / "config" / "scenarios")
                    .glob("*.yaml"))
+#: the shipped scenes that leave the x–z plane (the main job's wind has a y part)
+SPATIAL_SCENARIOS = ["winch_sampling.yaml"]
 
 
-@pytest.mark.parametrize("name", SCENARIOS)
+def test_the_shipped_scenes_off_the_plane_are_the_named_ones():
+    """Every shipped scene but SPATIAL_SCENARIOS lies in the x–z plane (so the test below
+    runs each planar one in both models, and a new spatial scene is named here, not
+    dropped)."""
+    from vbvfe_ros.scenario import first_off_plane, load_scenario
+    root = Path(__file__).parent.parent / "config" / "scenarios"
+    off = [n for n in SCENARIOS if first_off_plane(load_scenario(root / n)) is not None]
+    assert off == SPATIAL_SCENARIOS
+
+
+@pytest.mark.parametrize("name", [n for n in SCENARIOS if n not in SPATIAL_SCENARIOS])
 def test_every_shipped_scenario_with_dimension_3_is_its_planar_run(name):
-    """Each shipped (planar) scenario run with method.dimension: 3 for its first 0.25 s
+    """Each shipped planar scenario run with method.dimension: 3 for its first 0.25 s
     reproduces the planar run to 1e-9 of L in the world's positions, with no out-of-plane
     motion, and the top force to 1e-9 of its largest or 1e-12 EA (it is the sum of element
     forces of that size less the inertia of the top row: the paper's light lines pull with

@@ -3,13 +3,15 @@
 The headless runner and the live node both drive the model through a ``Simulation``: they set
 the inputs (top motion, water level) and ask for samples at given times.  Pure numerics, no ROS
 and no files.  With ``method.alpha: track`` the model is a ``model.topology.AirWaterTether``:
-one body or two as the water line asks, changed inside ``advance``; the node and element
-counts stay fixed for the run."""
+one body or two as the water line asks, changed inside ``advance``.  Every simulation has a
+drum at the top (``winch``, a ``model.winch.WinchDrive``): the scenario's `winch:` drives it, a
+live caller commands it (``set_winch_command``); while it runs the element count follows the
+length out (model.topology, 'resize')."""
 import numpy as np
 
 from .model import Samples
 from .model.topology import AirWaterTether
-from .scene import build_tether, water_tracker
+from .scene import build_tether, water_tracker, winch_drive, winch_plan
 
 
 class Simulation:
@@ -21,11 +23,17 @@ class Simulation:
         self.scenario = scenario
         tether = build_tether(scenario)
         tracker = water_tracker(scenario)
-        self.model = None if tracker is None else AirWaterTether(tether, tracker,
-                                                                 **(topology or {}))
+        self._topology = dict(topology or {})
+        self.model = None
+        if tracker is not None or tether.winch_rows is not None:
+            self.model = AirWaterTether(tether, tracker, **self._topology)
         self._tether = tether
         self.tracker = tracker
         self._has_water = getattr(scenario, "water", None) is not None
+        #: the drum; its clamps so far: (t, kind, text), kind max_speed, max_acceleration,
+        #: min_length or max_length
+        self.winch = winch_drive(scenario)
+        self.winch_events = list(winch_plan(scenario)[1])
 
     @property
     def tether(self):
@@ -128,6 +136,29 @@ class Simulation:
         if not self._has_water:
             raise ValueError("this scene has no water")
         self.tether.set_water_level(level)
+
+    def set_winch_command(self, speed):
+        """A constant payout speed command (m/s, > 0 pays out) from now on: the drum follows
+        it within its limits (model.winch.WinchDrive.plan, from its length and speed now).
+        Returns the clamps this command meets (also appended to winch_events)."""
+        speed = float(speed)
+        if not np.isfinite(speed):
+            raise ValueError(f"winch speed command: a finite number (m/s), got {speed}")
+        tether = self.tether
+        length, rate = tether.length_out()
+        rows, events = self.winch.plan(tether.t, length, rate, speed)
+        if self.model is None:            # the element count follows the length from now on
+            self.model = AirWaterTether(tether, None, **self._topology)
+        self.tether.set_winch(rows)
+        self.winch_events.extend(events)
+        return list(events)
+
+    def winch_state(self):
+        """(length out m, payout speed m/s, the line's tension at the drum N: the axial force
+        of the top element, of the last right-hand side)."""
+        tether = self.tether
+        length, rate = tether.length_out()
+        return length, rate, float(tether.tension[0])
 
     # --- stepping -----------------------------------------------------------------------
     def sample_now(self) -> Samples:
