@@ -279,3 +279,188 @@ def test_a_hover_has_the_wetted_length_and_the_tensions_of_the_closed_form(tmp_p
         s = pilot["s_nodes"][i]
         assert abs(r["tension"][i, -1] - w_p) < w_water * (s[-1] - s[-2])
         assert abs(r["tension"][i, 0] - pilot["top_force_magnitude"][i]) < w_air * s[1]
+
+
+# -- a winch: the length out and the node count change along the recording --------------
+
+from vbvfe_ros.analysis.pilot import material_points  # noqa: E402
+from vbvfe_ros.analysis.recording import BOUNDARY_COLUMNS  # noqa: E402
+from vbvfe_ros.io import McapRecorder, cdr  # noqa: E402
+from vbvfe_ros.model import Samples  # noqa: E402
+from vbvfe_ros.outputs import sample_messages  # noqa: E402
+
+WINCH_SCENE = "config/scenarios/hanging_payload_tracking.yaml"
+G = 9.81
+STRAIN = 1e-3
+
+
+def _drum(t, extra=0.0):
+    """The synthetic drum and bodies: L(t) = 10 + 0.2 t paid out at 0.2 m/s; one body until
+    0.5 s, then A (in air, L_A = 4 + 0.5 (t − 0.5), α = 0.5) and B, which grows shorter than
+    A from 3.125 s; (L, payout, L_A, L_B, α, two bodies).  extra: that much more paid out
+    from the start, all of it in body A."""
+    length = 10.0 + 0.2 * t + extra
+    two = t >= 0.5
+    l_a = np.where(two, 4.0 + 0.5 * (t - 0.5) + extra, length)
+    return length, np.full_like(t, 0.2), l_a, length - l_a, np.where(two, 0.5, 0.0), two
+
+
+def _line(sigma, t, wet):
+    """The line at material coordinate σ from the payload end: a cubic in σ, z = 0 (the water
+    line) at σ = wet."""
+    x = 0.03 * sigma ** 2 + 0.1 * math.sin(t) * sigma - 0.001 * sigma ** 3
+    return np.column_stack((x, np.zeros_like(sigma), (1 + STRAIN) * (sigma - wet)))
+
+
+def _winch_recording(path, counts_of, offset=lambda sigma: (0, 0, 0), force_offset=(0, 0, 0),
+                     columns=BOUNDARY_COLUMNS, extra=0.0, n_samples=201, rate=50.0):
+    """A synthetic winch recording written as the runner writes one (sample_messages, the io
+    recorder): the drum of _drum, the line of _line at each sample's own nodes, counts_of(t)
+    its (N_A, N_B), displaced by offset(σ) (σ = L − s, from the payload end).  columns: the
+    /tether/boundary columns written (an older recording: the first six); extra: _drum's."""
+    scenario = load_scenario(WINCH_SCENE)
+    rec = McapRecorder(path)
+    rec.add_metadata("scenario", {"yaml": json.dumps(scenario.to_dict()), "source": "test"})
+    t = np.arange(n_samples) / rate
+    length, payout, l_a, l_b, alpha, two = _drum(t, extra)
+    for i, ti in enumerate(t):
+        n_a, n_b = counts_of(ti)
+        wet = l_b[i] if two[i] else length[i] - 4.0 - extra    # the junction on the water
+        s = material_points(length[i], l_a[i], n_a, n_b)
+        sigma = length[i] - s
+        r = _line(sigma, ti, wet) + np.array([offset(x) for x in sigma])
+        gradients = np.gradient(r, s, axis=0)
+        tension = 1.0 + 0.1 * np.arange(n_a + n_b) + 0.05 * ti
+        top_force = np.array([0.1 * math.sin(ti), 0.0, 2.0 + 0.1 * ti]) + force_offset
+        boundary = [l_a[i], l_b[i], alpha[i], 0.0, 1e-5, 0.0, length[i], payout[i]]
+        one = Samples(np.array([ti]), r[None], gradients[None], tension[None], top_force[None],
+                      np.array([boundary[:6]]), np.array([[n_a, n_b]]))
+        log_ns = int(round(ti * 1e9))
+        for topic, type_name, data in sample_messages(one, 0, r[0]):
+            if topic == "/tether/boundary":    # the contract's columns, as the core writes them
+                data = cdr.float64_multiarray(boundary[:len(columns)], label=list(columns))
+            rec.write(topic, type_name, data, log_ns)
+    rec.close()
+    return t
+
+
+def _counts(t):
+    """One body of 18, then 8 + 12; an element added at the top at 1.5 s, one removed from B
+    at 3 s: the node count changes three times."""
+    if t < 0.5:
+        return 18, 0
+    return (8, 12) if t < 1.5 else (9, 12) if t < 3.0 else (9, 11)
+
+
+def _fine_counts(t):
+    """About twice the elements, changing at other times."""
+    if t < 0.5:
+        return 40, 0
+    return (17, 25) if t < 2.2 else (18, 23)
+
+
+@pytest.fixture(scope="module")
+def winch(tmp_path_factory):
+    path = tmp_path_factory.mktemp("winch") / "winch.mcap"
+    return path, _winch_recording(path, _counts)
+
+
+def test_a_winch_recording_is_read_at_its_own_length_and_node_count(winch):
+    """L(t) is the length_out column (not the scenario's 10 m), each sample has its own
+    nodes (18 + 1, 8 + 12 + 1, …), and the line under water, L − L_A, is not disturbed by the
+    padding of the shorter samples."""
+    path, t = winch
+    r = analyse_recording(path, reference=False)
+    length, payout, l_a, _, _, two = _drum(t)
+    assert np.array_equal(r["length_out"], length) and np.array_equal(r["payout_speed"], payout)
+    expected = np.array([sum(_counts(ti)) + 1 for ti in t])
+    assert np.array_equal(r["n_nodes"], expected) and len(set(expected)) == 3
+    s = r["pilot"]["s_nodes"]
+    assert np.array_equal(s[np.arange(len(t)), expected - 1], length)   # the bottom end
+    assert np.all(np.isnan(s[expected < s.shape[1], -1]))               # padded, not zeros
+    wet = np.where(two, length - l_a, length - 4.0)
+    np.testing.assert_allclose(r["pilot"]["wetted_length"], wet, rtol=0, atol=1e-12)
+    summary = r["summary"]
+    assert summary["winch"] and summary["length_out_start"] == 10.0
+    assert summary["length_out_max"] == pytest.approx(10.8, abs=1e-12)
+    assert (summary["nodes_min"], summary["nodes_max"]) == (19, 22)
+    peak = max(1.0 + 0.1 * (sum(_counts(ti)) - 1) + 0.05 * ti for ti in t)   # the last element
+    assert summary["tension_peak"] == pytest.approx(peak, rel=1e-12)
+
+
+def test_a_winch_recording_against_itself_has_eps_star_zero(winch):
+    path, _ = winch
+    s = analyse_recording(path, reference_recording=path)["summary"]
+    assert s["eps_star_worst_node_max"] < 1e-12 and s["top_force_error_max"] == 0.0
+
+
+def test_eps_star_against_a_displaced_copy_of_other_node_counts(winch, tmp_path):
+    """The reference: the same line, about twice the elements changing at other times,
+    moved by d(σ) = (0.01 + 0.002 σ, 0, −0.005) m at the material point σ from the payload
+    end.  ε* (Eq. 25, % of L(t)) of a node at σ is 100 |d(σ)| / L(t): at the tip (σ = 0) and
+    the top node (σ = L, the worst); the top force is 0.5 N off."""
+    path, t = winch
+    copy = tmp_path / "copy.mcap"
+    _winch_recording(copy, _fine_counts, offset=lambda sigma: (0.01 + 0.002 * sigma, 0, -0.005),
+                     force_offset=(0.3, 0.0, 0.4))
+    r = analyse_recording(path, reference_recording=copy)
+    length = _drum(t)[0]
+    tip = 100 * math.hypot(0.01, 0.005) / length
+    top = 100 * np.hypot(0.01 + 0.002 * length, 0.005) / length
+    np.testing.assert_allclose(r["eps_star"], tip, rtol=1e-9)
+    np.testing.assert_allclose(r["eps_star_worst_node"], top, rtol=1e-9)
+    assert r["summary"]["top_force_error_max"] == pytest.approx(0.5, rel=1e-12)
+
+
+def test_points_are_compared_at_equal_material_coordinate_from_the_payload_end(winch,
+                                                                               tmp_path):
+    """The same line below, with 0.3 m more paid out above it (body A longer by as much):
+    every recorded node is a material point of the copy at its σ = L − s, so ε* = 0; from
+    the top (s) the points would be 0.3 m of line apart."""
+    path, _ = winch
+    longer = tmp_path / "longer.mcap"
+    _winch_recording(longer, _fine_counts, extra=0.3)
+    s = analyse_recording(path, reference_recording=longer)["summary"]
+    assert s["eps_star_worst_node_max"] < 1e-12
+
+
+def test_sigma_star_is_eq_26_of_the_recorded_body_lengths(winch):
+    """σ* = (α_s/√(L g))(α_s t/L_s) with α_s t = L_s(t) − L_s(t_0), L the length out, s the
+    shorter body: the whole line paid out at 0.2 m/s until 0.5 s; then A (α = 0.5 m/s, from
+    4 m at 0.5 s) until 3.125 s; then B (L̇ − α = −0.3 m/s, from 6.1 m at 0.5 s)."""
+    path, t = winch
+    r = analyse_recording(path, reference=False)
+    length, _, l_a, l_b, _, two = _drum(t)
+    l_b = np.where(two, l_b, np.nan)                    # no body B (σ* takes the whole line)
+    by_hand = np.where(~two, 0.2 * (length - 10.0) / length,
+                       np.where(l_a <= l_b, 0.5 * (l_a - 4.0) / l_a,
+                                0.3 * (6.1 - l_b) / l_b)) / np.sqrt(length * G)
+    np.testing.assert_allclose(r["sigma_star"], by_hand, rtol=1e-12, atol=1e-15)
+    assert np.sum(two & (l_b < l_a)) > 10 and np.sum(~two) > 10       # every branch taken
+    assert r["summary"]["sigma_star_max"] == pytest.approx(by_hand.max(), rel=1e-12)
+
+
+def test_an_older_recording_is_read_with_l_a_plus_l_b_and_a_locked_drum(tmp_path):
+    """Without the length_out and payout_speed columns: L(t) = L_A + L_B, the drum locked."""
+    path = tmp_path / "older.mcap"
+    t = _winch_recording(path, _counts, columns=BOUNDARY_COLUMNS[:6])
+    r = analyse_recording(path, reference=False)
+    length, _, l_a, l_b, _, _ = _drum(t)
+    assert np.array_equal(r["length_out"], l_a + l_b)
+    assert not np.any(r["payout_speed"]) and r["summary"]["payout_speed_max"] == 0.0
+    assert r["winch"] is False                  # not a payout: no winch reference for it
+
+
+def test_vbvfe_analyze_reports_the_winch_and_eps_star_against_a_recording(winch, tmp_path,
+                                                                           capsys):
+    path, _ = winch
+    out = tmp_path / "analysis"
+    assert analyze([str(path), "--out", str(out), "--reference-recording", str(path)]) == 0
+    printed = capsys.readouterr().out
+    assert "length out 10 m at the start, 10.8 m at the end" in printed
+    assert "payout 0.2 to 0.2 m/s; 19 to 22 nodes" in printed
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["length_out_end"] == pytest.approx(10.8) and summary["eps_star_max"] < 1e-12
+    for name in PILOT_PLOTS + ("eps_sigma.png", "force_alpha.png"):
+        _assert_png(out / name)
+    assert "Reference: the recording `winch.mcap`" in (out / "report.md").read_text()

@@ -1,12 +1,16 @@
 """vbvfe-analyze: how far the recorded model was from a fine conventional ANCF reference.
 
     vbvfe-analyze RECORDING.mcap [--out DIR] [--reference-elements N] [--reference-dt DT]
-                  [--save-reference REF.mcap] [--no-reference]
+                  [--reference-tolerance PCT] [--reference-levels K]
+                  [--save-reference REF.mcap] [--reference-recording REF.mcap]
+                  [--no-reference]
     vbvfe-analyze sweep [--alphas A ...] [--times T ...] [--axial FORM] [--vfe ale|paper]
                         [--elements N] [--workers N] [--scheduler tcp://HOST:8786]
 
 Writes DIR/summary.json, PNG plots and DIR/report.md (DIR defaults to RECORDING's name with
-`_analysis`)."""
+`_analysis`).  With a winch the length out L(t) and the node count change along the
+recording: each sample is read with its own, and the reference is refined until it stops
+moving (docs/accuracy.md)."""
 import argparse
 import json
 import os
@@ -44,7 +48,8 @@ def _pilot_plots(result, out, files):
     import matplotlib.pyplot as plt
     t, pilot, summary = result["t"], result["pilot"], result["summary"]
     scenario = result["scenario"]
-    nodes = result["nodes_3d"]
+    nodes, n_nodes = result["nodes_3d"], result["n_nodes"]
+    length = result["length_out"]
 
     spatial = bool(np.any(out_of_plane(nodes) != 0.0))       # y recorded: a top view too
     fig, axes = plt.subplots(1, 2 if spatial else 1, figsize=(11 if spatial else 6, 5),
@@ -55,8 +60,9 @@ def _pilot_plots(result, out, files):
     views = [(axes[0, 0], 2, "z")] + ([(axes[0, 1], 1, "y")] if spatial else [])
     for ax, c, name in views:
         for i in picks:
-            ax.plot(nodes[i, :, 0], nodes[i, :, c], color=cmap(norm(t[i])), lw=1.2)
-            ax.plot(nodes[i, -1, 0], nodes[i, -1, c], "o", ms=3, color=cmap(norm(t[i])))
+            own = nodes[i, :n_nodes[i]]                # the sample's own nodes
+            ax.plot(own[:, 0], own[:, c], color=cmap(norm(t[i])), lw=1.2)
+            ax.plot(own[-1, 0], own[-1, c], "o", ms=3, color=cmap(norm(t[i])))
         ax.set_aspect("equal", adjustable="datalim")
         ax.set_xlabel("x (m)")
         ax.set_ylabel(f"{name} (m)")
@@ -91,7 +97,8 @@ def _pilot_plots(result, out, files):
 
     fig, ax = plt.subplots(figsize=(7, 3.8))
     for i, label in ((pilot["peak"], "at the peak top force"), (pilot["end"], "at the end")):
-        edges, tension = pilot["s_nodes"][i], result["tension"][i]
+        edges = pilot["s_nodes"][i, :n_nodes[i]]
+        tension = result["tension"][i, :n_nodes[i] - 1]
         ax.stairs(tension, edges, baseline=None, label=f"t = {t[i]:.3g} s, {label}")
         ax.plot(0.0, pilot["top_force_magnitude"][i], "k_", ms=14)
     ax.plot([], [], "k_", ms=14, label="|top force| at s = 0")
@@ -99,7 +106,7 @@ def _pilot_plots(result, out, files):
         for i in (pilot["peak"], pilot["end"]):
             wet = pilot["wetted_length"][i]
             if wet > 0:
-                ax.axvline(scenario.tether.length - wet, color="C0", ls=":", lw=0.8)
+                ax.axvline(length[i] - wet, color="C0", ls=":", lw=0.8)
         ax.plot([], [], color="C0", ls=":", label="water line (on the line)")
     ax.set_xlabel("s, material length from the top (m)")
     ax.set_ylabel("tension (N)")
@@ -108,7 +115,7 @@ def _pilot_plots(result, out, files):
     _save(fig, out, "tension_along_line.png", files,
           "tension against the length from the top, at the peak top force and at the end")
 
-    fig, axes = plt.subplots(2, 1, figsize=(7, 5), sharex=True)
+    fig, axes = plt.subplots(3, 1, figsize=(7, 7), sharex=True)
     if pilot["wetted_length"] is not None:
         axes[0].plot(t, pilot["wetted_length"])
     else:
@@ -118,9 +125,18 @@ def _pilot_plots(result, out, files):
     axes[0].set_title("line under water, and σ* (Eq. 26)")
     axes[1].plot(t, result["sigma_star"], color="C3")
     axes[1].set_ylabel("σ* (–)")
-    axes[1].set_xlabel("t (s)")
+    axes[2].plot(t, length, color="k")
+    axes[2].set_ylabel("length out L (m)")
+    axes[2].set_xlabel("t (s)")
+    speed = axes[2].twinx()
+    speed.plot(t, result["payout_speed"], color="C2", lw=0.9)
+    speed.set_ylabel("payout (m/s)", color="C2")
+    axes[2].set_title(f"the winch: L from {summary['length_out_min']:.4g} to "
+                      f"{summary['length_out_max']:.4g} m, {summary['nodes_min']}–"
+                      f"{summary['nodes_max']} nodes")
     _save(fig, out, "wetted_sigma.png", files,
-          "length of line below the water line (unstretched) and σ* against time")
+          "length of line below the water line (unstretched), σ* (from the recorded body "
+          "lengths) and the length out L(t) with the payout speed, against time")
 
 
 def _plots(result, out):
@@ -165,9 +181,31 @@ def _fmt(value):
     return f"{value:.4g}" if isinstance(value, float) else f"{value}"
 
 
+def _winch_line(summary):
+    """The length out and the payout in words."""
+    if not summary["winch"]:
+        return f"{summary['length_out_start']:.4g} m throughout (the drum locked)"
+    return (f"{summary['length_out_start']:.4g} m at the start, {summary['length_out_end']:.4g}"
+            f" m at the end ({summary['length_out_min']:.4g} to {summary['length_out_max']:.4g}"
+            f" m); payout {summary['payout_speed_min']:.3g} to "
+            f"{summary['payout_speed_max']:.3g} m/s; {summary['nodes_min']} to "
+            f"{summary['nodes_max']} nodes")
+
+
 def _report(summary, files, recording):
     lines = [f"# Analysis of `{os.path.basename(recording)}`", ""]
-    if "reference_elements" in summary:
+    if "reference_recording" in summary:
+        lines += [f"Reference: the recording `{os.path.basename(summary['reference_recording'])}`"
+                  ", at the same times and material points.", ""]
+    elif "reference_change" in summary:
+        state = "converged" if summary["reference_converged"] else "NOT converged"
+        change = summary["reference_change"]
+        lines += [f"Reference: the scene as one body, N = {summary['reference_elements']} "
+                  f"(at the start), {summary['reference_integrator']}, fixed Δt = "
+                  f"{summary['reference_dt']:.3g} s, with the recorded top and drum; {state}: "
+                  f"its tip moved {'—' if change is None else f'{change:.3g}'} % of L at the "
+                  f"last refinement (tolerance {summary['reference_tolerance']:g} %).", ""]
+    elif "reference_elements" in summary:
         lines += [f"Reference: conventional ANCF, N = {summary['reference_elements']}, fixed "
                   f"Δt = {summary['reference_dt']:.3g} s.", ""]
     else:
@@ -180,10 +218,12 @@ def _report(summary, files, recording):
     if summary["wetted_length_max"] is not None:
         lines.append(f"- Wetted length: {summary['wetted_length_min']:.4g} to "
                      f"{summary['wetted_length_max']:.4g} m.")
+    lines.append(f"- Length out L(t): {_winch_line(summary)}.")
     lines += ["", "| quantity | value |", "|---|---|"]
     lines += [f"| {key} | {_fmt(value)} |" for key, value in summary.items()]
-    lines += ["", "ε* is Eq. (25) in % of L; σ* is Eq. (26). Lengths along the line are "
-              "unstretched (material) lengths.", "", "## Plots", ""]
+    lines += ["", "ε* is Eq. (25) in % of the length out L(t), between points of equal material "
+              "coordinate from the payload end; σ* is Eq. (26) from the recorded body lengths. "
+              "Lengths along the line are unstretched (material) lengths.", "", "## Plots", ""]
     for fname, what in files.items():
         lines += [f"- `{fname}`: {what}.", "", f"![{fname}]({fname})", ""]
     return "\n".join(lines)
@@ -258,7 +298,16 @@ def main(argv=None):
     ap.add_argument("--out", help="output folder (default: RECORDING_analysis)")
     ap.add_argument("--reference-elements", type=int, help="N of the ANCF reference")
     ap.add_argument("--reference-dt", type=float, help="fixed step of the reference (s)")
+    ap.add_argument("--reference-tolerance", type=float, metavar="PCT",
+                    help="refine the reference (elements × 2, step ÷ 2) until its tip moves "
+                         "less than this (%% of L); default with a winch 1e-3, and no "
+                         "refinement with the drum locked")
+    ap.add_argument("--reference-levels", type=int, metavar="K",
+                    help="at most K reference runs when refining (default 2: 2N and 4N)")
     ap.add_argument("--save-reference", metavar="MCAP", help="also record the reference run")
+    ap.add_argument("--reference-recording", metavar="MCAP",
+                    help="compare against this recording of the same scene (samples at the "
+                         "same times) instead of re-simulating a reference")
     ap.add_argument("--no-reference", action="store_true",
                     help="no reference run: only what the recording itself gives (top force, "
                          "tension, wetted length, σ*)")
@@ -271,7 +320,10 @@ def main(argv=None):
             result = analyse_recording(args.recording, args.reference_elements,
                                        args.reference_dt, progress=_progress,
                                        save_reference=args.save_reference,
-                                       reference=not args.no_reference)
+                                       reference=not args.no_reference,
+                                       reference_recording=args.reference_recording,
+                                       reference_tolerance=args.reference_tolerance,
+                                       reference_levels=args.reference_levels)
         except (OSError, ValueError, RuntimeError) as exc:
             print(f"vbvfe-analyze: {exc}", file=sys.stderr)
             return 2
@@ -286,6 +338,7 @@ def main(argv=None):
     print(f"{out}: peak top force {summary['top_force_peak']:.4g} N at "
           f"{summary['top_force_peak_t']:.4g} s, peak tension {summary['tension_peak']:.4g} N, "
           f"σ* max {summary['sigma_star_max']}")
+    print(f"{out}: length out {_winch_line(summary)}")
     if "eps_star_max" in summary:
         print(f"{out}: ε* max {summary['eps_star_max']:.3g} % (tip), worst node "
               f"{summary['eps_star_worst_node_max']:.3g} %, "

@@ -1,23 +1,41 @@
-"""Re-simulate a recording's inputs with a fine conventional ANCF reference and compare.
+"""Re-simulate a recording's inputs with a fine reference and compare (ε*, Eq. 25).
 
 The recording is in world coordinates (x, y, z); the reference runs the recording's model
 (planar or spatial, scene.model_dimension) and is compared in the world too: ε* is the 3D
-distance between the recorded and the reference's material points."""
+distance between the recorded and the reference's material points, in % of the length out
+L(t).  Points are matched at equal material coordinate from the payload end, σ = L(t) − s (s
+from the top): with a winch at the top the line pays out there, so the bottom end is the one
+material point that keeps its coordinate.
+
+With the drum locked the reference is the conventional fixed-mesh ANCF (RK4, the stated
+rule: reference_rule).  With a winch there is no fixed mesh (the length changes): the
+reference is the same scene as one body at twice and then four times the elements, with the
+other integrator (generalized-α for an RK4 recording, RK4 for a generalized-α one) and a
+smaller step, refined until its tip moves less than a stated tolerance (docs/accuracy.md says
+why that is independent of what it checks).  A recorded reference (another recording of the
+same scene) can stand in for the re-simulation."""
 import dataclasses
-import json
 import time
 import warnings
 
 import numpy as np
+from scipy.interpolate import CubicSpline
 
 from ..embedding import OUT_OF_PLANE, to_model, to_world
-from ..io import McapRecorder, pose_track, read_metadata, tether_arrays
-from ..io.reader import mcap_file
+from ..io import McapRecorder, pose_track
 from ..outputs import sample_messages
 from ..model.remesh import field_at
 from ..scenario import parse_scenario
 from ..scene import build_tether, model_dimension
-from .pilot import pilot_quantities, sample_bodies
+from .pilot import pilot_quantities, sigma_star
+from .recording import boundary_column, read_recording  # noqa: F401 (read_recording: API)
+
+#: with a winch: the reference is refined (elements × 2, step ÷ 2) until its tip moves less
+#: than this between two levels (% of L(t), the largest over the samples) ...
+REFERENCE_TOLERANCE = 1e-3
+#: ... within this many levels (2: 2N and 4N elements); past it, a warning and the last change
+#: in the summary as the reference's own uncertainty
+REFERENCE_LEVELS = 2
 
 
 def reference_rule(scenario, first_step=None, elements=None):
@@ -36,14 +54,26 @@ def reference_rule(scenario, first_step=None, elements=None):
     return n_ref, 0.5 * dt * min(1.0, 2.0 * n / n_ref)
 
 
-def _reference_scenario(scenario, top, elements, dt):
-    """The conventional reference of a scenario, in the recording's model dimension (a
-    planar recording's top table loses its y: the planar model dropped it)."""
+def reference_integrator(scenario, winch):
+    """The reference's integrator: RK4 with the drum locked (the conventional ANCF of the
+    stated rule); with a winch the other one than the recording's, so that the reference
+    shares no time discretisation with what it checks."""
+    if not winch:
+        return "rk4"
+    return "rk4" if scenario.method.integrator == "generalized-alpha" else "generalized-alpha"
+
+
+def _reference_scenario(scenario, top, elements, dt, integrator="rk4"):
+    """The reference of a scenario: one body (formulation ancf) of `elements`, with
+    `integrator` at a fixed step dt, in the recording's model dimension (a planar
+    recording's top table loses its y: the planar model dropped it)."""
     dim = model_dimension(scenario)
+    implicit = integrator == "generalized-alpha"
     method = dataclasses.replace(scenario.method, formulation="ancf", elements=(elements,),
                                  initial_length_a=None, alpha=0.0, dt=dt, dimensionless=False,
-                                 alpha_max=None, track_time=None, integrator="rk4",
-                                 rho_inf=None, dimension=dim)
+                                 alpha_max=None, track_time=None, integrator=integrator,
+                                 rho_inf=0.8 if implicit else None,
+                                 newton_tol=1e-10 if implicit else None, dimension=dim)
     d = dataclasses.replace(scenario, method=method).to_dict()
     if top is not None:
         top = np.array(top, dtype=float)
@@ -85,51 +115,55 @@ def _top_from_recording(path, t_end):
     return np.r_[np.c_[t, pose], np.c_[t[-1] + k[:, 0] * h, pose[-1] + k * h * slope]]
 
 
-def read_recording(path):
-    """The scenario and the complete samples of a recording (a truncated one: up to its last
-    whole sample, with a warning), as arrays; `complete` says whether every sample was."""
-    path = mcap_file(path)                      # a node's rosbag2 directory: its .mcap
-    meta = read_metadata(path)
-    if "scenario" not in meta:
-        raise ValueError(f"{path}: no scenario metadata record; not a vbvfe_ros recording")
-    scenario = parse_scenario(json.loads(meta["scenario"]["yaml"]), source=str(path))
-    arr = tether_arrays(path)
-    t = np.asarray(arr["t"], dtype=float)
-    if arr["tension"].shape[1] == 0:
-        raise ValueError(f"{path}: no tension messages; not a vbvfe_ros tether recording")
-    # a sample is whole with every tether topic (a node's bag may cut between them)
-    complete = np.all(np.isfinite(arr["nodes"]), axis=(1, 2))
-    for key in ("tension", "top_force", "boundary"):
-        complete &= np.all(np.isfinite(arr[key]), axis=1)
-    if not complete.all():
-        warnings.warn(f"{path}: the last {np.sum(~complete)} sample(s) are incomplete "
-                      "(a truncated recording); analysing up to the last whole sample")
-    keep = np.nonzero(complete)[0]
-    keep = keep[:np.argmax(np.diff(np.r_[keep, -1]) != 1) + 1] if len(keep) else keep
-    if len(keep) == 0:
-        raise ValueError(f"{path}: no complete sample to analyse")
-    return {"path": path, "scenario": scenario, "t": t[keep], "nodes": arr["nodes"][keep],
-            "tension": arr["tension"][keep], "top_force": arr["top_force"][keep],
-            "boundary": arr["boundary"][keep],
-            "counts": sample_bodies(arr["bodies"][keep], scenario.method.elements),
-            "complete": bool(complete.all())}
+def _winch_from_recording(result):
+    """The drum as recorded, as TetherParams.winch rows [t, v, L] at every sample (the speed
+    linear between them, the last held after), or None if the drum never ran."""
+    if not result["winch"]:
+        return None
+    return np.column_stack((result["t"], result["payout_speed"], result["length_out"]))
+
+
+def _material_from_bottom(s_nodes, length, n_nodes):
+    """σ = L(t) − s of sample i's own nodes: the material coordinate from the payload end."""
+    return [length[i] - s_nodes[i, :n_nodes[i]] for i in range(len(n_nodes))]
 
 
 def analyse_recording(path, reference_elements=None, reference_dt=None, progress=None,
-                      save_reference=None, reference=True):
+                      save_reference=None, reference=True, reference_recording=None,
+                      reference_tolerance=None, reference_levels=None):
     """Everything vbvfe-analyze reports, as arrays and a summary dict.  With save_reference
     (a path), the reference run is recorded too, on the same topics; with reference=False,
-    only what the recording itself gives (the pilot's quantities, no re-simulation)."""
+    only what the recording itself gives (the pilot's quantities, no re-simulation); with
+    reference_recording (a path), that recording is the reference instead of a re-simulation
+    (the same scene, sampled at the same times).  reference_tolerance (% of L) and
+    reference_levels: the refinement of the re-simulated reference (default: refined with a
+    winch, REFERENCE_TOLERANCE within REFERENCE_LEVELS; one run by the stated rule with the
+    drum locked)."""
     wall0 = time.perf_counter()
+    if reference_levels is not None and not (int(reference_levels) == reference_levels >= 1):
+        raise ValueError(f"reference_levels must be a positive integer, got {reference_levels!r}")
+    if reference_tolerance is not None and not reference_tolerance > 0.0:
+        raise ValueError(f"reference_tolerance must be > 0 (% of L), got {reference_tolerance!r}")
+    if reference_recording is not None and save_reference:
+        raise ValueError("save_reference: with reference_recording nothing is re-simulated")
     rec = read_recording(path)
     path, scenario, t, boundary = rec["path"], rec["scenario"], rec["t"], rec["boundary"]
+    length, payout, counts = rec["length_out"], rec["payout_speed"], rec["counts"]
     pilot = pilot_quantities(t, rec["nodes"], rec["tension"], rec["top_force"], boundary,
-                             rec["counts"], scenario.tether.length,
-                             scenario.water.level_at if scenario.water is not None else None)
-    sigma = boundary[:, 3]
+                             counts, length,
+                             scenario.water.level_at if scenario.water is not None else None,
+                             payout=payout)
+    labels = rec["boundary_labels"]
+    column = {name: boundary_column(boundary, labels, name)
+              for name in ("L_A", "L_B", "alpha", "sigma_star")}
+    sigma = sigma_star(length, column["L_A"], column["L_B"], column["alpha"], payout, counts,
+                       scenario.gravity)
     dim = model_dimension(scenario)
     result = {
-        "t": t, "sigma_star": sigma, "alpha": boundary[:, 2], "L_A": boundary[:, 0],
+        "t": t, "sigma_star": sigma, "sigma_star_recorded": column["sigma_star"],
+        "alpha": column["alpha"], "L_A": column["L_A"], "L_B": column["L_B"],
+        "length_out": length, "payout_speed": payout, "counts": counts,
+        "n_nodes": rec["n_nodes"], "winch": rec["winch"],
         "boundary": boundary, "dimension": dim,
         "nodes": to_model(rec["nodes"], dim), "nodes_3d": rec["nodes"],
         "top_force_3d": rec["top_force"], "tension": rec["tension"],
@@ -138,66 +172,174 @@ def analyse_recording(path, reference_elements=None, reference_dt=None, progress
     summary = {
         "sigma_star_max": float(np.nanmax(sigma)) if np.any(np.isfinite(sigma)) else None,
         **pilot["summary"],
+        "winch": rec["winch"],
+        "nodes_min": int(rec["n_nodes"].min()),
+        "nodes_max": int(rec["n_nodes"].max()),
         "samples": int(len(t)),
         "truncated": not rec["complete"],
     }
     result["summary"] = summary
-    if reference:
+    if reference_recording is not None:
+        result.update(_compare_with_recording(reference_recording, result))
+        summary.update(result.pop("reference_summary"))
+    elif reference:
         result.update(_compare_with_reference(path, scenario, result, reference_elements,
-                                              reference_dt, progress, save_reference))
+                                              reference_dt, progress, save_reference,
+                                              reference_tolerance, reference_levels))
         summary.update(result.pop("reference_summary"))
     summary["wall_s"] = time.perf_counter() - wall0
     return result
 
 
+def _errors(result, reference_points, reference_force):
+    """ε* (Eq. 25, % of L(t)) of the tip (the payload end, σ = 0) and of the worst node at
+    every sample, and the top force's error (N): `reference_points[i]` is the reference at
+    sample i's own material points (from the top, like the recorded nodes), in the model's
+    or the world's coordinates."""
+    nodes, n_nodes, length = result["nodes_3d"], result["n_nodes"], result["length_out"]
+    eps_tip, eps_worst = np.empty(len(n_nodes)), np.empty(len(n_nodes))
+    for i, points in enumerate(reference_points):
+        eps = eps_star(nodes[i, :n_nodes[i]], points, length[i])
+        eps_tip[i], eps_worst[i] = eps[-1], eps.max()
+    force_error = world_distances(result["top_force_3d"], reference_force)
+    return eps_tip, eps_worst, force_error
+
+
+def _error_summary(eps_tip, eps_worst, force_error):
+    return {"eps_star_max": float(np.max(eps_tip)), "eps_star_final": float(eps_tip[-1]),
+            "eps_star_worst_node_max": float(np.max(eps_worst)),
+            "top_force_error_max": float(np.max(force_error))}
+
+
+def _compare_with_recording(ref_path, result):
+    """ε* against a recorded reference: another recording of the scene with samples at the
+    recording's times (each of its own node count); its line at the recording's material
+    points is the not-a-knot cubic spline through its nodes in σ (exact for a line cubic in
+    its material coordinate; O(h⁴) else)."""
+    ref = read_recording(ref_path)
+    t = result["t"]
+    index = {int(round(ti * 1e9)): j for j, ti in enumerate(ref["t"])}
+    rows = [index.get(int(round(ti * 1e9))) for ti in t]
+    missing = [ti for ti, j in zip(t, rows) if j is None]
+    if missing:
+        raise ValueError(f"{ref['path']}: reference_recording has no sample at t = "
+                         f"{missing[0]:.6g} s ({len(missing)} of the recording's "
+                         f"{len(t)} times missing)")
+    s_ref = pilot_quantities(ref["t"], ref["nodes"], ref["tension"], ref["top_force"],
+                             ref["boundary"], ref["counts"], ref["length_out"])["s_nodes"]
+    sigma_ref = _material_from_bottom(s_ref, ref["length_out"], ref["n_nodes"])
+    sigma = _material_from_bottom(result["pilot"]["s_nodes"], result["length_out"],
+                                  result["n_nodes"])
+    points = []
+    for i, j in enumerate(rows):
+        line = CubicSpline(sigma_ref[j][::-1], ref["nodes"][j, :ref["n_nodes"][j]][::-1],
+                           axis=0)
+        points.append(line(sigma[i]))
+    ref_force = ref["top_force"][rows]
+    eps_tip, eps_worst, force_error = _errors(result, points, ref_force)
+    return {
+        "eps_star": eps_tip, "eps_star_worst_node": eps_worst,
+        "top_force_reference": to_model(ref_force, result["dimension"]),
+        "reference_tip": np.array([p[-1] for p in points]),
+        "reference": {"recording": str(ref["path"])},
+        "reference_summary": {**_error_summary(eps_tip, eps_worst, force_error),
+                              "reference_recording": str(ref["path"])},
+    }
+
+
+class _ReferenceRun:
+    """One re-simulation of the recording's inputs: the tether of the reference scenario with
+    the recorded drum, stepped to every sample time; at each it gives the line at the
+    recording's material points (matched from the payload end) and the top force."""
+
+    def __init__(self, scenario, top, elements, dt, integrator, winch):
+        self.tether = build_tether(_reference_scenario(scenario, top, elements, dt,
+                                                       integrator))
+        if winch is not None:
+            self.tether.set_winch(winch)
+        self.elements, self.dt, self.integrator = elements, dt, integrator
+
+    def run(self, t, sigma, progress=None, recorder=None):
+        """(points per sample, top forces (n, d)) at the sample times t, with sigma[i]
+        sample i's material coordinates from the payload end."""
+        ref = self.tether
+        points, forces = [], []
+        for i, ti in enumerate(t):
+            out = ref.sample_now() if ti <= ref.t else ref.advance(np.array([ti]))
+            if ref.status != "ok":
+                raise RuntimeError(f"the reference ({self.elements} elements, "
+                                   f"{self.integrator}) stopped at t = {ref.t:.6g} s "
+                                   f"({ref.status})")
+            if recorder is not None:
+                top_now, _, _ = ref.top_motion(ti)
+                for topic, type_name, data in sample_messages(out, 0, top_now):
+                    recorder.write(topic, type_name, data, int(round(ti * 1e9)))
+            # the reference's own length out: the same drum, but each model's own L(t)
+            length_ref = ref.length_out(ti)[0]
+            r = field_at(ref, length_ref - sigma[i])[0]
+            points.append(r)
+            forces.append(out.top_force[0])
+            if progress:
+                progress(i + 1, len(t))
+        return points, np.array(forces)
+
+
 def _compare_with_reference(path, scenario, result, reference_elements, reference_dt, progress,
-                            save_reference):
-    """ε* of every sample against the conventional reference re-simulated from the
-    recording's inputs, and the top force's error, both in the world (3D distances)."""
-    t, nodes, force = result["t"], result["nodes_3d"], result["top_force_3d"]
+                            save_reference, tolerance=None, levels=None):
+    """ε* of every sample against the reference re-simulated from the recording's inputs (the
+    top as applied and, with a winch, the drum as recorded), and the top force's error, both
+    in the world (3D distances).  With a winch (or a tolerance given) the reference is refined
+    level by level until its tip moves less than the tolerance."""
+    t = result["t"]
+    winch = _winch_from_recording(result)
     step = result["boundary"][1, 4] if len(t) > 1 else None
     n_ref, dt_ref = reference_rule(scenario, step, reference_elements)
     dt_ref = reference_dt or dt_ref
+    integrator = reference_integrator(scenario, winch is not None)
+    refine = winch is not None or tolerance is not None
+    tolerance = (REFERENCE_TOLERANCE if tolerance is None else tolerance) if refine else None
+    levels = (levels or REFERENCE_LEVELS) if refine else 1
     top = _top_from_recording(path, t[-1])
-    if dt_ref is None:                           # half of auto's 0.8 × the limit
-        dt_ref = 0.5 * build_tether(_reference_scenario(scenario, top, n_ref, "auto")).params.dt
-    ref = build_tether(_reference_scenario(scenario, top, n_ref, dt_ref))
-    length = scenario.tether.length
-    eps_tip, eps_worst, ref_force, ref_tip = [], [], [], []
-    recorder = McapRecorder(save_reference) if save_reference else None
-    for i, ti in enumerate(t):
-        out = ref.sample_now() if ti <= ref.t else ref.advance(np.array([ti]))
-        if recorder is not None:
-            top_now, _, _ = ref.top_motion(ti)
-            for topic, type_name, data in sample_messages(out, 0, top_now):
-                recorder.write(topic, type_name, data, int(round(ti * 1e9)))
-        if ref.status != "ok":
-            raise RuntimeError(f"the reference stopped at t = {ref.t:.6g} s ({ref.status})")
-        # the recording's nodes are material points s_k(t): from L_A(t) of /tether/boundary
-        # and the element counts of /tether/bodies (which change with the topology)
-        s = result["pilot"]["s_nodes"][i]
-        r_ref = field_at(ref, s)[0]
-        eps = eps_star(nodes[i], r_ref, length)
-        eps_tip.append(eps[-1])
-        eps_worst.append(eps.max())
-        ref_force.append(out.top_force[0])
-        ref_tip.append(r_ref[-1])
-        if progress:
-            progress(i + 1, len(t))
-    if recorder is not None:
-        recorder.close()
-    ref_force = np.array(ref_force)
-    eps_tip, eps_worst = np.array(eps_tip), np.array(eps_worst)
+    sigma = _material_from_bottom(result["pilot"]["s_nodes"], result["length_out"],
+                                  result["n_nodes"])
+    length = result["length_out"]
+    previous = change = None
+    for level in range(levels):
+        n_k = n_ref * 2 ** level
+        if dt_ref is None:                       # half of auto's 0.8 × the limit
+            auto = _reference_scenario(scenario, top, n_k, "auto", integrator)
+            dt_k = 0.5 * build_tether(auto).params.dt
+        else:
+            dt_k = dt_ref / 2 ** level
+        run = _ReferenceRun(scenario, top, n_k, dt_k, integrator, winch)
+        # each level is recorded over the last: the file ends with the finest, the one used
+        recorder = McapRecorder(save_reference) if save_reference else None
+        try:
+            points, forces = run.run(t, sigma, progress, recorder)
+        finally:
+            if recorder is not None:
+                recorder.close()
+        tips = np.array([p[-1] for p in points])
+        if previous is not None:
+            change = float(np.max(100.0 * world_distances(to_world(tips), previous) / length))
+            if change < tolerance:
+                break
+        previous = tips
+    converged = change is not None and change < tolerance
+    if refine and levels > 1 and not converged:
+        warnings.warn(f"the reference did not converge: its tip moved {change:.3g} % of L "
+                      f"from {n_k // 2} to {n_k} elements (tolerance {tolerance:g} %); that "
+                      "change is reported as its uncertainty (reference_change)")
+    eps_tip, eps_worst, force_error = _errors(result, points, forces)
+    summary = {**_error_summary(eps_tip, eps_worst, force_error),
+               "reference_elements": int(n_k), "reference_dt": float(dt_k),
+               "reference_integrator": integrator}
+    if refine:
+        summary.update(reference_change=change, reference_tolerance=tolerance,
+                       reference_converged=converged)
     return {
         "eps_star": eps_tip, "eps_star_worst_node": eps_worst,
-        "top_force_reference": ref_force, "reference_tip": np.array(ref_tip),
-        "reference": {"elements": n_ref, "dt": dt_ref},
-        "reference_summary": {
-            "eps_star_max": float(np.max(eps_tip)),
-            "eps_star_final": float(eps_tip[-1]),
-            "eps_star_worst_node_max": float(np.max(eps_worst)),
-            "top_force_error_max": float(np.max(world_distances(force, ref_force))),
-            "reference_elements": int(n_ref),
-            "reference_dt": float(dt_ref),
-        },
+        "top_force_reference": forces, "reference_tip": np.array([p[-1] for p in points]),
+        "reference": {"elements": n_k, "dt": dt_k, "integrator": integrator},
+        "reference_summary": summary,
     }

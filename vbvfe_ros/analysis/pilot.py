@@ -24,10 +24,48 @@ def sample_bodies(bodies, elements):
     return out
 
 
-def nodes_material(length, boundary, counts):
-    """(n, n_nodes) material coordinates of every sample's nodes (L_A from /tether/boundary)."""
-    return np.array([material_points(length, boundary[i, 0] if n_b else length, n_a, n_b)
-                     for i, (n_a, n_b) in enumerate(counts)])
+def nodes_material(length, boundary, counts, width=None):
+    """(n, width) material coordinates (m from the top) of every sample's nodes, from its own
+    length out L(t) (`length`: (n,), or one number for all) and L_A (/tether/boundary);
+    a sample of fewer nodes than `width` (default: the most of any sample) is padded with
+    NaN."""
+    length = np.broadcast_to(np.asarray(length, dtype=float), (len(counts),))
+    width = width or max(n_a + n_b + 1 for n_a, n_b in counts)
+    out = np.full((len(counts), width), np.nan)
+    for i, (n_a, n_b) in enumerate(counts):
+        out[i, :n_a + n_b + 1] = material_points(length[i], boundary[i, 0] if n_b else length[i],
+                                                 n_a, n_b)
+    return out
+
+
+def sigma_star(length, l_a, l_b, alpha, payout, counts, gravity):
+    """σ* of Eq. (26) at every sample from the bodies' own lengths as recorded:
+    σ* = (α_s/√(L g))(α_s t/L_s) with α_s t written as L_s(t) − L_s(t_0), as the model does
+    (a time table of α is covered), and L the length out L(t).  s is the body shorter now,
+    α_s its rate dL_s/dt: α for body A, L̇ − α (the payout less α) for body B, since
+    L_A + L_B = L; with one body, the body is the whole line and α_s the payout (0 with the
+    drum locked, as the model's σ*).  t_0 is the first sample of the stretch with that number
+    of bodies (the birth of body B sets the model's L_A(0) too; moving elements between the
+    bodies does not).
+
+    :param length, l_a, l_b, alpha, payout: (n,) as recorded (L(t), L_A, L_B in m; α, L̇ in
+        m/s);  counts: (N_A, N_B) per sample (:func:`sample_bodies`);  gravity: g (m/s²).
+    """
+    out = np.zeros(len(counts))
+    if gravity <= 0.0:
+        return np.full(len(counts), np.nan)
+    start = 0
+    for i, (_, n_b) in enumerate(counts):
+        if i and (n_b > 0) != (counts[i - 1][1] > 0):
+            start = i
+        if n_b == 0:
+            ls, ls0, rate = length[i], length[start], payout[i]
+        elif l_a[i] <= l_b[i]:
+            ls, ls0, rate = l_a[i], l_a[start], alpha[i]
+        else:
+            ls, ls0, rate = l_b[i], l_b[start], payout[i] - alpha[i]
+        out[i] = abs(rate) * abs(ls - ls0) / (np.sqrt(length[i] * gravity) * ls)
+    return out
 
 
 def water_level(t, nodes_z, boundary, counts, level_at):
@@ -43,7 +81,8 @@ def water_level(t, nodes_z, boundary, counts, level_at):
 
 def wetted_length(s, z, level):
     """Length of line (m, unstretched) below the water line: per element, the part of its
-    material length whose height, linear between its end nodes, is below `level`."""
+    material length whose height, linear between its end nodes, is below `level`.  Padded
+    nodes (NaN, a sample of fewer nodes) count for nothing."""
     s, z, level = np.asarray(s), np.asarray(z), np.asarray(level)[..., None]
     ds = np.diff(s, axis=-1)
     d0, d1 = level - z[..., :-1], level - z[..., 1:]           # depth of each end
@@ -51,34 +90,43 @@ def wetted_length(s, z, level):
     one = (d0 > 0) ^ (d1 > 0)
     with np.errstate(divide="ignore", invalid="ignore"):
         frac = np.where(one, np.maximum(d0, d1) / np.abs(d0 - d1), 0.0)
-    return np.sum(ds * np.where(both, 1.0, frac), axis=-1)
+    return np.nansum(ds * np.where(both, 1.0, frac), axis=-1)
 
 
-def pilot_quantities(t, nodes, tension, top_force, boundary, counts, length, level_at=None):
+def pilot_quantities(t, nodes, tension, top_force, boundary, counts, length, level_at=None,
+                     payout=None):
     """The pilot's view of a recording (complete samples only).
 
     :param t: (n,) s;  nodes: (n, n_nodes, 3) m;  tension: (n, n_el) N (per element, from the
-        top);  top_force: (n, 3) N, the force of the line on the top;  boundary: (n, 6) as
-        recorded;  counts: (N_A, N_B) per sample (:func:`sample_bodies`);  length: L (m);
-        level_at: the scenario's water level against t, or None without water.
-    :returns: dict of arrays (``top_force_magnitude``, ``s_nodes``, ``s_elements``,
-        ``wetted_length`` or None, ``peak``, ``end``: sample indices) and ``summary``.
+        top);  top_force: (n, 3) N, the force of the line on the top;  boundary: (n, ≥ 6) as
+        recorded;  counts: (N_A, N_B) per sample (:func:`sample_bodies`): sample i holds
+        N_A + N_B + 1 nodes and N_A + N_B tensions, the rest of its row is padding (NaN);
+        length: the length out L(t) (m), (n,) or one number;  level_at: the scenario's water
+        level against t, or None without water;  payout: the drum's payout speed (m/s, (n,)),
+        or None for a locked drum.
+    :returns: dict of arrays (``top_force_magnitude``, ``s_nodes``, ``s_elements`` (padded
+        with NaN like the samples), ``wetted_length`` or None, ``peak``, ``end``: sample
+        indices) and ``summary``.
     """
     t = np.asarray(t, dtype=float)
     top_force = np.asarray(top_force, dtype=float)
     tension = np.asarray(tension, dtype=float)
+    length = np.broadcast_to(np.asarray(length, dtype=float), t.shape)
+    payout = np.zeros_like(t) if payout is None else np.asarray(payout, dtype=float)
     if len(t) == 0:
         raise ValueError("no sample to analyse")
-    if not (np.all(np.isfinite(top_force)) and np.all(np.isfinite(tension))):
-        raise ValueError("the top force or the tension is missing or not finite in a sample")
-    s_nodes = nodes_material(length, boundary, counts)
-    if s_nodes.shape[1] != tension.shape[1] + 1:
-        raise ValueError(f"{tension.shape[1]} tensions for {s_nodes.shape[1]} nodes: "
-                         "the tension is one value per element")
+    s_nodes = nodes_material(length, boundary, counts, width=tension.shape[1] + 1)
     s_elements = 0.5 * (s_nodes[:, 1:] + s_nodes[:, :-1])
+    own = np.isfinite(s_elements)                  # each sample's own elements
+    if max(n_a + n_b for n_a, n_b in counts) > tension.shape[1]:
+        raise ValueError(f"{tension.shape[1]} tensions for up to "
+                         f"{max(n_a + n_b for n_a, n_b in counts) + 1} nodes: "
+                         "the tension is one value per element")
+    if not (np.all(np.isfinite(top_force)) and np.all(np.isfinite(tension[own]))):
+        raise ValueError("the top force or the tension is missing or not finite in a sample")
     magnitude = np.linalg.norm(top_force, axis=1)
     peak = int(np.argmax(magnitude))
-    i_t, k_t = np.unravel_index(int(np.argmax(tension)), tension.shape)
+    i_t, k_t = np.unravel_index(int(np.argmax(np.where(own, tension, -np.inf))), tension.shape)
     wet = None
     if level_at is not None:
         level = water_level(t, height(nodes), boundary, counts, level_at)
@@ -91,6 +139,13 @@ def pilot_quantities(t, nodes, tension, top_force, boundary, counts, length, lev
         "tension_peak_t": float(t[i_t]),
         "wetted_length_min": None if wet is None else float(wet.min()),
         "wetted_length_max": None if wet is None else float(wet.max()),
+        # the winch: the length out L(t) (constant with the drum locked) and its payout
+        "length_out_min": float(length.min()),
+        "length_out_max": float(length.max()),
+        "length_out_start": float(length[0]),
+        "length_out_end": float(length[-1]),
+        "payout_speed_min": float(payout.min()),
+        "payout_speed_max": float(payout.max()),
     }
     return {"top_force_magnitude": magnitude, "s_nodes": s_nodes, "s_elements": s_elements,
             "wetted_length": wet, "peak": peak, "end": len(t) - 1, "summary": summary}
