@@ -464,3 +464,104 @@ def test_vbvfe_analyze_reports_the_winch_and_eps_star_against_a_recording(winch,
     for name in PILOT_PLOTS + ("eps_sigma.png", "force_alpha.png"):
         _assert_png(out / name)
     assert "Reference: the recording `winch.mcap`" in (out / "report.md").read_text()
+
+
+# -- a real winch run ----------------------------------------------------------------------
+# Built through the model API (TetherParams.winch rows, Tether.set_winch, the element count by
+# length of model.topology) until the scenario's `winch:` key reaches the runner.
+
+REAL_WINCH_SCENE = {
+    "duration": 2.0,
+    "tether": {"length": 2.0, "diameter": 0.001, "density": 1780.0, "youngs_modulus": 1.3e9},
+    "top": {"fixed": [0.0, 0.0, 10.0]},
+    "bottom": {"type": "payload", "mass": 0.5},
+    "initial": {"shape": "equilibrium"},
+    "method": {"formulation": "vb-vfe", "elements": [4, 4], "initial_length_a": 1.0,
+               "alpha": 0.1, "dt": "auto"},
+    "output": {"rate": 50},
+}
+#: paid out from rest at 2 m/s² to 1.5 m/s, then held: L = 2 → 4.4375 m, so the element
+#: count doubles (at L = 4 m, twice the nominal element length)
+REAL_WINCH_ROWS = [[0.0, 0.0, 2.0], [0.75, 1.5, 2.5625], [2.0, 1.5, 4.4375]]
+
+
+def _record_winch_run(path):
+    from vbvfe_ros.model.topology import AirWaterTether
+    from vbvfe_ros.scenario import parse_scenario
+    from vbvfe_ros.scene import build_tether
+    scenario = parse_scenario(REAL_WINCH_SCENE)
+    tether = build_tether(scenario)
+    tether.set_winch(REAL_WINCH_ROWS)
+    tether.set_material_rest()
+    model = AirWaterTether(tether, None)            # the element count follows L
+    rec = McapRecorder(path)
+    rec.add_metadata("scenario", {"yaml": json.dumps(scenario.to_dict()), "source": "test"})
+
+    def write(samples):
+        for k in range(len(samples)):
+            n = samples.n_nodes_of(k)
+            one = Samples(samples.t[k:k + 1], samples.positions[k:k + 1, :n],
+                          samples.gradients[k:k + 1, :n], samples.tension[k:k + 1, :n - 1],
+                          samples.top_force[k:k + 1], samples.boundary[k:k + 1],
+                          samples.bodies[k:k + 1])
+            top, _, _ = model.tether.top_motion(samples.t[k])
+            for topic, type_name, data in sample_messages(one, 0, top):
+                rec.write(topic, type_name, data, int(round(samples.t[k] * 1e9)))
+
+    write(model.sample_now())
+    write(model.advance(np.arange(1, 101) / 50.0))
+    rec.close()
+    assert model.tether.status == "ok" and [e[1] for e in model.events] == ["resize"]
+    return path
+
+
+@pytest.fixture(scope="module")
+def winch_run(tmp_path_factory):
+    return _record_winch_run(tmp_path_factory.mktemp("winch_run") / "run.mcap")
+
+
+def test_a_real_winch_run_against_its_converged_reference(winch_run, tmp_path):
+    """VB-VFE 4 + 4 paying out 2 → 4.4 m (8 elements, then 16): the reference (one body, 40
+    then 80 elements, its own count following L) converges, and ε* is what the two files give
+    independently: the tips (the last node of each message, σ = 0) apart / L(t)."""
+    out, ref = tmp_path / "analysis", tmp_path / "reference.mcap"
+    assert analyze([str(winch_run), "--out", str(out), "--save-reference", str(ref)]) == 0
+    s = json.loads((out / "summary.json").read_text())
+    assert (s["length_out_start"], s["length_out_end"]) == (2.0, pytest.approx(4.4375, abs=1e-12))
+    assert (s["nodes_min"], s["nodes_max"]) == (9, 17) and s["payout_speed_max"] == 1.5
+    assert s["reference_converged"] and s["reference_change"] < s["reference_tolerance"]
+    assert s["reference_elements"] == 80 and s["reference_integrator"] == "rk4"
+    length = analyse_recording(winch_run, reference=False)["length_out"]
+    eps = 100 * np.linalg.norm(_tip_positions(winch_run) - _tip_positions(ref), axis=1) / length
+    assert s["eps_star_max"] == pytest.approx(eps.max(), rel=1e-9)
+    assert 0 < s["eps_star_max"] < 0.01                         # % of L
+    assert s["top_force_error_max"] < 0.01 * s["top_force_peak"]
+
+
+def test_sigma_star_of_a_real_winch_run_is_that_of_its_body_lengths(winch_run):
+    """α = 0.1 m/s from L_A = L_B = 1 m: B is the shorter at first (the drum pays out slower
+    than α takes line into A: L̇_B = L̇ − α < 0), then A.  σ* of Eq. (26) by hand from the
+    drum's rows: L(t), L̇(t), L_A = 1 + 0.1 t, L_B = L − L_A."""
+    r = analyse_recording(winch_run, reference=False)
+    t = r["t"]
+    length = np.where(t < 0.75, 2.0 + t ** 2, 2.5625 + 1.5 * (t - 0.75))
+    payout = np.where(t < 0.75, 2.0 * t, 1.5)
+    l_a = 1.0 + 0.1 * t
+    l_b = length - l_a
+    assert np.allclose(r["length_out"], length, rtol=0, atol=1e-12)
+    assert np.allclose(r["L_A"], l_a, rtol=0, atol=1e-12)
+    b_shorter = l_b < l_a
+    assert 5 < np.sum(b_shorter) < len(t) - 5                     # both branches
+    by_hand = np.where(b_shorter, np.abs(payout - 0.1) * np.abs(l_b - 1.0) / l_b,
+                       0.1 * (l_a - 1.0) / l_a) / np.sqrt(length * G)
+    np.testing.assert_allclose(r["sigma_star"], by_hand, rtol=1e-9, atol=1e-15)
+
+
+@pytest.mark.xfail(strict=True, reason="generalized-α does not carry the winch yet (the core): "
+                   "on this payout its reference stops at 0.34 s (the energy guard), its tip "
+                   "0.1 m above RK4's at 0.32 s at any step; when it passes, make 'other' the "
+                   "winch reference's default (compare.WINCH_REFERENCE_INTEGRATOR)")
+def test_a_generalized_alpha_reference_agrees_with_the_rk4_one(winch_run):
+    s = analyse_recording(winch_run, reference_integrator_choice="other")["summary"]
+    assert s["reference_integrator"] == "generalized-alpha"
+    assert s["reference_converged"] and s["eps_star_max"] < 0.01

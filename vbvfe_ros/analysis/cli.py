@@ -2,6 +2,7 @@
 
     vbvfe-analyze RECORDING.mcap [--out DIR] [--reference-elements N] [--reference-dt DT]
                   [--reference-tolerance PCT] [--reference-levels K]
+                  [--reference-integrator rk4|generalized-alpha|other]
                   [--save-reference REF.mcap] [--reference-recording REF.mcap]
                   [--no-reference]
     vbvfe-analyze sweep [--alphas A ...] [--times T ...] [--axial FORM] [--vfe ale|paper]
@@ -304,6 +305,9 @@ def main(argv=None):
                          "refinement with the drum locked")
     ap.add_argument("--reference-levels", type=int, metavar="K",
                     help="at most K reference runs when refining (default 2: 2N and 4N)")
+    ap.add_argument("--reference-integrator", choices=["rk4", "generalized-alpha", "other"],
+                    help="the reference's integrator (other: the one the recording did not "
+                         "use); default rk4")
     ap.add_argument("--save-reference", metavar="MCAP", help="also record the reference run")
     ap.add_argument("--reference-recording", metavar="MCAP",
                     help="compare against this recording of the same scene (samples at the "
@@ -323,7 +327,8 @@ def main(argv=None):
                                        reference=not args.no_reference,
                                        reference_recording=args.reference_recording,
                                        reference_tolerance=args.reference_tolerance,
-                                       reference_levels=args.reference_levels)
+                                       reference_levels=args.reference_levels,
+                                       reference_integrator_choice=args.reference_integrator)
         except (OSError, ValueError, RuntimeError) as exc:
             print(f"vbvfe-analyze: {exc}", file=sys.stderr)
             return 2

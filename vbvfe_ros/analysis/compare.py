@@ -9,11 +9,12 @@ material point that keeps its coordinate.
 
 With the drum locked the reference is the conventional fixed-mesh ANCF (RK4, the stated
 rule: reference_rule).  With a winch there is no fixed mesh (the length changes): the
-reference is the same scene as one body at twice and then four times the elements, with the
-other integrator (generalized-α for an RK4 recording, RK4 for a generalized-α one) and a
-smaller step, refined until its tip moves less than a stated tolerance (docs/accuracy.md says
-why that is independent of what it checks).  A recorded reference (another recording of the
-same scene) can stand in for the re-simulation."""
+reference is the same scene as one body at twice and then four times the elements (its count
+following the length out), a smaller step and, on request, the other integrator
+(WINCH_REFERENCE_INTEGRATOR says why not by default), refined until its tip moves less than a
+stated tolerance (docs/accuracy.md says why that is independent of what it checks).  A
+recorded reference (another recording of the same scene) can stand in for the
+re-simulation."""
 import dataclasses
 import time
 import warnings
@@ -24,7 +25,9 @@ from scipy.interpolate import CubicSpline
 from ..embedding import OUT_OF_PLANE, to_model, to_world
 from ..io import McapRecorder, pose_track
 from ..outputs import sample_messages
+from ..model import Samples
 from ..model.remesh import field_at
+from ..model.topology import AirWaterTether
 from ..scenario import parse_scenario
 from ..scene import build_tether, model_dimension
 from .pilot import pilot_quantities, sigma_star
@@ -36,6 +39,13 @@ REFERENCE_TOLERANCE = 1e-3
 #: ... within this many levels (2: 2N and 4N elements); past it, a warning and the last change
 #: in the summary as the reference's own uncertainty
 REFERENCE_LEVELS = 2
+#: the integrator of a winch recording's reference.  "other" (generalized-α for an RK4
+#: recording) would share no time discretisation with the recording, but generalized-α does
+#: not carry the winch yet: on a payout from rest (2 m/s² to 1.5 m/s, 2 m of line, a 0.5 kg
+#: payload) its tip is 0.1 m above RK4's at 0.32 s, at any step, where RK4 at 40 and 80
+#: elements agree to 3e-10 m (test_analysis, the strict xfail).  RK4 at other N and steps,
+#: converged, until it does.
+WINCH_REFERENCE_INTEGRATOR = "rk4"
 
 
 def reference_rule(scenario, first_step=None, elements=None):
@@ -54,13 +64,17 @@ def reference_rule(scenario, first_step=None, elements=None):
     return n_ref, 0.5 * dt * min(1.0, 2.0 * n / n_ref)
 
 
-def reference_integrator(scenario, winch):
-    """The reference's integrator: RK4 with the drum locked (the conventional ANCF of the
-    stated rule); with a winch the other one than the recording's, so that the reference
-    shares no time discretisation with what it checks."""
-    if not winch:
-        return "rk4"
-    return "rk4" if scenario.method.integrator == "generalized-alpha" else "generalized-alpha"
+def reference_integrator(scenario, winch, choice=None):
+    """The reference's integrator: `choice` ("rk4", "generalized-alpha", or "other": the one
+    the recording did not use), by default RK4 (the conventional ANCF's with the drum locked;
+    with a winch WINCH_REFERENCE_INTEGRATOR)."""
+    choice = choice or (WINCH_REFERENCE_INTEGRATOR if winch else "rk4")
+    if choice == "other":
+        return "rk4" if scenario.method.integrator == "generalized-alpha" else "generalized-alpha"
+    if choice not in ("rk4", "generalized-alpha"):
+        raise ValueError(f"reference_integrator must be rk4, generalized-alpha or other, got "
+                         f"{choice!r}")
+    return choice
 
 
 def _reference_scenario(scenario, top, elements, dt, integrator="rk4"):
@@ -130,7 +144,8 @@ def _material_from_bottom(s_nodes, length, n_nodes):
 
 def analyse_recording(path, reference_elements=None, reference_dt=None, progress=None,
                       save_reference=None, reference=True, reference_recording=None,
-                      reference_tolerance=None, reference_levels=None):
+                      reference_tolerance=None, reference_levels=None,
+                      reference_integrator_choice=None):
     """Everything vbvfe-analyze reports, as arrays and a summary dict.  With save_reference
     (a path), the reference run is recorded too, on the same topics; with reference=False,
     only what the recording itself gives (the pilot's quantities, no re-simulation); with
@@ -138,7 +153,7 @@ def analyse_recording(path, reference_elements=None, reference_dt=None, progress
     (the same scene, sampled at the same times).  reference_tolerance (% of L) and
     reference_levels: the refinement of the re-simulated reference (default: refined with a
     winch, REFERENCE_TOLERANCE within REFERENCE_LEVELS; one run by the stated rule with the
-    drum locked)."""
+    drum locked); reference_integrator_choice: see reference_integrator."""
     wall0 = time.perf_counter()
     if reference_levels is not None and not (int(reference_levels) == reference_levels >= 1):
         raise ValueError(f"reference_levels must be a positive integer, got {reference_levels!r}")
@@ -185,7 +200,8 @@ def analyse_recording(path, reference_elements=None, reference_dt=None, progress
     elif reference:
         result.update(_compare_with_reference(path, scenario, result, reference_elements,
                                               reference_dt, progress, save_reference,
-                                              reference_tolerance, reference_levels))
+                                              reference_tolerance, reference_levels,
+                                              reference_integrator_choice))
         summary.update(result.pop("reference_summary"))
     summary["wall_s"] = time.perf_counter() - wall0
     return result
@@ -247,37 +263,54 @@ def _compare_with_recording(ref_path, result):
     }
 
 
+def _own_sample(samples, i):
+    """Sample i of `samples` alone, cut to its own nodes and elements (a winch pads the
+    samples of one advance to the largest count)."""
+    n = samples.n_nodes_of(i)
+    return Samples(samples.t[i:i + 1], samples.positions[i:i + 1, :n],
+                   samples.gradients[i:i + 1, :n], samples.tension[i:i + 1, :n - 1],
+                   samples.top_force[i:i + 1], samples.boundary[i:i + 1],
+                   samples.bodies[i:i + 1])
+
+
 class _ReferenceRun:
     """One re-simulation of the recording's inputs: the tether of the reference scenario with
-    the recorded drum, stepped to every sample time; at each it gives the line at the
+    the drum as recorded (its element count following the length out, as the recording's:
+    topology 'resize'), stepped to every sample time; at each it gives the line at the
     recording's material points (matched from the payload end) and the top force."""
 
     def __init__(self, scenario, top, elements, dt, integrator, winch):
-        self.tether = build_tether(_reference_scenario(scenario, top, elements, dt,
-                                                       integrator))
+        tether = build_tether(_reference_scenario(scenario, top, elements, dt, integrator))
+        self.model = tether
         if winch is not None:
-            self.tether.set_winch(winch)
+            tether.set_winch(winch)
+            tether.set_material_rest()            # the start at rest, with the drum running
+            self.model = AirWaterTether(tether, None)
         self.elements, self.dt, self.integrator = elements, dt, integrator
+
+    @property
+    def tether(self):
+        """The reference's tether now (with a winch: replaced at every change of count)."""
+        return getattr(self.model, "tether", self.model)
 
     def run(self, t, sigma, progress=None, recorder=None):
         """(points per sample, top forces (n, d)) at the sample times t, with sigma[i]
         sample i's material coordinates from the payload end."""
-        ref = self.tether
+        model = self.model
         points, forces = [], []
         for i, ti in enumerate(t):
-            out = ref.sample_now() if ti <= ref.t else ref.advance(np.array([ti]))
-            if ref.status != "ok":
+            out = model.sample_now() if ti <= self.tether.t else model.advance(np.array([ti]))
+            ref = self.tether
+            if ref.status != "ok" or len(out) == 0:
                 raise RuntimeError(f"the reference ({self.elements} elements, "
                                    f"{self.integrator}) stopped at t = {ref.t:.6g} s "
                                    f"({ref.status})")
             if recorder is not None:
                 top_now, _, _ = ref.top_motion(ti)
-                for topic, type_name, data in sample_messages(out, 0, top_now):
+                for topic, type_name, data in sample_messages(_own_sample(out, 0), 0, top_now):
                     recorder.write(topic, type_name, data, int(round(ti * 1e9)))
-            # the reference's own length out: the same drum, but each model's own L(t)
-            length_ref = ref.length_out(ti)[0]
-            r = field_at(ref, length_ref - sigma[i])[0]
-            points.append(r)
+            # σ to the reference's own s: the same drum, but each model's own L(t)
+            points.append(field_at(ref, ref.length_out(ti)[0] - sigma[i])[0])
             forces.append(out.top_force[0])
             if progress:
                 progress(i + 1, len(t))
@@ -285,7 +318,7 @@ class _ReferenceRun:
 
 
 def _compare_with_reference(path, scenario, result, reference_elements, reference_dt, progress,
-                            save_reference, tolerance=None, levels=None):
+                            save_reference, tolerance=None, levels=None, integrator=None):
     """ε* of every sample against the reference re-simulated from the recording's inputs (the
     top as applied and, with a winch, the drum as recorded), and the top force's error, both
     in the world (3D distances).  With a winch (or a tolerance given) the reference is refined
@@ -295,7 +328,9 @@ def _compare_with_reference(path, scenario, result, reference_elements, referenc
     step = result["boundary"][1, 4] if len(t) > 1 else None
     n_ref, dt_ref = reference_rule(scenario, step, reference_elements)
     dt_ref = reference_dt or dt_ref
-    integrator = reference_integrator(scenario, winch is not None)
+    integrator = reference_integrator(scenario, winch is not None, integrator)
+    if dt_ref is None and integrator == "generalized-alpha":
+        dt_ref = 0.5 * step                      # half the recording's first step
     refine = winch is not None or tolerance is not None
     tolerance = (REFERENCE_TOLERANCE if tolerance is None else tolerance) if refine else None
     levels = (levels or REFERENCE_LEVELS) if refine else 1
