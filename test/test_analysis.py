@@ -1,5 +1,6 @@
 """vbvfe-analyze: ε* and σ* of a recording against a fine conventional reference, and the
-pilot's quantities (top force, tension along the line, wetted length)."""
+pilot's quantities (top force, tension along the line, wetted length); with a winch, samples
+of their own node count and length out."""
 import json
 import math
 
@@ -12,6 +13,11 @@ from model_cases import DRONE_SCENE
 from vbvfe_ros import runner
 from vbvfe_ros.analysis import analyse_recording
 from vbvfe_ros.analysis.cli import main as analyze
+from vbvfe_ros.analysis.pilot import material_points
+from vbvfe_ros.analysis.recording import BOUNDARY_COLUMNS
+from vbvfe_ros.io import McapRecorder, cdr
+from vbvfe_ros.model import Samples
+from vbvfe_ros.outputs import sample_messages
 from vbvfe_ros.scenario import load_scenario
 
 
@@ -283,12 +289,6 @@ def test_a_hover_has_the_wetted_length_and_the_tensions_of_the_closed_form(tmp_p
 
 # -- a winch: the length out and the node count change along the recording --------------
 
-from vbvfe_ros.analysis.pilot import material_points  # noqa: E402
-from vbvfe_ros.analysis.recording import BOUNDARY_COLUMNS  # noqa: E402
-from vbvfe_ros.io import McapRecorder, cdr  # noqa: E402
-from vbvfe_ros.model import Samples  # noqa: E402
-from vbvfe_ros.outputs import sample_messages  # noqa: E402
-
 WINCH_SCENE = "config/scenarios/hanging_payload_tracking.yaml"
 G = 9.81
 STRAIN = 1e-3
@@ -317,7 +317,8 @@ def _winch_recording(path, counts_of, offset=lambda sigma: (0, 0, 0), force_offs
     """A synthetic winch recording written as the runner writes one (sample_messages, the io
     recorder): the drum of _drum, the line of _line at each sample's own nodes, counts_of(t)
     its (N_A, N_B), displaced by offset(σ) (σ = L − s, from the payload end).  columns: the
-    /tether/boundary columns written (an older recording: the first six); extra: _drum's."""
+    /tether/boundary columns written (an older recording: the first six, labelled so);
+    extra: _drum's."""
     scenario = load_scenario(WINCH_SCENE)
     rec = McapRecorder(path)
     rec.add_metadata("scenario", {"yaml": json.dumps(scenario.to_dict()), "source": "test"})
@@ -334,10 +335,10 @@ def _winch_recording(path, counts_of, offset=lambda sigma: (0, 0, 0), force_offs
         top_force = np.array([0.1 * math.sin(ti), 0.0, 2.0 + 0.1 * ti]) + force_offset
         boundary = [l_a[i], l_b[i], alpha[i], 0.0, 1e-5, 0.0, length[i], payout[i]]
         one = Samples(np.array([ti]), r[None], gradients[None], tension[None], top_force[None],
-                      np.array([boundary[:6]]), np.array([[n_a, n_b]]))
+                      np.array([boundary]), np.array([[n_a, n_b]]))
         log_ns = int(round(ti * 1e9))
         for topic, type_name, data in sample_messages(one, 0, r[0]):
-            if topic == "/tether/boundary":    # the contract's columns, as the core writes them
+            if topic == "/tether/boundary" and len(columns) < len(Samples.BOUNDARY_LABELS):
                 data = cdr.float64_multiarray(boundary[:len(columns)], label=list(columns))
             rec.write(topic, type_name, data, log_ns)
     rec.close()

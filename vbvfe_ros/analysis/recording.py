@@ -13,13 +13,13 @@ import numpy as np
 from mcap_ros2.decoder import DecoderFactory
 
 from ..io.reader import _FAST, TETHER_TOPICS, _iter_raw, _label_list, mcap_file, read_metadata
+from ..model import Samples
 from ..scenario import parse_scenario
 from .pilot import sample_bodies
 
-#: the columns of /tether/boundary, in the order of the contract (older recordings: the first
-#: six; a recording without labels is read by this order)
-BOUNDARY_COLUMNS = ("L_A", "L_B", "alpha", "sigma_star", "dt", "junction_offset",
-                    "length_out", "payout_speed")
+#: the columns of /tether/boundary in the model's order (older recordings: the first six; a
+#: recording without labels is read by this order)
+BOUNDARY_COLUMNS = Samples.BOUNDARY_LABELS
 
 
 def padded_tether_arrays(path):
