@@ -566,3 +566,27 @@ def test_a_generalized_alpha_reference_agrees_with_the_rk4_one(winch_run):
     s = analyse_recording(winch_run, reference_integrator_choice="other")["summary"]
     assert s["reference_integrator"] == "generalized-alpha"
     assert s["reference_converged"] and s["eps_star_max"] < 0.01
+
+
+def test_a_recording_of_padded_samples_is_refused_in_one_line(tmp_path, capsys):
+    """Samples of several node counts written with their NaN padding (not cut to each
+    sample's own nodes) are not a truncated recording: a one-line error that says so."""
+    path = tmp_path / "padded.mcap"
+    scenario = load_scenario(WINCH_SCENE)
+    rec = McapRecorder(path)
+    rec.add_metadata("scenario", {"yaml": json.dumps(scenario.to_dict()), "source": "test"})
+    for i, n in enumerate((3, 2)):                 # 3 elements, then 2 padded to 4 nodes
+        positions = np.full((1, 4, 3), np.nan)
+        positions[0, :n + 1] = np.column_stack((np.zeros(n + 1), np.zeros(n + 1),
+                                                -np.linspace(0.0, 10.0, n + 1)))
+        tension = np.full((1, 3), np.nan)
+        tension[0, :n] = 1.0
+        boundary = np.array([[10.0, 0.0, 0.0, 0.0, 1e-5, 0.0, 10.0, 0.0]])
+        one = Samples(np.array([0.1 * i]), positions, np.tile([0.0, 0.0, -1.0], (1, 4, 1)),
+                      tension, np.array([[0.0, 0.0, 1.0]]), boundary, np.array([[n, 0]]))
+        for topic, type_name, data in sample_messages(one, 0, np.zeros(3)):
+            rec.write(topic, type_name, data, int(round(0.1 * i * 1e9)))
+    rec.close()
+    assert analyze([str(path), "--out", str(tmp_path / "a"), "--no-reference"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert "the last 1 NaN" in err and "padding" in err and "\n" not in err

@@ -114,6 +114,14 @@ def read_recording(path):
     if arr["tension"].shape[1] == 0:
         raise ValueError(f"{path}: no tension messages; not a vbvfe_ros tether recording")
     n_nodes = arr["n_nodes"]
+    own = np.where(np.all(np.isfinite(arr["bodies"]), axis=1),
+                   np.nan_to_num(arr["bodies"]).sum(axis=1) + 1, -1).astype(np.int64)
+    for i in np.nonzero((own > 0) & (n_nodes > own))[0]:
+        if np.all(np.isnan(arr["nodes"][i, own[i]:n_nodes[i]])):
+            raise ValueError(f"{path}: /tether/nodes at t = {t[i]:.6g} s holds {n_nodes[i]} "
+                             f"nodes, the last {n_nodes[i] - own[i]} NaN, for the "
+                             f"{own[i] - 1} elements of /tether/bodies: samples recorded "
+                             "with their padding (each sample is its own n_nodes_of nodes)")
     # a sample is whole with every tether topic (a node's bag may cut between them), each of
     # its own length: one tension per element
     complete = (n_nodes >= 2) & (arr["n_tension"] == n_nodes - 1)
