@@ -147,7 +147,7 @@ def main():
         f"| per simulated minute | {winch_wall / (winch_t / 60.0):.1f} s |",
         f"| reference | one body, {w['reference_elements'] // 2} then "
         f"{w['reference_elements']} elements at the start, {w['reference_integrator']}, "
-        f"Δt = {w['reference_dt']:.3g} s at the finest |",
+        f"Δt = {w['reference_dt']:.3g} s at the start of the finest |",
         f"| reference's tip change at the last refinement | {w['reference_change']:.2g} % of L "
         f"(tolerance {w['reference_tolerance']:g} %, converged: {w['reference_converged']}) |",
         f"| ε* max (tip) / worst node | {w['eps_star_max']:.3g} / "

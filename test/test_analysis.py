@@ -558,6 +558,26 @@ def test_sigma_star_of_a_real_winch_run_is_that_of_its_body_lengths(winch_run):
     np.testing.assert_allclose(r["sigma_star"], by_hand, rtol=1e-9, atol=1e-15)
 
 
+def test_a_winch_run_of_the_headless_runner_analyses_against_its_reference(tmp_path):
+    """The runner on the scene above with a `winch:` key (1 m/s commanded, reached at
+    2 m/s² by 0.5 s): L(t) is the drum's, 2 → 2 + 0.25 + 0.5 = 2.75 m at 1 s, taken from
+    /tether/boundary; the reference takes the recorded drum and converges, and ε* is small.
+    (This revision's Simulation keeps the element count of a scene without tracking: the
+    run with a changing count is the one above, through the model API.)"""
+    from vbvfe_ros.runner import run_scenario
+    from vbvfe_ros.scenario import parse_scenario
+    d = dict(REAL_WINCH_SCENE, duration=1.0,
+             winch={"speed": 1.0, "max_acceleration": 2.0})
+    rec = tmp_path / "runner_winch.mcap"
+    assert run_scenario(parse_scenario(d), rec)["status"] == "ok"
+    r = analyse_recording(rec)
+    t, s = r["t"], r["summary"]
+    length = np.where(t < 0.5, 2.0 + t ** 2, 2.25 + (t - 0.5))
+    np.testing.assert_allclose(r["length_out"], length, rtol=0, atol=1e-12)
+    assert s["winch"] and s["length_out_end"] == pytest.approx(2.75, abs=1e-12)
+    assert s["reference_converged"] and 0 < s["eps_star_max"] < 0.01
+
+
 @pytest.mark.xfail(strict=True, reason="generalized-α does not carry the winch yet (the core): "
                    "on this payout its reference stops at 0.34 s (the energy guard), its tip "
                    "0.1 m above RK4's at 0.32 s at any step; when it passes, make 'other' the "

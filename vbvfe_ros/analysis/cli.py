@@ -202,8 +202,9 @@ def _report(summary, files, recording):
         state = "converged" if summary["reference_converged"] else "NOT converged"
         change = summary["reference_change"]
         lines += [f"Reference: the scene as one body, N = {summary['reference_elements']} "
-                  f"(at the start), {summary['reference_integrator']}, fixed Δt = "
-                  f"{summary['reference_dt']:.3g} s, with the recorded top and drum; {state}: "
+                  f"(at the start), {summary['reference_integrator']}, Δt = "
+                  f"{summary['reference_dt']:.3g} s at the start, with the recorded top and "
+                  f"drum; {state}: "
                   f"its tip moved {'—' if change is None else f'{change:.3g}'} % of L at the "
                   f"last refinement (tolerance {summary['reference_tolerance']:g} %).", ""]
     elif "reference_elements" in summary:
