@@ -523,7 +523,7 @@ def winch_run(tmp_path_factory):
 
 def test_a_real_winch_run_against_its_converged_reference(winch_run, tmp_path):
     """VB-VFE 4 + 4 paying out 2 → 4.4 m (8 elements, then 16): the reference (one body, 40
-    then 80 elements, its own count following L) converges, and ε* is what the two files give
+    then 80 elements, its own count following L, by generalized-α) converges, and ε* is what the two files give
     independently: the tips (the last node of each message, σ = 0) apart / L(t)."""
     out, ref = tmp_path / "analysis", tmp_path / "reference.mcap"
     assert analyze([str(winch_run), "--out", str(out), "--save-reference", str(ref)]) == 0
@@ -531,7 +531,7 @@ def test_a_real_winch_run_against_its_converged_reference(winch_run, tmp_path):
     assert (s["length_out_start"], s["length_out_end"]) == (2.0, pytest.approx(4.4375, abs=1e-12))
     assert (s["nodes_min"], s["nodes_max"]) == (9, 17) and s["payout_speed_max"] == 1.5
     assert s["reference_converged"] and s["reference_change"] < s["reference_tolerance"]
-    assert s["reference_elements"] == 80 and s["reference_integrator"] == "rk4"
+    assert s["reference_elements"] == 80 and s["reference_integrator"] == "generalized-alpha"
     length = analyse_recording(winch_run, reference=False)["length_out"]
     eps = 100 * np.linalg.norm(_tip_positions(winch_run) - _tip_positions(ref), axis=1) / length
     assert s["eps_star_max"] == pytest.approx(eps.max(), rel=1e-9)
@@ -578,11 +578,9 @@ def test_a_winch_run_of_the_headless_runner_analyses_against_its_reference(tmp_p
     assert s["reference_converged"] and 0 < s["eps_star_max"] < 0.01
 
 
-@pytest.mark.xfail(strict=True, reason="generalized-α does not carry the winch yet (the core): "
-                   "on this payout its reference stops at 0.34 s (the energy guard), its tip "
-                   "0.1 m above RK4's at 0.32 s at any step; when it passes, make 'other' the "
-                   "winch reference's default (compare.WINCH_REFERENCE_INTEGRATOR)")
 def test_a_generalized_alpha_reference_agrees_with_the_rk4_one(winch_run):
+    """The winch run's reference by generalized-α (the default 'other' for an RK4 recording)
+    converges and gives ε* within 0.01 % of L, as the RK4 reference does."""
     s = analyse_recording(winch_run, reference_integrator_choice="other")["summary"]
     assert s["reference_integrator"] == "generalized-alpha"
     assert s["reference_converged"] and s["eps_star_max"] < 0.01

@@ -39,13 +39,10 @@ REFERENCE_TOLERANCE = 1e-3
 #: ... within this many levels (2: 2N and 4N elements); past it, a warning and the last change
 #: in the summary as the reference's own uncertainty
 REFERENCE_LEVELS = 2
-#: the integrator of a winch recording's reference.  "other" (generalized-α for an RK4
-#: recording) would share no time discretisation with the recording, but generalized-α does
-#: not carry the winch yet: on a payout from rest (2 m/s² to 1.5 m/s, 2 m of line, a 0.5 kg
-#: payload) its tip is 0.1 m above RK4's at 0.32 s, at any step, where RK4 at 40 and 80
-#: elements agree to 3e-10 m (test_analysis, the strict xfail).  RK4 at other N and steps,
-#: converged, until it does.
-WINCH_REFERENCE_INTEGRATOR = "rk4"
+#: the integrator of a winch recording's reference: "other" (generalized-α for an RK4
+#: recording, RK4 for the others), so that it shares no time discretisation with the
+#: recording (test_analysis: on a payout from rest it agrees with the RK4 reference)
+WINCH_REFERENCE_INTEGRATOR = "other"
 
 
 def reference_rule(scenario, first_step=None, elements=None):

@@ -66,6 +66,9 @@ def rebuilt(old, elements, length_a=None, alpha=0.0):
     new = Tether(p)
     new.t = old.t
     new._load_winch()                     # the window of the winch's rows now
+    if new.winch_rows is not None:
+        # the winch's rows carry L(t); P_L stays the run's first length (σ*'s L_B(0))
+        new.P[K.P_L] = old.P[K.P_L]
     new.tr_t, new.tr_c = old.tr_t, old.tr_c
     new.lv_t, new.lv_z = old.lv_t, old.lv_z
     new.P[K.P_HW] = old.P[K.P_HW]

@@ -20,7 +20,8 @@ __all__ = ['_sigma_star', '_diverged', '_unphysical', '_slack_first_seen', '_ene
 @njit(cache=True, **_FAST, error_model="numpy")
 def _sigma_star(P, I, W):
     """Eq. (26), σ* = (α_s/√(L g))(α_s t/L_s), with α_s t written as L_s(t) - L_s(0) so that a
-    time table of α is covered; s is the body that is shorter now."""
+    time table of α is covered; s is the body that is shorter now, α_s its length's rate (A:
+    α; B: L̇ − α, the winch paying out into it) and L the length out now."""
     if I[I_NB] == 0:
         return 0.0
     g = P[P_G]
@@ -30,8 +31,8 @@ def _sigma_star(P, I, W):
     if la <= lb:
         ls, ls0, als = la, P[P_LA0], alpha
     else:
-        ls, ls0, als = lb, P[P_L] - P[P_LA0], -alpha
-    return abs(als) * abs(ls - ls0) / (np.sqrt(P[P_L] * g) * ls)
+        ls, ls0, als = lb, P[P_L] - P[P_LA0], W[W_PAY] - alpha
+    return abs(als) * abs(ls - ls0) / (np.sqrt(W[W_LEN] * g) * ls)
 
 
 @njit(cache=True, **_FAST, error_model="numpy")
