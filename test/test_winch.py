@@ -52,9 +52,10 @@ def _ramps(t0, length0, moves):
 
 
 def _hanging(line, length, elements, rows, payload, zeta=0.02, integrator="rk4", dim=2,
-             **extra):
+             dt=None, **extra):
     """A line hanging straight down from a drum at the origin with a payload, at its static
-    equilibrium, the material at rest, dt auto (0.8 × the stability limit, followed)."""
+    equilibrium, the material at rest, dt auto (0.8 × the stability limit, followed) or the
+    explicit integrator's fixed dt."""
     top = (0.0, 0.0) if dim == 2 else (0.0, 0.0, 0.0)
     ea = line["youngs_modulus"] * _area(line)
     rhoa = line["density"] * _area(line)
@@ -72,7 +73,9 @@ def _hanging(line, length, elements, rows, payload, zeta=0.02, integrator="rk4",
         return t
 
     tether = made(p)
-    if integrator != "generalized-alpha":
+    if dt is not None:
+        tether = made(dataclasses.replace(p, dt=dt, auto_step=None))
+    elif integrator != "generalized-alpha":
         tether = made(dataclasses.replace(p, dt=tether.stable_step(0.8)))
     else:
         tether = made(dataclasses.replace(p, dt=2e-3))
@@ -89,8 +92,9 @@ def _top_pull(out):
 def test_a_slow_payout_pulls_the_static_weight_of_the_length_out(integrator, dim):
     """Paid out at 0.1 m/s from 2 m to 9 m (the element count doubles twice on the way), the
     pull at the drum is the weight of the payload and the length out, (m_p + ρA L(t))
-    (g − L̈), within 0.5 % at every sample of the whole run (the drum's ramps are slow:
-    L̈ = 0.01 m/s²).  Every integrator, and the spatial model."""
+    (g − L̈) − ρA L̇² (docs/winch.md: the tension at the drum's exit less the momentum the
+    line carries out of the drum each second), within 0.5 % at every sample of the whole run
+    (the drum's ramps are slow: L̈ = 0.01 m/s²).  Every integrator, and the spatial model."""
     line = FLUORO
     rhoa = line["density"] * _area(line)
     rows = _ramps(0.0, 2.0, [(10.0, 0.1, 60.0), (10.0, 0.0, 0.0)])
@@ -98,9 +102,9 @@ def test_a_slow_payout_pulls_the_static_weight_of_the_length_out(integrator, dim
     model = AirWaterTether(tether, None)
     out = model.advance(np.arange(1, 81) * 1.0)
     assert model.tether.status == "ok", model.tether.failure
-    length, _, acc = _profile_at(rows, out.t)
+    length, rate, acc = _profile_at(rows, out.t)
     np.testing.assert_allclose(out.boundary[:, 6], length, rtol=1e-12)
-    expected = (0.5 + rhoa * length) * (G - acc)
+    expected = (0.5 + rhoa * length) * (G - acc) - rhoa * rate ** 2
     assert np.abs(_top_pull(out) / expected - 1.0).max() < 5e-3
     kinds = [e[1] for e in model.events]
     assert kinds == ["resize", "resize"] and model.tether.n_elements == 16
@@ -108,24 +112,32 @@ def test_a_slow_payout_pulls_the_static_weight_of_the_length_out(integrator, dim
 
 
 def test_a_line_paid_out_faster_and_faster_pulls_less_by_its_whole_mass():
-    """A light payload on a heavy line (the line 58 % of the mass) paid out at L̈ = 2 m/s²:
-    everything below the drum accelerates with the line that leaves it, so the pull is
-    (m_p + ρA L)(g − L̈) (the line's inertia is 15 % of it; a model that leaves out what
-    the accelerating top end adds misses it), means over the phases within 1 %.  Damped
-    hard (ζ = 0.3) so that the axial ringing of each change of L̈ dies within them."""
+    """A light payload on a heavy line (the line 58 % of the mass) paid out at L̈ = 2 m/s²,
+    then at 1 m/s: everything below the drum accelerates with the line that leaves it, so
+    the tension at the drum's exit is (m_p + ρA L)(g − L̈) (the line's inertia is 15 % of it;
+    a model that leaves out what the accelerating top end adds misses it), and the pull on
+    the drum that less ρA L̇², the momentum the line carries out of the drum (0.6 % of it at
+    1 m/s); means over the phases within 1 %, and the pull less the exit's tension is
+    −ρA L̇² within 5 %.  Damped
+    hard (ζ = 0.3) so that the axial ringing of each change of L̈ dies within them, at a
+    fixed step of a tenth of the stability limit (at 0.8 of it the explicit step holds the
+    dashpot to what it can take, and the ringing that is left moves the means by 0.5 %)."""
     line = FLUORO
     rhoa = line["density"] * _area(line)
     rows = _ramps(0.0, 10.0, [(0.5, 1.0, 1.5)])
-    tether = _hanging(line, 10.0, 20, rows, 0.01, zeta=0.3)
+    tether = _hanging(line, 10.0, 20, rows, 0.01, zeta=0.3, dt=2e-5)
     model = AirWaterTether(tether, None)
     out = model.advance(np.arange(1, 401) / 200.0)
     assert model.tether.status == "ok", model.tether.failure
-    length, _, acc = _profile_at(rows, out.t)
+    length, rate, acc = _profile_at(rows, out.t)
     pull = _top_pull(out)
     for lo, hi in ((0.25, 0.5), (1.0, 2.0)):
         m = (out.t > lo) & (out.t <= hi)
-        expected = ((0.01 + rhoa * length[m]) * (G - acc[m])).mean()
+        expected = ((0.01 + rhoa * length[m]) * (G - acc[m]) - rhoa * rate[m] ** 2).mean()
         assert abs(pull[m].mean() / expected - 1.0) < 1e-2, (lo, hi, pull[m].mean(), expected)
+    m = out.t > 1.0
+    flux = (pull[m] - (0.01 + rhoa * length[m]) * G).mean()
+    assert flux == pytest.approx(-rhoa * 1.0 ** 2, rel=5e-2)
 
 
 def _swinging(line, length, elements, rows, payload, angle_deg, zeta):
@@ -188,15 +200,18 @@ def test_a_payload_swinging_while_paid_out_and_reeled_in_is_the_variable_length_
 
 
 def _drum_power(tether, rhoa, ea):
-    """The power put into the line at the top (docs/winch.md): the drone's −F·v_top, the
-    drum's −L̇ F·r'_0, and the line's own energy carried across the top,
-    L̇ (½ ρA |v_0|² + ½ N_0²/EA + ρA g z_0), v_0 = v_top + L̇ r'_0 the material's velocity."""
-    q, pull = tether.q, tether.react
+    """The power put into the line at the top (docs/winch.md): the line's force at the
+    drum's exit F_x = F + ρA L̇² r'_0/|r'_0| (the pull on the top support F and the momentum
+    carried through the drum) times the material's velocity there, v_0 = v_top + L̇ r'_0 (the
+    drone's work and the drum's), and the line's own energy carried across the exit,
+    L̇ (½ ρA |v_0|² + ½ N_0²/EA + ρA g z_0)."""
+    q = tether.q
     pay = tether.length_out()[1]
     _, v_top, _ = tether.top_motion(tether.t)
+    force = tether.react + rhoa * pay ** 2 * q[1] / np.linalg.norm(q[1])
     v0 = v_top + pay * q[1]
-    return (-pull @ v_top + pay * (-pull @ q[1] + 0.5 * rhoa * v0 @ v0
-                                   + 0.5 * tether.tension[0] ** 2 / ea + rhoa * G * q[0, -1]))
+    return -force @ v0 + pay * (0.5 * rhoa * v0 @ v0 + 0.5 * tether.tension[0] ** 2 / ea
+                                + rhoa * G * q[0, -1])
 
 
 def test_the_energy_of_a_swinging_line_paid_out_and_reeled_in_is_what_the_top_put_in():
@@ -268,7 +283,7 @@ def test_reeled_in_to_half_a_metre_and_out_again_the_pull_stays_the_weight(water
         assert abs(pull[hi] - pull[lo]) < 1e-2 * pull[lo], (t_event, kind, pull[lo], pull[hi])
     length, rate, acc = _profile_at(rows, out.t)
     assert length.min() == pytest.approx(0.5) and np.abs(out.boundary[:, 6] - length).max() < 1e-12
-    weight = (1.0 + rhoa * length) * G
+    weight = (1.0 + rhoa * length) * G - rhoa * rate ** 2
     if water_level is not None:
         assert {"birth", "absorption"} <= set(kinds)
         bottom = np.array([out.positions[i, out.n_nodes_of(i) - 1, -1] for i in range(len(out))])
@@ -290,7 +305,7 @@ def test_a_slow_payout_into_the_water_pulls_the_weight_less_the_buoyancy():
     the drum, the junction tracking the water line (body B born when the payload is 0.75 m
     in): the pull at the drum is the weight of the payload and the line less the buoyancy
     of what is under water and the drag on what moves through it at L̇,
-    (m_p − ρ_w V_p φ)(g − L̈) + ρA L (g − L̈) − ρ_w A g L_wet − φ ½ ρ_w C_d A_p L̇²
+    (m_p + ρA L)(g − L̈) − ρA L̇² − ρ_w (V_p φ + A L_wet) g − φ ½ ρ_w C_d A_p L̇²
     − ½ ρ_w π D C_t L̇² L_wet, within 0.5 % at every sample of the run, φ the submerged part
     of a sphere of the payload's volume about its node (a spherical cap's volume), except
     while the sampler goes under and 5 s after: its buoyancy (40 % of its weight) arrives
@@ -313,7 +328,8 @@ def test_a_slow_payout_into_the_water_pulls_the_weight_less_the_buoyancy():
     radius = (3.0 * 2e-4 / (4.0 * np.pi)) ** (1.0 / 3.0)
     h = np.clip(-5.0 - bottom + radius, 0.0, 2.0 * radius)      # the sphere's depth in water
     phi = h * h * (3.0 * radius - h) / (4.0 * radius ** 3)
-    expected = ((0.5 + rhoa * length) * (G - acc) - 1025.0 * (2e-4 * phi + _area(line) * wet) * G
+    expected = ((0.5 + rhoa * length) * (G - acc) - rhoa * rate ** 2
+                - 1025.0 * (2e-4 * phi + _area(line) * wet) * G
                 - 0.5 * 1025.0 * rate ** 2 * (phi * 1.0 * 0.005
                                               + np.pi * line["diameter"] * 0.008 * wet))
     assert phi[-1] == pytest.approx(1.0) and bottom[-1] < -8.0

@@ -121,28 +121,32 @@ def _energy_watched(P, I):
 @njit(cache=True, **_FAST, error_model="numpy")
 def _top_power(q, P, react, tension, W, nd):
     """The power the top puts into the line, of the last right-hand side: −(the line's pull
-    on the top) · the top's velocity; with the winch running (L̇ = W[W_PAY] ≠ 0) also the
-    drum's, −L̇ (pull · r'_0) (it brakes the line it pays out against its tension and works
-    reeling it in), and the energy of the line that crosses the top into the domain,
-    L̇ (½ ρA |v_0|² + ½ N_0²/EA + ρA g z_0) with v_0 = ṙ_0 + L̇ r'_0 the material's velocity
-    there (docs/winch.md; the bending energy's density is left out: the top carries no
-    moment)."""
-    pw = 0.0
-    for c in range(nd):
-        pw -= react[c] * W[W_TOP_V + c]
+    on the top) · the top's velocity; with the winch running (L̇ = W[W_PAY] ≠ 0) the line's
+    force at the drum's exit is that pull and the momentum the line carries through the
+    drum, F_x = F + ρA L̇² r'_0/|r'_0| (docs/winch.md), and the power at the exit is
+    −F_x · v_0 (v_0 = ṙ_0 + L̇ r'_0, the material's velocity there: the drone's work and
+    the drum's, which brakes the line it pays out and works reeling it in) + the energy of
+    the line that crosses the exit, L̇ (½ ρA |v_0|² + ½ N_0²/EA + ρA g z_0) (the bending
+    energy's density left out: the top carries no moment)."""
     pay = W[W_PAY]
-    if pay != 0.0:
-        brake = 0.0
-        v2 = 0.0
+    if pay == 0.0:
+        pw = 0.0
         for c in range(nd):
-            brake += react[c] * q[1, c]
-            vm = W[W_TOP_V + c] + pay * q[1, c]
-            v2 += vm * vm
-        n0 = tension[0]
-        rhoa = P[P_RHOA]
-        pw += pay * (-brake + 0.5 * rhoa * v2 + 0.5 * n0 * n0 / P[P_EA]
-                     + rhoa * P[P_G] * q[0, nd - 1])
-    return pw
+            pw -= react[c] * W[W_TOP_V + c]
+        return pw
+    rhoa = P[P_RHOA]
+    g2 = 0.0
+    for c in range(nd):
+        g2 += q[1, c] * q[1, c]
+    flux = rhoa * pay * pay / np.sqrt(g2) if g2 > 0.0 else 0.0
+    pw = 0.0
+    v2 = 0.0
+    for c in range(nd):
+        vm = W[W_TOP_V + c] + pay * q[1, c]
+        pw -= (react[c] + flux * q[1, c]) * vm
+        v2 += vm * vm
+    n0 = tension[0]
+    return pw + pay * (0.5 * rhoa * v2 + 0.5 * n0 * n0 / P[P_EA] + rhoa * P[P_G] * q[0, nd - 1])
 
 
 @njit(cache=True, **_FAST, error_model="numpy")
