@@ -29,7 +29,8 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(HERE, ".."))
 sys.path.insert(0, HERE)
 
-from common import MODEL_ONE_LINE, PLANAR_BASE, base_package, write_report  # noqa: E402
+from common import (MODEL_ONE_LINE, PLANAR_BASE, base_package,  # noqa: E402
+                    interleaved_step_times, median_range, write_report)
 from vbvfe_ros import model  # noqa: E402
 
 #: the last revision before the spatial model's kernels
@@ -102,16 +103,6 @@ def check(vs, duration):
         assert err < 1e-9 * 10.0, (name, err)
 
 
-def step_time(t, duration):
-    """Process CPU µs per step of a run of `duration`."""
-    n0 = t.steps_taken
-    c0 = time.process_time()
-    t.advance(t.t + np.arange(1, int(round(duration * 100)) + 1) / 100.0)
-    c1 = time.process_time()
-    assert t.status == "ok"
-    return 1e6 * (c1 - c0) / (t.steps_taken - n0)
-
-
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--base", default=BASE)
@@ -125,29 +116,13 @@ def main(argv=None):
     table = variants(base)
     for vs in table.values():
         check(vs, 0.05)
-    names = list(next(iter(table.values())))
     rows = []
     for case, vs in table.items():
-        tethers = {n: make() for n, make in vs.items()}
-        for t in tethers.values():
-            step_time(t, 0.01)                            # compiled and warm
-        times = {n: [] for n in names}
-        for rep in range(repeats):
-            order = names if rep % 2 == 0 else names[::-1]
-            for n in order:
-                t = vs[n]()
-                times[n].append(step_time(t, duration))
-        for n in names:
-            us = np.array(times[n])
-            against_base = us / np.array(times["base, d = 2"])
-            against_2 = us / np.array(times["d = 2"])
-            rows.append((case, n, us, against_base, against_2))
-        print(case, {n: round(float(np.median(times[n])), 3) for n in names}, flush=True)
+        times = interleaved_step_times(vs, repeats, duration)
+        for n, us in times.items():
+            rows.append((case, n, us, us / times["base, d = 2"], us / times["d = 2"]))
+        print(case, {n: round(float(np.median(us)), 3) for n, us in times.items()}, flush=True)
     cpu = time.process_time() - c0
-
-    def med(a):
-        q1, q2, q3 = np.percentile(a, [25, 50, 75])
-        return f"{q2:.3f} ({q1:.3f}–{q3:.3f})"
 
     lines = [
         "# The whole step for d in {2, 3}",
@@ -168,7 +143,7 @@ def main(argv=None):
         "|---|---|---|---|---|",
     ]
     for case, n, us, ab, a2 in rows:
-        lines.append(f"| {case} | {n} | {np.median(us):.3f} | {med(ab)} | {med(a2)} |")
+        lines.append(f"| {case} | {n} | {np.median(us):.3f} | {median_range(ab)} | {median_range(a2)} |")
     write_report(args.out, lines)
 
 

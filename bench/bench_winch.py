@@ -31,7 +31,8 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(HERE, ".."))
 sys.path.insert(0, HERE)
 
-from common import base_package, write_report  # noqa: E402
+from common import (base_package, interleaved_step_times, median_range,  # noqa: E402
+                    write_report)
 from vbvfe_ros import model  # noqa: E402
 
 #: the last revision before the winch
@@ -95,16 +96,6 @@ def check(vs, duration):
         assert np.abs(s.boundary[:, 6] - want).max() < 1e-12 * 10.0, label
 
 
-def step_time(t, duration):
-    """Process CPU µs per step of a run of `duration`."""
-    n0 = t.steps_taken
-    c0 = time.process_time()
-    t.advance(t.t + np.arange(1, int(round(duration * 100)) + 1) / 100.0)
-    c1 = time.process_time()
-    assert t.status == "ok"
-    return 1e6 * (c1 - c0) / (t.steps_taken - n0)
-
-
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--base", default=BASE)
@@ -118,26 +109,13 @@ def main(argv=None):
     table = variants(base)
     for vs in table.values():
         check(vs, 0.05)
-    names = list(next(iter(table.values())))
     rows = []
     for case, vs in table.items():
-        for make in vs.values():
-            step_time(make(), 0.01)                       # compiled and warm
-        times = {n: [] for n in names}
-        for rep in range(repeats):
-            order = names if rep % 2 == 0 else names[::-1]
-            for n in order:
-                times[n].append(step_time(vs[n](), duration))
-        for n in names:
-            us = np.array(times[n])
-            rows.append((case, n, us, us / np.array(times["drum locked"]),
-                         us / np.array(times["base (no winch)"])))
-        print(case, {n: round(float(np.median(times[n])), 3) for n in names}, flush=True)
+        times = interleaved_step_times(vs, repeats, duration)
+        for n, us in times.items():
+            rows.append((case, n, us, us / times["drum locked"], us / times["base (no winch)"]))
+        print(case, {n: round(float(np.median(us)), 3) for n, us in times.items()}, flush=True)
     cpu = time.process_time() - c0
-
-    def med(a):
-        q1, q2, q3 = np.percentile(a, [25, 50, 75])
-        return f"{q2:.3f} ({q1:.3f}–{q3:.3f})"
 
     lines = [
         "# The winch's cost",
@@ -160,7 +138,7 @@ def main(argv=None):
         "|---|---|---|---|---|",
     ]
     for case, n, us, al, ab in rows:
-        lines.append(f"| {case} | {n} | {np.median(us):.3f} | {med(al)} | {med(ab)} |")
+        lines.append(f"| {case} | {n} | {np.median(us):.3f} | {median_range(al)} | {median_range(ab)} |")
     write_report(args.out, lines)
 
 
