@@ -137,10 +137,24 @@ class Simulation:
             raise ValueError("this scene has no water")
         self.tether.set_water_level(level)
 
+    @property
+    def winch_refusal(self):
+        """Why this scene's line cannot be paid out (one line), or None: a line pinned at the
+        bottom, or the paper's VFE form (no material velocity to carry the line)."""
+        p = self.tether.params
+        if p.bottom == "pinned":
+            return "the line is pinned at the bottom (bottom.type: pinned)"
+        if p.vfe != "ale":
+            return "the paper's VFE form has no material velocity (method.vfe: paper)"
+        return None
+
     def set_winch_command(self, speed):
         """A constant payout speed command (m/s, > 0 pays out) from now on: the drum follows
         it within its limits (model.winch.WinchDrive.plan, from its length and speed now).
-        Returns the clamps this command meets (also appended to winch_events)."""
+        Returns the clamps this command meets (also appended to winch_events).  A scene whose
+        line cannot be paid out (winch_refusal) raises ValueError with the reason."""
+        if self.winch_refusal is not None:
+            raise ValueError(f"winch: {self.winch_refusal}")
         speed = float(speed)
         if not np.isfinite(speed):
             raise ValueError(f"winch speed command: a finite number (m/s), got {speed}")
