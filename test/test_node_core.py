@@ -86,9 +86,35 @@ def test_the_winch_parameters_are_the_drives_limits_and_auto_its_defaults():
     drive = Simulation(config.scenario).winch
     assert (drive.max_speed, drive.max_acceleration, drive.min_length, drive.max_length) == \
         (1.5, 0.25, 1.0, 30.0)
-    drive = Simulation(configure({"tether.length": 8}).scenario).winch
+    default = configure({"tether.length": 8})
+    assert default.scenario.winch is None            # the defaults: no winch: section needed
+    drive = Simulation(default.scenario).winch
     assert (drive.max_speed, drive.max_acceleration, drive.min_length, drive.max_length) == \
         (winch.MAX_SPEED, winch.MAX_ACCELERATION, 0.5, winch.MAX_LENGTH_FACTOR * 8.0)
+
+
+def test_a_line_the_paper_vfe_form_runs_refuses_the_winch_and_the_node_goes_on():
+    """method.vfe paper has no material velocity to carry the line that enters at the drum:
+    the node starts (its drum at rest, no winch: section), a speed command is rejected as
+    no_winch (counted, logged once with the reason) and the simulation goes on; winch limits
+    with it stop the start, naming the limit and why."""
+    core, messages, logs = _recording_core(**{"method.vfe": "paper"})
+    assert core.sim.scenario.winch is None
+    core.run_until(0.1)
+    assert core.on_winch_command(0.5) == "no_winch"
+    assert core.on_winch_command(0.5) == "no_winch"
+    core.run_until(1.0)
+    values = core.status_values()[0]
+    assert values["input.winch_command.no_winch"] == "2"
+    assert values["input.winch_command.accepted"] == "0" and values["winch_command"] == "none"
+    refused = [text for _, text in logs if "no winch" in text]
+    assert len(refused) == 1 and "method.vfe: paper" in refused[0], logs
+    assert core.sim.winch_state()[:2] == (10.0, 0.0)
+    assert core.finite_outputs() and core.sim.status == "ok"
+    assert core.status_values()[0]["input.winch_command.silent"] == "0"   # never heard
+    with pytest.raises(ParameterError) as err:
+        configure({"method.vfe": "paper", "winch.max_speed": 1.0})
+    assert err.value.name == "winch.max_speed" and "method.vfe" in str(err.value)
 
 
 def test_the_scene_of_a_mission_is_what_vbvfe_fly_gives_the_node():

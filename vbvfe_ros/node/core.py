@@ -263,12 +263,16 @@ class SimCore:
         """A payout speed command (m/s, + pays out) from winch/speed_cmd, for the drum from
         now on (the drive ramps to it within its limits).  Returns the rejection reason or
         None."""
-        reason = self.winch_gate.check(speed, self.sim.t)
+        reason = self.winch_gate.check(speed)
+        if reason is None and self.sim.winch_refusal is not None:
+            reason = "no_winch"
         if reason is not None:
-            detail = (f"|{speed:g}| m/s is beyond {ABSURD_WINCH_SPEED:g} m/s"
-                      if reason == "absurd" else "")
+            detail = {"absurd": f"|{speed:g}| m/s is beyond {ABSURD_WINCH_SPEED:g} m/s",
+                      "no_winch": f"this line cannot be paid out: {self.sim.winch_refusal}"
+                      }.get(reason, "")
             self.reject("winch_command", reason, detail)
             return reason
+        self.winch_gate.heard(self.sim.t)
         self._command_winch(float(speed))
         self.counts["winch_command.accepted"] += 1
         if self._winch_silent:

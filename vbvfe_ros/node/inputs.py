@@ -22,8 +22,9 @@ WATER_REASONS = ("non_finite", "absurd", "jump")   # a jump is slewed, not dropp
 #: a current for a scene without water
 CURRENT_REASONS = ("wrong_frame", "non_finite", "absurd", "no_water")
 WIND_REASONS = ("wrong_frame", "non_finite", "absurd")
-#: reasons a winch speed command (std_msgs/Float64, m/s) is rejected
-WINCH_REASONS = ("non_finite", "absurd")
+#: reasons a winch speed command (std_msgs/Float64, m/s) is rejected; no_winch: a scene whose
+#: line cannot be paid out (Simulation.winch_refusal)
+WINCH_REASONS = ("non_finite", "absurd", "no_winch")
 #: coordinates beyond this (m) are absurd for a tethered drone
 ABSURD = 1.0e5
 #: a payout speed command beyond this (m/s, either way) is absurd for a drone's winch (the
@@ -198,21 +199,24 @@ class VectorGate:
 
 class WinchCommandGate:
     """Checks payout speed commands (m/s, + pays out) and keeps the time of the last one
-    accepted: a commander is silent when none came for longer than `timeout` (simulated s).
-    Rejected commands do not count as heard: a commander that sends only NaN is silent."""
+    taken (heard): a commander is silent when none came for longer than `timeout` (simulated
+    s).  Rejected commands do not count as heard: a commander that sends only NaN is silent."""
 
     def __init__(self, timeout):
         self.timeout = float(timeout)
         self.last_t = None
 
-    def check(self, speed, now):
-        """None if accepted (and its time `now` remembered), else a reason of WINCH_REASONS."""
+    def check(self, speed):
+        """None if the speed is fine, else "non_finite" or "absurd"."""
         if not math.isfinite(speed):
             return "non_finite"
         if abs(speed) > ABSURD_WINCH_SPEED:
             return "absurd"
-        self.last_t = float(now)
         return None
+
+    def heard(self, now):
+        """A command was taken at `now` (s)."""
+        self.last_t = float(now)
 
     def silent(self, t):
         """True when a command was accepted once and none since for longer than timeout."""

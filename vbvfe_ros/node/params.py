@@ -139,6 +139,9 @@ PARAMETERS = (
        "this rate (m/s)", "float", 1e-9, 1e6, scene=False, live=True),
 )
 BY_NAME = {p.name: p for p in PARAMETERS}
+#: the drive's limits among the parameters
+WINCH_LIMITS = ("winch.max_speed", "winch.max_acceleration", "winch.min_length",
+                "winch.max_length")
 
 
 class ParameterError(ValueError):
@@ -250,11 +253,11 @@ def scenario_mapping(values):
             # auto: planar when top.fixed has y = 0 (scene.model_dimension), else spatial;
             # 2 refuses a y != 0 there, naming the key
             "method.dimension": v["method.dimension"]}
-    # the node always has a winch (winch/speed_cmd may turn it at any time); at rest until then
-    flat["winch.max_speed"] = v["winch.max_speed"]
-    flat["winch.max_acceleration"] = v["winch.max_acceleration"]
-    for key in ("winch.min_length", "winch.max_length"):
-        if v[key] != "auto":                        # auto: the drive's default
+    # every simulation has a drum (winch/speed_cmd turns it; at rest until then, and the step
+    # rule the scene's own until the first command: Tether.set_winch); a `winch:` section only
+    # for the limits that are not the drive's defaults (auto: the drive's own lengths)
+    for key in WINCH_LIMITS:
+        if v[key] != BY_NAME[key].default:
             flat[key] = v[key]
     if v["method.integrator"] == "generalized-alpha":
         flat["method.rho_inf"] = v["method.rho_inf"]
@@ -325,6 +328,9 @@ def configure(raw):
         scenario = parse_scenario(scenario_mapping(values), source="parameters")
     except ScenarioError as err:
         name = err.key.split("[")[0]                 # top.fixed[1] is parameter top.fixed
+        if name not in BY_NAME:                      # a section ("winch"): its first key set
+            name = next((k for k in BY_NAME if k.startswith(name + ".")
+                         and values[k] != BY_NAME[k].default), name)
         detail = err.message if name == err.key else f"{err.key}: {err.message}"
         raise ParameterError(name, detail) from None
     return NodeConfig(scenario=scenario, values=values)
