@@ -713,6 +713,11 @@ def test_winch_track_reads_the_drum_and_its_events_back(tmp_path, monkeypatch):
     assert slow["events"] == track["events"]
     with pytest.raises(ValueError, match="no joint 'drum'"):
         winch_track(path, joint="drum")
+    bag = tmp_path / "bag"                       # a rosbag2 directory reads as its .mcap
+    bag.mkdir()
+    (bag / "bag_0.mcap").write_bytes(path.read_bytes())
+    assert winch_track(bag)["events"] == track["events"]
+    assert [t for t, _ in read_messages(bag)["/winch/state"]] == [r[0] for r in rows]
     one = tmp_path / "one.mcap"
     _write_samples(one)
     track = winch_track(one)

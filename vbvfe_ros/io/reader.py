@@ -6,7 +6,8 @@ the file, so no ROS 2 installation is needed.  The file is read sequentially
 summary section: if it ends early (process killed, disk full) or a record is
 damaged, a :class:`TruncatedRecordingWarning` is issued and everything up to
 the last complete record (for chunked files: the last complete chunk) is
-returned.
+returned.  Every reader takes an ``.mcap`` file or a rosbag2 directory (its
+``.mcap``, :func:`mcap_file`).
 """
 
 from __future__ import annotations
@@ -85,8 +86,9 @@ class _ExactReads:
 
 
 def _iter_records(path: str | os.PathLike) -> Iterator[Any]:
-    """Records of the file in order; warns and stops at a truncation."""
-    path = os.fspath(path)
+    """Records of the file (an .mcap, or a rosbag2 directory's: mcap_file) in order; warns
+    and stops at a truncation."""
+    path = mcap_file(path)
     with open(path, "rb") as fh:
         reader = StreamReader(_ExactReads(fh), validate_crcs=True)
         count = 0
@@ -137,7 +139,7 @@ def read_messages(
 ) -> dict[str, list[tuple[int, Any]]]:
     """Decode all messages of a recording.
 
-    :param path: the ``.mcap`` file.
+    :param path: the ``.mcap`` file (or a rosbag2 directory).
     :param topics: only these topics (default: all).
     :returns: ``{topic: [(log_time_ns, message), ...]}`` sorted by log time
         (stable, so messages with equal times keep file order).  Messages
@@ -416,7 +418,7 @@ def winch_track(path: str | os.PathLike, joint: str = "winch") -> dict[str, Any]
     """
     factory = DecoderFactory()
     rows, events = [], []
-    for channel, schema, message in _iter_raw(mcap_file(path), {WINCH_STATE, WINCH_EVENTS}):
+    for channel, schema, message in _iter_raw(path, {WINCH_STATE, WINCH_EVENTS}):
         data = message.data
         if channel.topic == WINCH_EVENTS:
             if channel.message_encoding == "cdr" and _is_cdr_le(data):
@@ -463,5 +465,4 @@ def raw_messages(
     """``[(log_time_ns, topic, cdr_bytes), ...]`` in file order (the order they were written,
     for a node's inputs the order they were received) from a ``.mcap`` or a rosbag2 directory."""
     wanted = None if topics is None else set(topics)
-    return [(m.log_time, c.topic, bytes(m.data))
-            for c, _, m in _iter_raw(mcap_file(path), wanted)]
+    return [(m.log_time, c.topic, bytes(m.data)) for c, _, m in _iter_raw(path, wanted)]
