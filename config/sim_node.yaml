@@ -39,6 +39,10 @@
     method.newton_tol: 1.0e-10   # generalized-alpha: Newton's tolerance x L on the positions (smaller: less drift over many small steps)
     method.dimensionless: true    # integrate the dimensionless equations
     method.dimension: "auto"    # the model: auto (planar while every input stays in the x-z plane, spatial from the first one that leaves it) | 2 (planar: a y is dropped and counted) | 3 (spatial from the start)
+    winch.max_speed: 2.0    # largest payout speed of the drum, either way (m/s)
+    winch.max_acceleration: 1.0    # largest change of the payout speed (m/s^2): a step of the command is followed at this rate
+    winch.min_length: "auto"    # shortest line out (m, at most tether.length): the drum brakes to stop there; auto: 0.5 m, or tether.length if shorter
+    winch.max_length: "auto"    # longest line out (m, at least tether.length): the drum brakes to stop there; auto: 3 x tether.length
     real_time_factor: 1.0    # simulated seconds per wall second; 0: as fast as possible
     publish_rate: 100.0    # output samples per simulated second (Hz)
     markers_rate: 10.0    # /tether/markers per simulated second (Hz); 0: none
@@ -52,4 +56,5 @@
     input.timeout: 1.0    # no pose for this long (simulated s): hold the last one and warn
     input.max_future: 0.5    # a pose stamped later than now + this is rejected (s)
     input.smoothing_time: 0.1    # time constant of the filter that turns poses into a smooth top motion (s)
+    winch.command_timeout: 0.5    # no winch/speed_cmd for this long (simulated s): the command is set to 0 (the drum stops within its limits) and a warning logged
     water.max_rate: 2.0    # a water level that jumps faster than this is moved there at this rate (m/s)
