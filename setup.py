@@ -42,6 +42,7 @@ setup(
             "ros-jazzy-rmw-fastrtps-cpp",
             "ros-jazzy-std-msgs",
             "ros-jazzy-geometry-msgs",
+            "ros-jazzy-sensor-msgs",        # /winch/state (JointState)
             "ros-jazzy-rosgraph-msgs",
             "ros-jazzy-diagnostic-msgs",
             "ros-jazzy-visualization-msgs",

@@ -600,9 +600,14 @@ def test_a_recording_of_padded_samples_is_refused_in_one_line(tmp_path, capsys):
         tension = np.full((1, 3), np.nan)
         tension[0, :n] = 1.0
         boundary = np.array([[10.0, 0.0, 0.0, 0.0, 1e-5, 0.0, 10.0, 0.0]])
+        # the messages go out with all 4 nodes (sample_messages cuts to the bodies' count: it
+        # is told 3 elements), the second sample's last one NaN, and /tether/bodies says n:
+        # a writer that did not cut its padding
         one = Samples(np.array([0.1 * i]), positions, np.tile([0.0, 0.0, -1.0], (1, 4, 1)),
-                      tension, np.array([[0.0, 0.0, 1.0]]), boundary, np.array([[n, 0]]))
+                      tension, np.array([[0.0, 0.0, 1.0]]), boundary, np.array([[3, 0]]))
         for topic, type_name, data in sample_messages(one, 0, np.zeros(3)):
+            if topic == "/tether/bodies":
+                data = cdr.float64_multiarray([n, 0], label=["N_A", "N_B"])
             rec.write(topic, type_name, data, int(round(0.1 * i * 1e9)))
     rec.close()
     assert analyze([str(path), "--out", str(tmp_path / "a"), "--no-reference"]) == 2
