@@ -454,6 +454,11 @@ class Tether:
         self._winch_until = win[-1, 0] if i0 + len(win) < len(rows) else math.inf
 
     @property
+    def has_winch(self):
+        """Whether the drum has a profile (it may run); no copy of the rows."""
+        return self._winch_rows is not None
+
+    @property
     def winch_rows(self):
         """The drum's profile rows [t, v, L] (None: the drum locked since the start)."""
         return None if self._winch_rows is None else self._winch_rows.copy()

@@ -66,7 +66,7 @@ def rebuilt(old, elements, length_a=None, alpha=0.0):
     new = Tether(p)
     new.t = old.t
     new._load_winch()                     # the window of the winch's rows now
-    if new.winch_rows is not None:
+    if new.has_winch:
         # the winch's rows carry L(t); P_L stays the run's first length (σ*'s L_B(0))
         new.P[K.P_L] = old.P[K.P_L]
     new.tr_t, new.tr_c = old.tr_t, old.tr_c
@@ -211,7 +211,7 @@ class AirWaterTether:
     def update_topology(self):
         """Make the change the current state asks for (at most one); returns its kind or None."""
         t = self.tether
-        if t.winch_rows is not None:
+        if t.has_winch:                   # every control point: no copy of the rows
             counts = counts_for_length(t, self.element_length, self.element_range)
             if counts is not None:
                 new = resized(t, counts[0]) if len(counts) == 1 else moved(t, *counts)
