@@ -292,11 +292,19 @@ def test_a_pose_off_the_plane_lifts_the_live_node_and_current_and_wind_are_recor
         return (client.diagnostics()["dimension"] == "3" and nodes[0].position.y > 0.25
                 and nodes[-1].position.y > 0.01
                 and any(abs(m.wrench.force.y) > 1e-3 for m in client.received["/tether/top_force"]))
-    t_wall, end = time.monotonic(), time.monotonic() + 60.0
-    while not spatial() and time.monotonic() < end:       # 0.3 m along y in 1 s, then held
-        client.pose(0.0, 4.0, y=min(0.3, 0.3 * (time.monotonic() - t_wall)))
+    def settled():
+        # the ramp is over and the top has come to its held pose: the last nodes the node
+        # records are then there too (not an overshoot of the pose's extrapolation, which a
+        # loaded machine's late poses make larger, on its way back)
+        return (sent[0] >= 0.3 and spatial()
+                and abs(client.received["/tether/nodes"][-1].poses[0].position.y - 0.3) < 0.02)
+    sent = [0.0]
+    t_wall, end = time.monotonic(), time.monotonic() + 120.0
+    while not settled() and time.monotonic() < end:       # 0.3 m along y in 1 s, then held
+        sent[0] = min(0.3, 0.3 * (time.monotonic() - t_wall))
+        client.pose(0.0, 4.0, y=sent[0])
         client.spin(0.02)
-    assert spatial(), (client.diagnostics(), client.received["/tether/nodes"][-1].poses[0])
+    assert settled(), (client.diagnostics(), client.received["/tether/nodes"][-1].poses[0])
     diag = client.diagnostics()
     assert diag["water_current"] == "0.5 0 0" and diag["wind"] == "3 0 0", diag
     assert diag["lifted_at"] != "none" and diag["model"] == "ok" and diag["internal_errors"] == "0"
