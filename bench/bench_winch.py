@@ -14,9 +14,7 @@ samples at 100 Hz; no change of the element count within it), each variant's tet
 compiled before; the variants of a case interleaved within each repeat, the order turned every
 repeat; ratios taken repeat by repeat and given as their median (and 25th–75th percentile).
 Checked before the timing (the run stops if not): the locked drum gives the base's positions
-over 0.05 s to 1e-12 of L (to 1e-9 with two bodies: the line's damping now takes the bodies'
-growth out of its strain rate, docs/winch.md), and the running drum's length out is its
-profile's.
+over 0.05 s to 1e-12 of L, and the running drum's length out is its profile's.
 """
 import argparse
 import importlib
@@ -82,8 +80,7 @@ def variants(base):
 def check(vs, duration):
     ref = vs["base (no winch)"]().run(duration, 100)
     locked = vs["drum locked"]().run(duration, 100)
-    tol = 1e-9 if locked.bodies[0, 1] > 0 else 1e-12
-    assert np.abs(locked.positions - ref.positions).max() < tol * 10.0
+    assert np.abs(locked.positions - ref.positions).max() < 1e-12 * 10.0
     for label, rows in RUNNING.items():
         if rows is None:
             continue
@@ -130,9 +127,7 @@ def main(argv=None):
         f"variants of a case interleaved in each of {repeats} repeats (the order turned every "
         "repeat); the ratios are taken repeat by repeat, then their median (25th–75th "
         "percentile).  Checked before the timing (the run stops if not): the locked drum gives "
-        "the base's positions over 0.05 s to 1e-12 of L (1e-9 with two bodies: the line's "
-        "damping now takes the bodies' growth out of its strain rate); a running drum's "
-        "length out is its profile's to 1e-12 of L.",
+        "the base's positions over 0.05 s to 1e-12 of L; a running drum's length out is its profile's to 1e-12 of L.",
         "",
         "| case | variant | µs per step (median) | against the drum locked | against the base |",
         "|---|---|---|---|---|",

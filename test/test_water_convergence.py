@@ -57,10 +57,6 @@ def errors():
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="a regression since the line's damping takes the "
-                   "elements' growth out of its strain rate (the winch's fix): VB-VFE 60's tip "
-                   "is 1.44e-7 off against the conventional 9.0e-8 (1.6x, the bar is 1.25x); "
-                   "to be found, then this marker goes")
 def test_vbvfe_and_the_conventional_ancf_converge_to_one_answer(errors, capsys):
     with capsys.disabled():
         print("\nN, method, tip error (m), top force error max, rms (%), changes")

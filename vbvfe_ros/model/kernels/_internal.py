@@ -266,8 +266,8 @@ def _curvature_tangent(band, k, l, ei, bp, ex, ez):
 
 @njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
 def _stretch_rate(w, k0, k1, l, ld, paper, slack, d):
-    """Σ l ε̇_k = Σ (ṡ_k − s_k l̇/l) over the elements [k0, k1) of one body that carry axial
-    force (with slack, those longer than TAUT × their rest length l; else all): ṡ the rate of
+    """Σ ṡ_k over the elements [k0, k1) of one body that carry axial force (with slack, those
+    longer than TAUT × their rest length l; else all): ṡ the rate of
     the element's length measure s (the mean length √(eᵀK̄_l e), or the chord with paper), from
     the node arrays of q in w[0:2d] and of v in w[row_v(d):row_v(d) + 2d];
     ė = (v_k, l̇ r'_k + l v'_k, …); s into w[row_s(d), k] on the way (_axial_rows takes it
@@ -280,7 +280,6 @@ def _stretch_rate(w, k0, k1, l, ld, paper, slack, d):
     rv = row_v(d)
     rr = row_el(d) + 3 * d
     pf = 1.0 if paper else 0.0
-    rl = ld / l
     for kk in range(k0, k1):
         k = np.uint64(kk)
         k1u = k + np.uint64(1)
@@ -307,10 +306,7 @@ def _stretch_rate(w, k0, k1, l, ld, paper, slack, d):
         s = np.sqrt(pf * d2 + (1.0 - pf) * s2)
         w[rs, k] = s                             # for _axial_rows
         on = 1.0 - slack * (0.0 if s > TAUT * l else 1.0)
-        # l d(s/l)/dt = ṡ − s l̇/l: the element's strain rate × l, not its growth (the rest
-        # length grows at l̇: a winch paying out at L̇ read as a stretch rate L̇ / L was a
-        # dashpot force c L̇ / L, the whole pull of a payload at ζ = 0.3 and 0.5 m/s)
-        w[rr, k] = on * ((pf * dd + (1.0 - pf) * ds2) / s - s * rl)
+        w[rr, k] = on * (pf * dd + (1.0 - pf) * ds2) / s
     return _row_sum(w, rr, k0, k1)
 
 
@@ -563,6 +559,17 @@ def _line_forces(q, v, P, I, lens, f, tension, w, ale, d):
         rate = _stretch_rate(w, 0, na, la, lens[W_LDA], paper, slack, d)
         if ne > na:
             rate += _stretch_rate(w, na, ne, lens[W_LB], lens[W_LDB], paper, slack, d)
+        # Σ ṡ is the growth of the line's arc length; the material's share of it is that less
+        # what the drum pays out, L̇ at the top's stretch s_0/l (a winch paying out read as a
+        # stretch rate was a dashpot force c L̇ / L, the whole pull of a payload at ζ = 0.3 and
+        # 0.5 m/s).  Per element, s_k l̇/l taken off each body instead, the junction sliding
+        # over a line strained unevenly (a hanging one) reads as a stretch of its own
+        pay = lens[W_PAY]
+        if pay != 0.0:
+            ltop = la if na > 0 else lens[W_LB]
+            s0 = w[row_s(d), 0]
+            if slack == 0.0 or s0 > TAUT * ltop:
+                rate -= s0 / ltop * pay
         # an explicit step holds c to what it can take (_damping_limit, once a step)
         if lens[W_STEP] > 0.0:
             damp = lens[W_DAMP]
