@@ -16,8 +16,10 @@ live in params.py take `ros2 param set`; ~/reset (std_srvs/Trigger) and ~/pause
 import gc
 import json
 import math
+import os
 import signal
 import sys
+import threading
 import time
 import traceback
 
@@ -143,6 +145,7 @@ class SimNode:
         self.rtf = config["real_time_factor"]
         self.lockstep = config["lockstep"]
         self.recorder = None
+        self._record_lock = threading.Lock()
         self.errors = {}                             # unexpected errors in callbacks, by kind
         # "sim_node" at the root, "uav1/sim_node" in /uav1: two nodes on one /diagnostics
         self.qualified_name = node.get_fully_qualified_name().lstrip("/")
@@ -167,7 +170,7 @@ class SimNode:
         try:
             with CompileWatch(lambda: self.log.info(
                     "compiling the numba kernels (first start only, about a minute)...")) as watch:
-                self.core = SimCore(config, self._emit, self._log)
+                self.core = _in_a_thread(lambda: SimCore(config, self._emit, self._log))
         except BaseException:
             self.close()             # e.g. SIGINT while compiling: a recording begun is finished
             raise
@@ -280,8 +283,9 @@ class SimNode:
                                max(1, round(self.config["publish_rate"] / rate)))
 
     def _record(self, topic, type_name, data, t):
-        if self.recorder is not None and not self.recorder.closed:
-            self.recorder.write(topic, type_name, data, int(round(t * 1e9)))
+        with self._record_lock:     # (a start-up thread may still emit as close() runs)
+            if self.recorder is not None and not self.recorder.closed:
+                self.recorder.write(topic, type_name, data, int(round(t * 1e9)))
 
     def _publish_serialized(self, topic, msg, t):
         data = serialize(msg)               # (padding zeroed: the same message, the same bytes)
@@ -561,9 +565,47 @@ class SimNode:
 
     def close(self):
         if self.recorder is not None:
-            self.recorder.close()      # (the ROS context may be gone: a signal shut it down)
+            with self._record_lock:
+                self.recorder.close()  # (the ROS context may be gone: a signal shut it down)
             print(f"{NAME}: recording finished: {self.recorder.path} "
                   f"({self.recorder.message_count} messages)", file=sys.stderr)
+
+
+def _in_a_thread(build):
+    """build() in a thread of its own while this, the main thread, waits for it: a signal then
+    interrupts the wait, never numba or LLVM as they compile.  (A KeyboardInterrupt raised in
+    there can land in a ctypes callback, which swallows it and leaves the compiler broken:
+    the node then failed to start with "no compiled object yet", rc 1 or 2, in 2 of 10
+    SIGINTs during a cold start, instead of stopping.)  build's exception is raised here; after
+    a KeyboardInterrupt the thread is left to the process's exit (_exit_now)."""
+    out = {}
+
+    def run():
+        try:
+            out["value"] = build()
+        except BaseException as exc:      # noqa: BLE001 - raised in the waiting thread
+            out["error"] = exc
+    worker = threading.Thread(target=run, name="sim_node start-up", daemon=True)
+    _STARTUP.append(worker)
+    worker.start()
+    while worker.is_alive():
+        worker.join(0.05)                 # (a signal's KeyboardInterrupt comes out of here)
+    if "error" in out:
+        raise out["error"]
+    return out["value"]
+
+
+#: the start-up threads of _in_a_thread
+_STARTUP = []
+
+
+def _exit_now_if_starting(code):
+    """Stopped while a start-up thread still compiles: exit at once, without waiting for it
+    or letting the interpreter's shutdown meet it inside LLVM (the recording is finished)."""
+    if any(t.is_alive() for t in _STARTUP):
+        sys.stdout.flush()
+        sys.stderr.flush()
+        os._exit(code)
 
 
 def main(args=None):
@@ -624,6 +666,7 @@ def _run(args, stop, starting):
         return 2
     except KeyboardInterrupt:
         print(f"{NAME}: stopped while starting", file=sys.stderr)
+        _exit_now_if_starting(0)
         if node is not None:
             node.destroy_node()
         rclpy.try_shutdown()
