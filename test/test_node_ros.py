@@ -352,7 +352,29 @@ def colcon_install(tmp_path_factory):
     assert built.returncode == 0, built.stdout + built.stderr
     # what `source install/setup.bash` needs (colcon-bash writes it)
     assert (ws / "install" / "setup.bash").is_file(), sorted(os.listdir(ws / "install"))
+    _warm_numba_cache(ws / "install" / "vbvfe_ros")
     return ws / "install"
+
+
+def _warm_numba_cache(prefix):
+    """Copy this tree's numba cache files beside the installed modules.  numba keys a cached
+    kernel on its source file's bytes, so the installed modules (the same bytes) load what
+    this run compiled and the node starts in seconds (a first start compiles for minutes on
+    a loaded machine); a module whose bytes differ from this tree's compiles as a fresh
+    install does."""
+    sites = list((prefix / "lib").glob("python3*/site-packages"))
+    assert len(sites) == 1 and (sites[0] / "vbvfe_ros").is_dir(), sites
+    src = os.path.join(ROOT, "vbvfe_ros")
+    for folder, _, files in os.walk(src):
+        if os.path.basename(folder) != "__pycache__":
+            continue
+        dest = sites[0] / "vbvfe_ros" / os.path.relpath(folder, src)
+        if not dest.parent.is_dir():
+            continue
+        dest.mkdir(exist_ok=True)
+        for name in files:
+            if name.endswith((".nbi", ".nbc")):
+                shutil.copy2(os.path.join(folder, name), dest / name)
 
 
 def _ros2_run_path(install):
@@ -386,9 +408,10 @@ def test_colcon_build_and_the_ament_index_find_sim_node_and_it_runs(colcon_insta
                                  "-p", "top.fixed:=[0.0,0.0,4.0]"], env=env, cwd=str(tmp_path),
                                 stdout=out, stderr=subprocess.STDOUT, text=True)
     try:
-        # the installed copy has its own (empty) numba cache: a first start compiles the
-        # kernels, a minute on a quiet machine and several on a loaded one, so wait on the
-        # node, while its process lives, up to a ceiling that only a hung node reaches
+        # the installed copy's numba cache is warmed from this tree's (_warm_numba_cache), but
+        # whatever this run has not compiled yet the node compiles, a minute on a quiet
+        # machine and several on a loaded one: so wait on the node, while its process lives,
+        # up to a ceiling that only a hung node reaches
         assert _while_alive(proc, client.wait_for_node, CEILING), log.read_text()[-4000:]
         assert _while_alive(proc, lambda t: client.spin_until(
             lambda: len(client.received["/tether/top_force"]) > 20, t), CEILING), \
