@@ -53,6 +53,7 @@ setup(
         ],
         "test": [
             "pytest",
+            "pytest-xdist",                 # the suite in two processes (setup.cfg)
             "rosbags",
             # `colcon build` of this package, as on a ROS 2 install (the test of `ros2 run`)
             "colcon-core",
