@@ -565,6 +565,53 @@ def test_the_compile_watch_announces_a_cold_cache_once_and_is_silent_when_warm(t
     assert announced == [1] and warm.count == 0 and warm.seconds == 0.0
 
 
+def test_a_signal_while_the_model_builds_interrupts_the_wait_and_never_the_build():
+    """sim_node builds its model (a first start compiles for a minute) in a thread of its own
+    while the main thread waits (_in_a_thread): a signal's exception comes out of the wait,
+    and the build goes on untouched to its end (raised inside numba or LLVM, a
+    KeyboardInterrupt can land in a ctypes callback, which swallows it and leaves the
+    compiler broken).  The build here, pure Python, sends the signal itself and then runs
+    until the test has seen the exception; a build's own error comes out of the wait too."""
+    import signal
+    import threading
+    import time
+
+    from vbvfe_ros.node.sim_node import _in_a_thread
+
+    class Stop(Exception):
+        pass
+
+    def on_signal(signum, frame):
+        raise Stop
+    release, progress = threading.Event(), {"steps": 0, "done": False}
+
+    def build():
+        os.kill(os.getpid(), signal.SIGUSR1)        # handled by the main thread
+        while not release.is_set():
+            progress["steps"] += 1                  # bytecodes: where a handler could run
+        progress["done"] = True
+        return "built"
+    previous = signal.signal(signal.SIGUSR1, on_signal)
+    try:
+        with pytest.raises(Stop):
+            _in_a_thread(build)
+        assert not progress["done"]
+        release.set()
+        end = time.monotonic() + 60.0
+        while not progress["done"] and time.monotonic() < end:
+            time.sleep(0.01)
+        assert progress["done"] and progress["steps"] > 0
+    finally:
+        release.set()
+        signal.signal(signal.SIGUSR1, previous)
+    assert _in_a_thread(lambda: "built") == "built"
+
+    def fails():
+        raise ValueError("initial.shape: no equilibrium")
+    with pytest.raises(ValueError, match="initial.shape"):
+        _in_a_thread(fails)
+
+
 def test_vbvfe_replay_hands_the_ros_arguments_after_its_own_to_rclpy():
     from vbvfe_ros.node.replay import split_ros_args
     assert split_ros_args(["bag", "--lockstep", "--ros-args", "-r", "__ns:=/uav1"]) == (
