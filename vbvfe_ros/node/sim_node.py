@@ -577,7 +577,7 @@ def _in_a_thread(build):
     there can land in a ctypes callback, which swallows it and leaves the compiler broken:
     the node then failed to start with "no compiled object yet", rc 1 or 2, in 2 of 10
     SIGINTs during a cold start, instead of stopping.)  build's exception is raised here; after
-    a KeyboardInterrupt the thread is left to the process's exit (_exit_now)."""
+    a KeyboardInterrupt the thread is left to the process's exit (_exit_now_if_starting)."""
     out = {}
 
     def run():
