@@ -53,7 +53,7 @@ setup(
         ],
         "test": [
             "pytest",
-            "pytest-xdist",                 # the suite in two processes (setup.cfg)
+            "pytest-xdist",                 # the suite in two processes (scripts/test.sh)
             "rosbags",
             # `colcon build` of this package, as on a ROS 2 install (the test of `ros2 run`)
             "colcon-core",

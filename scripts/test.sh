@@ -7,4 +7,8 @@ set -euo pipefail
 # shellcheck source=scripts/setup_env.sh
 . "$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)/setup_env.sh"
 
-exec "$VENV_PYTHON" -m pytest "$@"
+# Two processes, a test file each at a time (its module fixtures built once), on the
+# machine's two cores; a node test takes a ROS domain of its own among all processes
+# (test/ros_client.py).  -n 0 (given after these) runs it in one.  Plain pytest, as
+# colcon test runs it, stays one process and needs no pytest-xdist.
+exec "$VENV_PYTHON" -m pytest -n 2 --dist loadfile "$@"
