@@ -111,6 +111,36 @@ def test_a_slow_payout_pulls_the_static_weight_of_the_length_out(integrator, dim
     assert np.abs(out.top_force[:, 0]).max() < 1e-9 * expected.max()
 
 
+def test_the_line_s_mass_is_the_length_out_s_at_every_sample():
+    """Mass exact: the line's inertia is ρA L(t) of the drum's closed-form profile at every
+    sample of a payout from 2 m to 9 m at up to 0.5 m/s (two changes of the element count on
+    the way).  At each sample the mesh is laid straight down with a uniform stretch and
+    given a uniform material velocity V across it: node j moves at V + ṡ_j r'_j (it slides
+    along the material at ṡ_j = −L̇ + j l̇), its slope at rest.  The model's kinetic energy
+    (the material's, Tether.energy) is then ½ (ρA L(t) + m_p)|V|², to round-off."""
+    import copy
+    line = FLUORO
+    rhoa = line["density"] * _area(line)
+    rows = _ramps(0.0, 2.0, [(2.0, 0.5, 4.0), (2.0, 0.0, 1.0), (2.0, 0.5, 6.0), (2.0, 0.0, 0.0)])
+    model = AirWaterTether(_hanging(line, 2.0, 4, rows, 0.5), None)
+    speed, down = np.array([1.0, 0.0]), np.array([0.0, -1.0 - 1e-4])
+    worst = 0.0
+    for t_sample in np.arange(1, 41) * 0.5:
+        model.advance(np.array([t_sample]))
+        tether = copy.deepcopy(model.tether)
+        assert tether.status == "ok", tether.failure
+        length, rate, _ = _profile_at(rows, tether.t)
+        n = tether.n_elements
+        slide = -rate[0] * (1.0 - np.arange(n + 1) / n)          # ṡ_j, one body
+        v = np.zeros_like(tether.q)
+        v[0::2] = speed + slide[:, None] * down
+        tether.set_shape(np.outer(tether.node_arclength(), down), np.tile(down, (n + 1, 1)), v)
+        kinetic = tether.energy()[0]
+        worst = max(worst, abs(kinetic / (0.5 * (rhoa * length[0] + 0.5)) - 1.0))
+    assert [e[1] for e in model.events] == ["resize", "resize"], model.events
+    assert worst < 1e-12, worst
+
+
 def test_a_line_paid_out_faster_and_faster_pulls_less_by_its_whole_mass():
     """A light payload on a heavy line (the line 58 % of the mass) paid out at L̈ = 2 m/s²,
     then at 1 m/s: everything below the drum accelerates with the line that leaves it, so
