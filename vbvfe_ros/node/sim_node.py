@@ -585,8 +585,7 @@ def _in_a_thread(build):
             out["value"] = build()
         except BaseException as exc:      # noqa: BLE001 - raised in the waiting thread
             out["error"] = exc
-    worker = threading.Thread(target=run, name="sim_node start-up", daemon=True)
-    _STARTUP.append(worker)
+    worker = threading.Thread(target=run, name=_STARTUP, daemon=True)
     worker.start()
     while worker.is_alive():
         worker.join(0.05)                 # (a signal's KeyboardInterrupt comes out of here)
@@ -595,14 +594,14 @@ def _in_a_thread(build):
     return out["value"]
 
 
-#: the start-up threads of _in_a_thread
-_STARTUP = []
+#: the name of _in_a_thread's threads
+_STARTUP = "sim_node start-up"
 
 
 def _exit_now_if_starting(code):
     """Stopped while a start-up thread still compiles: exit at once, without waiting for it
     or letting the interpreter's shutdown meet it inside LLVM (the recording is finished)."""
-    if any(t.is_alive() for t in _STARTUP):
+    if any(t.name == _STARTUP for t in threading.enumerate()):
         sys.stdout.flush()
         sys.stderr.flush()
         os._exit(code)
