@@ -127,7 +127,8 @@ def main(argv=None):
         f"variants of a case interleaved in each of {repeats} repeats (the order turned every "
         "repeat); the ratios are taken repeat by repeat, then their median (25th–75th "
         "percentile).  Checked before the timing (the run stops if not): the locked drum gives "
-        "the base's positions over 0.05 s to 1e-12 of L; a running drum's length out is its profile's to 1e-12 of L.",
+        "the base's positions over 0.05 s to 1e-12 of L; a running drum's length out is its "
+        "profile's to 1e-12 of L.",
         "",
         "| case | variant | µs per step (median) | against the drum locked | against the base |",
         "|---|---|---|---|---|",
