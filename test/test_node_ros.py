@@ -564,8 +564,10 @@ def test_winch_commands_over_dds_pay_out_bad_ones_are_counted_and_silence_holds_
     from rosbags.highlevel import AnyReader
     _, client, start = session
     bag = tmp_path / "winch"
+    # a timeout of 2 s: on a loaded machine this client can stall for over 0.5 s between its
+    # 20 Hz commands, and the node then rightly saw a silence before the one asked for
     proc = start({**WINCH, "real_time_factor": 1.0, "record": str(bag),
-                  "diagnostics_rate": 10.0, "winch.command_timeout": 0.5})
+                  "diagnostics_rate": 10.0, "winch.command_timeout": 2.0})
     assert client.deliver(lambda: client.winch(0.6),
                           lambda: _counts(client).get("winch_command.accepted", 0) >= 1, 30.0)
     client.winch(float("nan"))
@@ -578,7 +580,7 @@ def test_winch_commands_over_dds_pay_out_bad_ones_are_counted_and_silence_holds_
         client.spin(0.05)
     counts = _counts(client)
     assert counts["winch_command.non_finite"] == 1 and counts["winch_command.absurd"] == 1
-    # silence: the command is set to 0 and the drum brakes to rest at 0.5 m/s^2 (1.2 s)
+    # silence (2 s): the command is set to 0 and the drum brakes to rest at 0.5 m/s^2 (1.2 s)
     assert client.spin_until(lambda: _counts(client)["winch_command.silent"] == 1 and
                              client.received["/winch/state"][-1].velocity[0] == 0.0, 60.0), \
         _counts(client)
