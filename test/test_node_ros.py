@@ -886,10 +886,14 @@ def test_ctrl_c_on_vbvfe_fly_prints_what_was_flown_and_where_the_recording_is(tm
         "top.fixed: [0.0, 0.0, 12.0]", "top.fixed: [0.0, 0.0, 4.0]"))
     out = tmp_path / "flight"
     domain = new_domain()
+    # as from a terminal: SIGINT at its default (a test run started in the background of a
+    # shell without job control ignores SIGINT, and a process inherits that: vbvfe-fly then
+    # never saw the Ctrl-C, the test waited 120 s and the nodes ran on)
     fly = subprocess.Popen([executable("vbvfe-fly"), "--scenario", str(mission), "--params",
                             str(params), "--out", str(out), "--domain-id", str(domain)],
                            env=node_env(domain), stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                           text=True, start_new_session=True)
+                           text=True, start_new_session=True,
+                           preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     try:
         import yaml
 
@@ -907,8 +911,17 @@ def test_ctrl_c_on_vbvfe_fly_prints_what_was_flown_and_where_the_recording_is(tm
         stdout, stderr = fly.communicate(timeout=120)
     finally:
         if fly.poll() is None:
+            # its nodes run in sessions of their own: killed too, or they fly on and publish
+            # into the next run that takes this domain
+            nodes = [int(p) for task in os.listdir(f"/proc/{fly.pid}/task")
+                     for p in open(f"/proc/{fly.pid}/task/{task}/children").read().split()]
             os.killpg(fly.pid, signal.SIGKILL)
             fly.wait()
+            for pid in nodes:
+                try:
+                    os.kill(pid, signal.SIGKILL)
+                except ProcessLookupError:
+                    pass
     assert fly.returncode == 130, stdout + stderr
     assert "Traceback" not in stdout + stderr, stdout + stderr
     assert "context is invalid" not in stderr, stderr     # mission_node's last line went out

@@ -223,6 +223,8 @@ def test_a_signal_inside_a_long_stepping_call_stops_the_run_there(tmp_path, monk
 
     monkeypatch.setattr(runner, "Simulation", SlowSecondBatch)
     ignore = lambda signum, frame: None           # noqa: E731
+    before_int = signal.getsignal(signal.SIGINT)      # what main must put back (a test run
+    # before this one in the same process may have left it other than Python's default)
     before = signal.signal(signal.SIGTERM, ignore)    # were main to install none: no kill
     try:
         src = _scenario_file(tmp_path, duration=2.0)
@@ -234,7 +236,7 @@ def test_a_signal_inside_a_long_stepping_call_stops_the_run_there(tmp_path, monk
         signal.signal(signal.SIGTERM, before)
     assert rc == 128 + sig
     assert waited < 10.0                          # not the 30 s the call would have taken
-    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler   # restored
+    assert signal.getsignal(signal.SIGINT) is before_int                   # restored
     err = capsys.readouterr().err
     assert f"stopped by {signal.Signals(sig).name} at t = 0.5 s" in err
     msgs = _read_whole(out)
