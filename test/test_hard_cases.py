@@ -422,6 +422,68 @@ def test_the_energy_guard_counts_the_work_at_the_top():
         assert abs(gained) < 1e-2 * work, (integrator, gained, work)
 
 
+def _wet_flight(integrator, formulation, waves, payload_drag=0.0):
+    """The payload 5 m under still water or 0.3 m waves at 0.5 Hz (the level from a table), the
+    drone flying sideways at 2 m/s for 2 s and bobbing ±0.5 m; no drag on the line in either
+    medium, none on the payload unless given, no material damping: 10 s at 100 Hz.  VB-VFE
+    20+20 tracking the water line, or the conventional ANCF 40 split at it."""
+    rows = [[round(t, 3), 2.0 * min(max(t - 0.5, 0.0), 2.0), 0.0, 9.0 + 0.5 * math.sin(t)]
+            for t in np.arange(0.0, 10.0 + 1e-9, 0.05)]
+    level = 4.0
+    if waves:
+        level = [[round(t, 3), 4.0 + 0.3 * math.sin(math.pi * t)]
+                 for t in np.arange(0.0, 10.0 + 1e-9, 0.02)]
+    d = _scene(rows, 10.0, integrator=integrator, rate=100, water=level,
+               tether={"damping_ratio": 0.0}, bottom={"drag_area": payload_drag})
+    d["water"].update({"drag_normal": 0.0, "drag_tangential": 0.0})
+    d["air"] = {"density": 0.0}
+    if formulation == "ancf":
+        d["method"] = {"formulation": "ancf", "elements": [40], "integrator": integrator,
+                       "dt": "auto"}
+    return Simulation(parse_scenario(d))
+
+
+@pytest.mark.parametrize("case", ["vb-vfe still", "vb-vfe waves", "ancf waves"])
+def test_in_water_the_line_s_energy_changes_by_the_work_of_the_top_and_of_the_level(case):
+    """In water the line's energy (Tether.energy: the kinetic energy with the added mass, the
+    potential of weight and buoyancy by position, the payload's buoyancy Φ(depth) of its
+    smooth submerged fraction) changes by the work of the drone at the top and, in waves, by
+    the level's (its move changes the buoyancy's potential), both counted by the kernel step
+    by step: within 1 % of the largest work at every 0.1 s of the flight (measured 0.12–0.17 %
+    with RK4; without the level's work 19 %, without the payload's buoyancy 48 %)."""
+    formulation, water = case.split()
+    sim = _wet_flight("rk4", formulation, water == "waves")
+    tether = sim.tether
+    e0 = tether.energy().sum()
+    gained, work = [], []
+    for s in range(100):
+        sim.advance(np.arange(10 * s + 1, 10 * s + 11) / 100)
+        assert sim.status == "ok", sim.tether.failure
+        work.append(tether.W[K.W_E_WORK])
+        gained.append(tether.energy().sum() - e0 - work[-1])
+    assert sim.tether is tether                 # one model throughout: one count
+    scale = np.abs(work).max()
+    assert scale > 1.0                          # the drone lifts and swings the payload
+    assert np.abs(gained).max() < 1e-2 * scale, (case, np.abs(gained).max(), scale)
+
+
+@pytest.mark.parametrize("integrator", ["rk4", "generalized-alpha"])
+def test_in_water_energy_gained_without_work_stops_the_run_saying_so(integrator):
+    """The payload's drag turned around in water (a sign error: it pushes along the velocity),
+    in still water and in waves alike: the run stops with status diverged and says energy was
+    gained without work at the top, while its strain stays far from what the other guards
+    watch (the guard watched only in air before: it ran on, status ok)."""
+    for waves in (False, True):
+        sim = _wet_flight(integrator, "vb-vfe", waves, payload_drag=5e-5)
+        sim.tether.P[K.P_PCD] *= -1.0
+        out = sim.advance(np.arange(1, 1001) / 100)
+        assert sim.status == "diverged", (waves, sim.status)
+        assert sim.tether.failure.startswith("energy gained without work at the top"), \
+            sim.tether.failure
+        assert len(out.t) < 1000 and np.isfinite(out.positions).all()
+        assert (out.tension / (LINE["youngs_modulus"] * AREA)).max() < 0.02
+
+
 SCENARIOS = sorted(p.name for p in (Path(__file__).parent.parent / "config" / "scenarios")
                    .glob("*.yaml"))
 

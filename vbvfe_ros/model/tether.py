@@ -362,7 +362,12 @@ class Tether:
         else:
             tab = np.asarray(level, dtype=float).reshape(-1, 2)
             self.lv_t, self.lv_z = tab[:, 0].copy(), tab[:, 1].copy()
-        self.P[K.P_HW] = self.water_level_at(getattr(self, "t", 0.0))
+        h = self.water_level_at(getattr(self, "t", 0.0))
+        if hasattr(self, "W") and self.W[K.W_E_SET] != 0.0 and h != self.P[K.P_HW]:
+            # the energy guard counts the level's move as the water's work (as _advance does)
+            self.W[K.W_E_WORK] += K._level_work(self.q, self.P, self.I, self.W,
+                                                self.P[K.P_HW], h)
+        self.P[K.P_HW] = h
 
     def set_wind(self, wind):
         """The air's velocity from now on (a vector of `dimension` entries; None: still)."""
@@ -858,8 +863,9 @@ class Tether:
     def energy(self):
         """[kinetic, axial strain, bending, gravity potential] in J of the material in the
         domain at the state: the kinetic energy with the material velocity (a VFE node slides
-        along the material at α ≠ 0; its own velocity is not the material's), the strain
-        energies of the axial and bending forms in use, gravity (K._energy)."""
+        along the material at α ≠ 0; its own velocity is not the material's; in water with
+        the added mass), the strain energies of the axial and bending forms in use, gravity
+        and, in water, the potential of the buoyancy by position (K._energy)."""
         out = np.zeros(4)
         K._energy(self.t, self.q, self.v, self.P, self.I, self.sch_t, self.sch_la,
                   self.sch_alpha, np.zeros(K.NW), out)

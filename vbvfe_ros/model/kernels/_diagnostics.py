@@ -6,15 +6,17 @@ from numba import njit
 from ._layout import (AXIAL_MEAN_LENGTH, BENDING_CURVATURE, BOTTOM_PAYLOAD, ENERGY_GAIN_MAX,
     GUARD_ENERGY, GUARD_FINITE, GUARD_NONE, GUARD_SPEED, GUARD_STRAIN, I_AXIAL, I_BENDING,
     I_BOTTOM, I_NA, I_NB, I_SLACK, I_VFE, I_WATER, P_DIAM, P_EA, P_EI, P_G, P_L, P_LA0, P_MP,
-    P_RHOA, P_RHOA_B, P_RHOW, P_SLACK_SEEN, P_SPEED_MAX, P_STRAIN_MAX, VFE_ALE, WATER_BODY_B,
-    WATER_NONE, W_ALPHA, W_E_MAX, W_E_OUT, W_E_POWER, W_E_REF, W_E_SET, W_E_T0, W_E_WORK,
-    W_GUARD, W_LA, W_LB, W_LDA, W_LDB, W_LEN, W_LEN_A, W_LEN_B, W_PAY, W_TOP_V, _FAST, _G4W,
-    _G4X)
+    P_CUR, P_CUR_N, P_HW, P_PVOL, P_RHOA, P_RHOA_B, P_RHOW, P_SLACK_SEEN, P_SPEED_MAX,
+    P_STRAIN_MAX, P_WIND, VFE_ALE, WATER_NONE, WATER_SPLIT, W_ALPHA, W_E_MAX, W_E_OUT,
+    W_E_POWER, W_E_REF, W_E_SET, W_E_T0, W_E_WORK, W_GUARD, W_LA, W_LB, W_LDA, W_LDB, W_LEN,
+    W_LEN_A, W_LEN_B, W_PAY, W_TOP_V, _FAST, _G4W, _G4X)
 from ._inputs import _body_lengths
 from ._internal import _curvature_energy
+from ._media import _crossing_xi, _dshape4, _shape4, _submerged_interval
 
 __all__ = ['_sigma_star', '_diverged', '_unphysical', '_slack_first_seen', '_energy_watched',
-           '_top_power', '_energy_gained', '_energy']
+           '_top_power', '_energy_gained', '_energy', '_buoyancy_potential',
+           '_level_work']
 
 
 @njit(cache=True, **_FAST, error_model="numpy")
@@ -111,11 +113,115 @@ def _slack_first_seen(P, I, tension, ne):
 
 @njit(cache=True, **_FAST, error_model="numpy")
 def _energy_watched(P, I):
-    """Whether the energy guard watches this line: in air (no water), with the mean-length
-    axial force (the chord of Eq. (17) as printed has no energy of its own) and one body or
-    the ALE form of the VFE terms (the paper's Eq. (16) does not keep the material's energy)."""
-    return (I[I_WATER] == WATER_NONE and I[I_AXIAL] == AXIAL_MEAN_LENGTH
-            and (I[I_NB] == 0 or I[I_VFE] == VFE_ALE))
+    """Whether the energy guard watches this line: with the mean-length axial force (the
+    chord of Eq. (17) as printed has no energy of its own), one body or the ALE form of the
+    VFE terms (the paper's Eq. (16) does not keep the material's energy), and the air and the
+    water at rest (no wind, no current: then drag only takes energy out; a current that pushes
+    the line does work the guard does not count).  In water the line's energy holds the
+    potential of the buoyancy by position (_buoyancy_potential) and the level's moves are
+    counted as work (_advance)."""
+    if I[I_AXIAL] != AXIAL_MEAN_LENGTH or (I[I_NB] > 0 and I[I_VFE] != VFE_ALE):
+        return False
+    for c in range(3):
+        if P[P_WIND + c] != 0.0:
+            return False
+    if I[I_WATER] == WATER_NONE:
+        return True
+    if P[P_CUR_N] != 0.0:
+        return False
+    for c in range(3):
+        if P[P_CUR + c] != 0.0:
+            return False
+    return True
+
+
+@njit(cache=True, **_FAST, error_model="numpy")
+def _submerged_depth_integral(d, size):
+    """Φ(d) = ∫ φ over the depth up to d of the payload's submerged fraction φ
+    (media.submerged_fraction: a C¹ step over one size): the payload's buoyancy
+    ρ_w V g φ(h − z) is −∂/∂z of ρ_w V g Φ(h − z).  Φ = 0 above, d once wholly
+    under."""
+    if size <= 0.0:
+        return max(d, 0.0)
+    x = d / size + 0.5
+    if x <= 0.0:
+        return 0.0
+    if x >= 1.0:
+        return d
+    return size * x * x * x * (1.0 - 0.5 * x)
+
+
+@njit(cache=True, **_FAST, error_model="numpy")
+def _element_buoyancy(q, k, l, h, cb):
+    """cb l ∫_wet (h − z) dξ of element k at the water level h (cb = ρ_w A g): the wet part
+    as the loads take it (the ends' sides of h; the crossing by _crossing_xi), 4-point Gauss
+    (exact for the cubic z)."""
+    i0 = 2 * k
+    z = q.shape[1] - 1
+    e0 = q[i0, z] - h
+    e1 = l * q[i0 + 1, z]
+    e2 = q[i0 + 2, z] - h
+    e3 = l * q[i0 + 3, z]
+    if e0 < 0.0 and e2 < 0.0:
+        return -cb * l * (0.5 * e0 + e1 / 12.0 + 0.5 * e2 - e3 / 12.0)
+    if e0 >= 0.0 and e2 >= 0.0:
+        return 0.0
+    a, b = _crossing_xi(q, k, l, h)
+    s = 0.0
+    for gp in range(4):
+        sh = _shape4(a + (b - a) * _G4X[gp])
+        s += _G4W[gp] * (sh[0] * e0 + sh[1] * e1 + sh[2] * e2 + sh[3] * e3)
+    return -cb * l * (b - a) * s
+
+
+@njit(cache=True, **_FAST, error_model="numpy")
+def _payload_buoyancy(q, P, I, h):
+    """ρ_w V g Φ(h − z_p) of the payload (_submerged_depth_integral; 0 without one)."""
+    if I[I_BOTTOM] != BOTTOM_PAYLOAD or P[P_PVOL] <= 0.0:
+        return 0.0
+    vol = P[P_PVOL]
+    size = np.cbrt(6.0 * vol / np.pi)
+    zp = q[2 * (I[I_NA] + I[I_NB]), q.shape[1] - 1]
+    return P[P_RHOW] * vol * P[P_G] * _submerged_depth_integral(h - zp, size)
+
+
+@njit(cache=True, **_FAST, error_model="numpy")
+def _buoyancy_potential(q, P, I, W, h):
+    """The potential of the buoyancy by position at the water level h (body lengths in W):
+    ρ_w A g Σ_k l_k ∫_wet (h − z) dξ over the wet part of each element (_element_buoyancy)
+    and ρ_w V g Φ(h − z_p) of the payload (_payload_buoyancy); its −∂/∂q is the buoyancy
+    the loads apply."""
+    na = I[I_NA]
+    cb = P[P_RHOW] * np.pi * P[P_DIAM] ** 2 / 4.0 * P[P_G]
+    u = 0.0
+    for k in range(na + I[I_NB]):
+        u += _element_buoyancy(q, k, W[W_LA] if k < na else W[W_LB], h, cb)
+    return u + _payload_buoyancy(q, P, I, h)
+
+
+@njit(cache=True, **_FAST, error_model="numpy")
+def _level_work(q, P, I, W, h0, h1):
+    """_buoyancy_potential at h1 less at h0 (the work of the water level moving from h0 to
+    h1 at the state), at a fraction of the cost of the two: an element wet at both levels
+    changes by ρ_w A g l (h1 − h0), one dry at both not at all; only the elements at the water
+    line and the payload are integrated."""
+    na = I[I_NA]
+    z = q.shape[1] - 1
+    cb = P[P_RHOW] * np.pi * P[P_DIAM] ** 2 / 4.0 * P[P_G]
+    lo = min(h0, h1)
+    hi = max(h0, h1)
+    wet = 0.0
+    du = 0.0
+    for k in range(na + I[I_NB]):
+        l = W[W_LA] if k < na else W[W_LB]
+        za = q[2 * k, z]
+        zb = q[2 * k + 2, z]
+        if za < lo and zb < lo:
+            wet += l
+        elif za < hi or zb < hi:
+            du += _element_buoyancy(q, k, l, h1, cb) - _element_buoyancy(q, k, l, h0, cb)
+    return du + cb * wet * (h1 - h0) + _payload_buoyancy(q, P, I, h1) - _payload_buoyancy(
+        q, P, I, h0)
 
 
 @njit(cache=True, **_FAST, error_model="numpy")
@@ -187,8 +293,10 @@ def _energy_gained(t, q, v, P, I, sch_t, sch_la, sch_alpha, W, react, tension):
 @njit(cache=True, **_FAST, error_model="numpy")
 def _energy(t, q, v, P, I, sch_t, sch_la, sch_alpha, W, out):
     """out <- [kinetic, axial strain, bending, gravity potential] of the material in the
-    domain at the state (in water with added mass, and the weight less the line's buoyancy;
-    the payload's buoyancy is left out).  The kinetic energy is the material's,
+    domain at the state; in water the kinetic energy with the added mass where the model
+    puts it (body B's, or the wet part of each element of the conventional split), and the
+    potential of the buoyancy by position in the last (_buoyancy_potential).  The kinetic
+    energy is the material's,
     ½ m ∫₀¹ |ṙ|² dξ with the material velocity ṙ = S ė − c(ξ) S_ξ e, c = u + (l̇/l)(j + ξ) (j
     the element's index from its body's end j = 0, u that end's speed −L̇/l on A, 0 on B,
     _ale_rows), not the mesh points' S ė: a VFE
@@ -204,17 +312,20 @@ def _energy(t, q, v, P, I, sch_t, sch_la, sch_alpha, W, out):
     ua = 0.0
     ub = 0.0
     ug = 0.0
-    water = I[I_WATER] == WATER_BODY_B
-    buoy = P[P_RHOW] * np.pi * P[P_DIAM] ** 2 / 4.0 if water else 0.0
+    split = I[I_WATER] == WATER_SPLIT
+    madd = P[P_RHOA_B] - rhoa if split else 0.0       # the split's added mass, wet parts
     for k in range(ne):
         l = W[W_LA] if k < na else W[W_LB]
         ld = W[W_LDA] if k < na else W[W_LDB]
         m = rhoa * l if k < na else P[P_RHOA_B] * l         # inertia, with added mass in B
-        mw = rhoa * l if k < na else (rhoa - buoy) * l      # weight, less buoyancy in B
+        mw = rhoa * l                                       # weight (buoyancy: below)
         j = float(k if k < na else k - ne)
         u = -W[W_PAY] / l if k < na else 0.0
         i0 = 2 * k
         s2 = 0.0
+        wa = wb = 0.0
+        if madd != 0.0:
+            wa, wb = _submerged_interval(q, k, l, P[P_HW])
         for c in range(nd):
             e = (q[i0, c], l * q[i0 + 1, c], q[i0 + 2, c], l * q[i0 + 3, c])
             ed = (v[i0, c], ld * q[i0 + 1, c] + l * v[i0 + 1, c], v[i0 + 2, c],
@@ -228,6 +339,15 @@ def _energy(t, q, v, P, I, sch_t, sch_la, sch_alpha, W, out):
                 vm = (s0 * ed[0] + s1 * ed[1] + s2_ * ed[2] + s3 * ed[3]
                       - (u + (ld / l) * (j + x)) * (d0 * e[0] + d1 * e[1] + d2 * e[2] + d3 * e[3]))
                 ke += 0.5 * m * _G4W[gp] * vm * vm
+            if wb > wa:
+                for gp in range(4):
+                    x = wa + (wb - wa) * _G4X[gp]
+                    sh = _shape4(x)
+                    ds = _dshape4(x)
+                    vm = (sh[0] * ed[0] + sh[1] * ed[1] + sh[2] * ed[2] + sh[3] * ed[3]
+                          - (u + (ld / l) * (j + x)) * (ds[0] * e[0] + ds[1] * e[1]
+                                                        + ds[2] * e[2] + ds[3] * e[3]))
+                    ke += 0.5 * madd * l * (wb - wa) * _G4W[gp] * vm * vm
             dl = e[2] - e[0]
             s2 += (36.0 * dl * dl - 6.0 * dl * (e[1] + e[3]) + 4.0 * (e[1] * e[1] + e[3] * e[3])
                    - 2.0 * e[1] * e[3]) / 30.0
@@ -249,6 +369,8 @@ def _energy(t, q, v, P, I, sch_t, sch_la, sch_alpha, W, out):
         for c in range(nd):
             ke += 0.5 * P[P_MP] * v[ib, c] ** 2
         ug += P[P_MP] * g * q[ib, nd - 1]
+    if I[I_WATER] != WATER_NONE:
+        ug += _buoyancy_potential(q, P, I, W, P[P_HW])
     out[0] = ke
     out[1] = ua
     out[2] = ub

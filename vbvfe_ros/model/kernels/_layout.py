@@ -132,10 +132,11 @@ STATUS_YIELD = 4
 W_GUARD = 56
 GUARD_NONE, GUARD_FINITE, GUARD_STRAIN, GUARD_SPEED = 0, 1, 2, 3
 # the energy guard (_energy_gained): energy gained without work at the top (GUARD_ENERGY;
-# W[W_GUARD + 1] the time it is counted from, W[W_GUARD + 2] the energy gained).  In air only,
-# where the line's energy (_energy) and the work at the top are all there is: drag and the
-# material damping only take energy out.  In water the level, the payload's buoyancy and the
-# added mass crossing the junction do work it does not count, so it does not watch there.
+# W[W_GUARD + 1] the time it is counted from, W[W_GUARD + 2] the energy gained).  The line's
+# energy (_energy: in water with the added mass and the buoyancy's potential by position) and
+# the work at the top and of the level (_move_level) are all there is: drag and the material
+# damping only take energy out.  Not under a wind or a current, whose work it does not count
+# (_energy_watched).
 GUARD_ENERGY = 4
 # W slots: the energy the gain is counted from, the work done at the top since, the largest
 # kinetic + strain + bending energy seen since, the power at the top at the last step, 1.0

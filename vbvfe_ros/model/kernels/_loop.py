@@ -12,10 +12,21 @@ from ._internal import _damping_limit
 from ._rhs import _accel
 from ._explicit import (_nominal_dt, _rk4_step, _verlet_step)
 from ._galpha import (W_GA_ITERS, W_GA_STEPS, _ga_interval, _ga_start)
-from ._diagnostics import (_energy_gained, _energy_watched, _sigma_star, _slack_first_seen,
-    _top_power, _unphysical)
+from ._diagnostics import (_energy_gained, _energy_watched, _level_work, _sigma_star,
+    _slack_first_seen, _top_power, _unphysical)
 
 __all__ = ['_advance']
+
+
+@njit(cache=True, **_FAST, error_model="numpy")
+def _move_level(t, q, P, I, W, lv_t, lv_z, watch):
+    """P[P_HW] <- the level of the table at t; with the energy guard counting, the change of
+    the buoyancy's potential that the move makes at the state is the water's work
+    (_level_work)."""
+    h = _level_at(t, lv_t, lv_z)
+    if watch and W[W_E_SET] != 0.0 and h != P[P_HW]:
+        W[W_E_WORK] += _level_work(q, P, I, W, P[P_HW], h)
+    P[P_HW] = h
 
 
 @njit(cache=True, **_FAST, error_model="numpy")
@@ -40,6 +51,8 @@ def _advance(t, q, v, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work,
     verlet = I[I_INTEGRATOR] == VERLET
     galpha = I[I_INTEGRATOR] == GALPHA
     watch = _energy_watched(P, I)
+    if not watch:
+        W[W_E_SET] = 0.0                           # counted afresh once watched again
     every = ENERGY_EVERY_GA if galpha else ENERGY_EVERY
     if verlet:                                     # a(t, q, v) for the first half kick
         _accel(t, q, v, ka, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work,
@@ -67,11 +80,17 @@ def _advance(t, q, v, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work,
                     return STATUS_YIELD, t, s, nsteps      # the caller calls again
             if watch and (W[W_E_SET] == 0.0 or W[W_E_STEPS] >= every):
                 W[W_E_STEPS] = 0.0
+                if W[W_E_SET] == 0.0:
+                    # counted from the state as the right-hand side sees it: the prescribed
+                    # rows of a top moved from outside (a new trajectory that starts elsewhere
+                    # moves it at once), its pull and power (ka: a(t) for Verlet's first kick)
+                    _accel(t, q, v, ka, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass,
+                           work, tension, react)
                 if _energy_gained(t, q, v, P, I, sch_t, sch_la, sch_alpha, W, react,
                                   tension):
                     return STATUS_DIVERGED, t, s, nsteps
             if table:
-                P[P_HW] = _level_at(t, lv_t, lv_z)
+                _move_level(t, q, P, I, W, lv_t, lv_z, watch)
             hn = _nominal_dt(t, P, I, W)
             if hn <= 0.0:
                 return STATUS_BODY_VANISHED, t, s, nsteps
@@ -109,7 +128,7 @@ def _advance(t, q, v, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work,
                 W[W_E_POWER] = pw
                 W[W_E_STEPS] += 1.0
         if table:
-            P[P_HW] = _level_at(t, lv_t, lv_z)
+            _move_level(t, q, P, I, W, lv_t, lv_z, watch)
         _accel(t, q, v, ka, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work,
                tension, react)
         if _unphysical(q, v, P, I, W, tension, limit) != GUARD_NONE:
