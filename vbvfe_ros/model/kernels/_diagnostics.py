@@ -12,7 +12,7 @@ from ._layout import (AXIAL_MEAN_LENGTH, BENDING_CURVATURE, BOTTOM_PAYLOAD, ENER
     W_LEN_A, W_LEN_B, W_PAY, W_TOP_V, _FAST, _G4W, _G4X)
 from ._inputs import _body_lengths
 from ._internal import _curvature_energy
-from ._media import _crossing_xi, _dshape4, _shape4, _submerged_interval
+from ._media import _crossing_xi, _dshape4, _height_above, _shape4, _submerged_interval
 
 __all__ = ['_sigma_star', '_diverged', '_unphysical', '_slack_first_seen', '_energy_watched',
            '_top_power', '_energy_gained', '_energy', '_buoyancy_potential',
@@ -156,12 +156,7 @@ def _element_buoyancy(q, k, l, h, cb):
     """cb l ∫_wet (h − z) dξ of element k at the water level h (cb = ρ_w A g): the wet part
     as the loads take it (the ends' sides of h; the crossing by _crossing_xi), 4-point Gauss
     (exact for the cubic z)."""
-    i0 = 2 * k
-    z = q.shape[1] - 1
-    e0 = q[i0, z] - h
-    e1 = l * q[i0 + 1, z]
-    e2 = q[i0 + 2, z] - h
-    e3 = l * q[i0 + 3, z]
+    e0, e1, e2, e3 = _height_above(q, k, l, h)
     if e0 < 0.0 and e2 < 0.0:
         return -cb * l * (0.5 * e0 + e1 / 12.0 + 0.5 * e2 - e3 / 12.0)
     if e0 >= 0.0 and e2 >= 0.0:

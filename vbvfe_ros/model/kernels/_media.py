@@ -12,7 +12,7 @@ from ._layout import (BOTTOM_PAYLOAD, BOTTOM_PINNED, CUR_ROW, FLUID_AIR, FLUID_W
 from ._mass import _factor
 
 __all__ = ['_shape4', '_dshape4', '_fluid_at', '_element_rates', '_drag_segment',
-           '_drag_segment_d', '_drag', '_submerged_interval', '_crossing_xi',
+           '_drag_segment_d', '_drag', '_height_above', '_submerged_interval', '_crossing_xi',
            '_buoyancy_segment', '_split_element_loads', '_medium_by_position', '_split_loads',
            '_split_mass', 'submerged_fraction', '_payload_forces']
 
@@ -171,15 +171,22 @@ def _drag(q, v, P, k0, k1, l, ld, joff, s0, rho, cdn, cdt, fluid, f):
             _drag_segment_d(q, v, P, k, l, ld, joff, s0, 0.0, 1.0, rho, cdn, cdt, fluid, f, 3)
 
 
+@njit(cache=True, **_FAST, error_model="numpy", inline="always")
+def _height_above(q, k, l, level):
+    """The element vector of element k's height above the level: (z_k − level, l z'_k,
+    z_k+1 − level, l z'_k+1)."""
+    i0 = 2 * k
+    z = q.shape[1] - 1
+    return q[i0, z] - level, l * q[i0 + 1, z], q[i0 + 2, z] - level, l * q[i0 + 3, z]
+
+
 @njit(cache=True, **_FAST, error_model="numpy")
 def _submerged_interval(q, k, l, level):
     """The part [a, b] ⊂ [0, 1] of element k below the water line (a = b: none), from the
     sign of z − level at its ends and a bisection of the cubic z(ξ) in between.  One crossing
     an element at most: an element dipping under the surface between two dry ends counts as
     dry."""
-    i0 = 2 * k
-    z = q.shape[1] - 1
-    e = (q[i0, z] - level, l * q[i0 + 1, z], q[i0 + 2, z] - level, l * q[i0 + 3, z])
+    e = _height_above(q, k, l, level)
     if e[0] < 0.0 and e[2] < 0.0:
         return 0.0, 1.0
     if e[0] >= 0.0 and e[2] >= 0.0:
@@ -204,12 +211,7 @@ def _crossing_xi(q, k, l, level):
     z(ξ) − level from the chord's root (4 iterations, kept in [0, 1]): a handful of
     operations where the bisection takes 52 steps, for the elements at the junction, which
     _medium_by_position looks at on every right-hand side."""
-    i0 = 2 * k
-    z = q.shape[1] - 1
-    e0 = q[i0, z] - level
-    e1 = l * q[i0 + 1, z]
-    e2 = q[i0 + 2, z] - level
-    e3 = l * q[i0 + 3, z]
+    e0, e1, e2, e3 = _height_above(q, k, l, level)
     if e0 < 0.0 and e2 < 0.0:
         return 0.0, 1.0
     if e0 >= 0.0 and e2 >= 0.0:
