@@ -544,6 +544,24 @@ def test_statics_refuses_a_floating_payload_with_the_reason(tmp_path, capsys):
     assert sim.status == "ok" and samples.tension.min() > 0.0
 
 
+def test_a_drone_that_starts_to_bob_and_drifts_gives_verlet_and_rk4_one_flight():
+    """The payload hanging at rest under a drone that starts to bob ±0.8 m at once (0.8 m/s
+    from rest: the line goes slack and taut again) and drifts sideways at 1 m/s from 0.5 s,
+    the default damping (ζ = 0.02) and drag: Verlet and RK4, each at its dt: auto, fly it
+    to the end with the payload within 1e-4 m of each other at every sample (measured
+    4.1e-5 m, in the slack phase; 1.1e-6 m at the end).  With the dashpot's limit at
+    h (c/L) gᵀM⁻¹g ≤ 1, Verlet diverged (strain 1.21 at t = 0.41 s)."""
+    rows = [[round(t, 3), 1.0 * min(max(t - 0.5, 0.0), 2.0), 0.0, 9.0 + 0.8 * math.sin(t)]
+            for t in np.arange(0.0, 10.0 + 1e-9, 0.05)]
+    tips = {}
+    for integrator in ("verlet", "rk4"):
+        sim, out = _run(_scene(rows, 10.0, integrator=integrator, ancf=True, rate=100))
+        assert sim.status == "ok", (integrator, sim.tether.failure)
+        assert out.tension.min() >= 0.0 and out.tension.min() == 0.0     # it went slack
+        tips[integrator] = out.positions[:, -1]
+    assert np.abs(tips["verlet"] - tips["rk4"]).max() < 1e-4
+
+
 @pytest.mark.parametrize("dt", ["auto", 1e-4])
 def test_a_heavy_payload_dropped_on_its_unstretched_line_stays_finite(dt):
     """50 kg released on the 1 mm line hanging straight and unstretched (an element at rest

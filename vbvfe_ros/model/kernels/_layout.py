@@ -225,8 +225,10 @@ M_BAND = 11            # mass[:, M_BAND:M_BAND + 4]: the split mass's lower band
 M_COLS = 15            # the columns of the mass structures
 # the line's dashpot is held to h (c/L) gᵀM⁻¹g ≤ DAMP_CFL (_damping_limit), found again
 # every DAMP_EVERY explicit steps (every 16 let a 50 kg payload dropped on its unstretched
-# line diverge within 64 steps at half the step limit; every 4 holds it)
-DAMP_CFL = 1.0
+# line diverge within 64 steps at half the step limit; every 4 holds it).  At 1.0 Verlet at
+# dt: auto (0.6 of the limit) diverged on a line bounced slack by a drone that starts to bob
+# (strain 1.21 at t = 0.41 s); at 0.5 it agrees with RK4 to 1e-6 m
+DAMP_CFL = 0.5
 DAMP_EVERY = 4
 # the fluid a drag is taken against (_fluid_at)
 FLUID_AIR, FLUID_WATER = 0, 1
