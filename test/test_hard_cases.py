@@ -549,9 +549,9 @@ def test_a_drone_that_starts_to_bob_and_drifts_gives_verlet_and_rk4_one_flight()
     from rest: the line goes slack and taut again) and drifts sideways at 1 m/s from 0.5 s,
     the default damping (ζ = 0.02) and drag: Verlet and RK4, each at its dt: auto, fly it
     to the end with the payload within 1 mm of each other at every sample (measured
-    4.1e-5 m and 1.2e-4 m in two runs, in the slack phase, whose snaps amplify the last
-    bits).  With the dashpot's limit at h (c/L) gᵀM⁻¹g ≤ 1, Verlet diverged (strain 1.21
-    at t = 0.41 s)."""
+    4.1e-5 m run alone and 1.2e-4 m in a clean clone's suite, both in the slack phase; why
+    the two runs differ is not known).  With the dashpot's limit at h (c/L) gᵀM⁻¹g ≤ 1,
+    Verlet diverged (strain 1.21 at t = 0.41 s)."""
     rows = [[round(t, 3), 1.0 * min(max(t - 0.5, 0.0), 2.0), 0.0, 9.0 + 0.8 * math.sin(t)]
             for t in np.arange(0.0, 10.0 + 1e-9, 0.05)]
     tips = {}
