@@ -363,11 +363,10 @@ class Tether:
             tab = np.asarray(level, dtype=float).reshape(-1, 2)
             self.lv_t, self.lv_z = tab[:, 0].copy(), tab[:, 1].copy()
         h = self.water_level_at(getattr(self, "t", 0.0))
-        if hasattr(self, "W") and self.W[K.W_E_SET] != 0.0 and h != self.P[K.P_HW]:
-            # the energy guard counts the level's move as the water's work (as _advance does)
-            self.W[K.W_E_WORK] += K._level_work(self.q, self.P, self.I, self.W,
-                                                self.P[K.P_HW], h)
-        self.P[K.P_HW] = h
+        if hasattr(self, "W"):             # the energy guard counts the move as the water's work
+            K._set_level(self.q, self.P, self.I, self.W, h)
+        else:
+            self.P[K.P_HW] = h
 
     def set_wind(self, wind):
         """The air's velocity from now on (a vector of `dimension` entries; None: still)."""

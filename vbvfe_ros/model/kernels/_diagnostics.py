@@ -16,7 +16,7 @@ from ._media import _crossing_xi, _dshape4, _height_above, _shape4, _submerged_i
 
 __all__ = ['_sigma_star', '_diverged', '_unphysical', '_slack_first_seen', '_energy_watched',
            '_top_power', '_energy_gained', '_energy', '_buoyancy_potential',
-           '_level_work']
+           '_level_work', '_set_level']
 
 
 @njit(cache=True, **_FAST, error_model="numpy")
@@ -217,6 +217,16 @@ def _level_work(q, P, I, W, h0, h1):
             du += _element_buoyancy(q, k, l, h1, cb) - _element_buoyancy(q, k, l, h0, cb)
     return du + cb * wet * (h1 - h0) + _payload_buoyancy(q, P, I, h1) - _payload_buoyancy(
         q, P, I, h0)
+
+
+@njit(cache=True, **_FAST, error_model="numpy")
+def _set_level(q, P, I, W, h):
+    """P[P_HW] <- the water level h; while the energy guard counts (W[W_E_SET] ≠ 0: it is
+    0 whenever the guard does not watch), the change of the buoyancy's potential the move
+    makes at the state is the water's work (_level_work)."""
+    if W[W_E_SET] != 0.0 and h != P[P_HW]:
+        W[W_E_WORK] += _level_work(q, P, I, W, P[P_HW], h)
+    P[P_HW] = h
 
 
 @njit(cache=True, **_FAST, error_model="numpy")

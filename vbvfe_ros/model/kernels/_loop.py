@@ -12,21 +12,10 @@ from ._internal import _damping_limit
 from ._rhs import _accel
 from ._explicit import (_nominal_dt, _rk4_step, _verlet_step)
 from ._galpha import (W_GA_ITERS, W_GA_STEPS, _ga_interval, _ga_start)
-from ._diagnostics import (_energy_gained, _energy_watched, _level_work, _sigma_star,
+from ._diagnostics import (_energy_gained, _energy_watched, _set_level, _sigma_star,
     _slack_first_seen, _top_power, _unphysical)
 
 __all__ = ['_advance']
-
-
-@njit(cache=True, **_FAST, error_model="numpy")
-def _move_level(t, q, P, I, W, lv_t, lv_z, watch):
-    """P[P_HW] <- the level of the table at t; with the energy guard counting, the change of
-    the buoyancy's potential that the move makes at the state is the water's work
-    (_level_work)."""
-    h = _level_at(t, lv_t, lv_z)
-    if watch and W[W_E_SET] != 0.0 and h != P[P_HW]:
-        W[W_E_WORK] += _level_work(q, P, I, W, P[P_HW], h)
-    P[P_HW] = h
 
 
 @njit(cache=True, **_FAST, error_model="numpy")
@@ -90,7 +79,7 @@ def _advance(t, q, v, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work,
                                   tension):
                     return STATUS_DIVERGED, t, s, nsteps
             if table:
-                _move_level(t, q, P, I, W, lv_t, lv_z, watch)
+                _set_level(q, P, I, W, _level_at(t, lv_t, lv_z))
             hn = _nominal_dt(t, P, I, W)
             if hn <= 0.0:
                 return STATUS_BODY_VANISHED, t, s, nsteps
@@ -128,7 +117,7 @@ def _advance(t, q, v, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work,
                 W[W_E_POWER] = pw
                 W[W_E_STEPS] += 1.0
         if table:
-            _move_level(t, q, P, I, W, lv_t, lv_z, watch)
+            _set_level(q, P, I, W, _level_at(t, lv_t, lv_z))
         _accel(t, q, v, ka, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work,
                tension, react)
         if _unphysical(q, v, P, I, W, tension, limit) != GUARD_NONE:
