@@ -163,6 +163,16 @@ def _in_current(current, top_velocity=None, dimension=3, duration=25.0, line_dra
     """A 1 kg payload (0.2 l, drag area 0.01 m²) on 2 m of line, all under water, the line's
     own drag × line_drag (C_dn 1.2, C_dt 0.008: off by default), its axial mode damped
     (ζ = 0.05); the current (m/s, model coordinates) or the top moving at top_velocity."""
+    t = _current_tether(current, top_velocity, dimension, duration, line_drag)
+    s = t.run(duration, 10)
+    assert t.status == "ok", t.failure
+    return s
+
+
+def _current_tether(current, top_velocity=None, dimension=3, duration=25.0, line_drag=0.0,
+                    integrator="rk4"):
+    """The tether of _in_current, at rest hanging straight down, not yet run: at 0.8 × the
+    explicit integrator's stability limit, or at 2 ms with generalized-α."""
     nd = dimension
     if top_velocity is None:
         top = (0.0,) * nd
@@ -175,12 +185,13 @@ def _in_current(current, top_velocity=None, dimension=3, duration=25.0, line_dra
                      payload_mass=1.0, payload_volume=2e-4, payload_drag_area=0.01,
                      payload_drag_coefficient=1.0, water_level=1.0,
                      water_drag_normal=1.2 * line_drag, water_drag_tangential=0.008 * line_drag,
-                     current=current, top=top,
+                     current=current, top=top, integrator=integrator,
                      damping=axial_damping(0.05, EA, 2.0, LINE["density"] * AREA, 1.0), **LINE)
-    t = _at_stable_step(p, lambda t: _straight(t, 0.0))
-    s = t.run(duration, 10)
-    assert t.status == "ok", t.failure
-    return s
+    if integrator == "generalized-alpha":            # implicit: a step of the motion's scale
+        t = Tether(dataclasses.replace(p, dt=2e-3))
+        _straight(t, 0.0)
+        return t
+    return _at_stable_step(p, lambda t: _straight(t, 0.0))
 
 
 def test_a_payload_in_a_uniform_current_leans_as_drag_over_net_weight():
@@ -196,6 +207,34 @@ def test_a_payload_in_a_uniform_current_leans_as_drag_over_net_weight():
     tan = np.hypot(slope[:, 0], slope[:, 1]) / -slope[:, 2]
     assert np.abs(tan / (drag / net) - 1.0).max() < 5e-3
     assert np.all(slope[:, 1] > 0.0) and np.abs(slope[:, 0]).max() < 1e-9   # downstream: +y
+
+
+@pytest.mark.parametrize("integrator", ["rk4", "verlet", "generalized-alpha"])
+@pytest.mark.parametrize("line_drag", [0.0, 1.0])
+def test_the_energy_guard_counts_the_work_a_current_does_through_the_drag(line_drag,
+                                                                          integrator):
+    """The energy guard watches in a current and counts the work the water's own motion does
+    through the drag (Σ f · u): held at rest in a current U across the plane, the line and
+    payload dissipate what the current puts in, and the work counted grows at U × the pull
+    on the top along the flow (the drag on all of it: the force balance of the steady
+    state), with the line's drag off at ½ ρ C_d A U³ of the payload (the closed form);
+    within 1e-3 over 10 s after 15 s of settling (measured: U × the pull to 8e-5, 2e-8 with
+    the line's drag on; the closed form to 5e-7).  Without that count the guard
+    had to look away from every scene with a current or a wind."""
+    from vbvfe_ros.model import _kernels as K
+    u = 0.5
+    t = _current_tether((0.0, u, 0.0), line_drag=line_drag, integrator=integrator)
+    t.run(15.0, 10)
+    w0, t0 = t.W[K.W_E_WORK], t.t
+    s = t.run(10.0, 10)
+    assert t.status == "ok", t.failure
+    assert t.W[K.W_E_SET] == 1.0 and t.W[K.W_E_T0] == 0.0       # watched, counted from t = 0
+    rate = (t.W[K.W_E_WORK] - w0) / (t.t - t0)
+    pull = u * s.top_force[:, 1].mean()
+    assert abs(rate / pull - 1.0) < 1e-3, (rate, pull)
+    if line_drag == 0.0:
+        closed = 0.5 * 1025.0 * 1.0 * 0.01 * u ** 3
+        assert abs(rate / closed - 1.0) < 1e-3, (rate, closed)
 
 
 def test_the_static_equilibrium_in_a_current_is_the_closed_form_and_the_steady_tow():

@@ -484,6 +484,31 @@ def test_in_water_energy_gained_without_work_stops_the_run_saying_so(integrator)
         assert (out.tension / (LINE["youngs_modulus"] * AREA)).max() < 0.02
 
 
+@pytest.mark.parametrize("integrator", ["rk4", "generalized-alpha"])
+def test_under_a_wind_or_a_current_energy_gained_without_work_stops_the_run_saying_so(
+        integrator):
+    """The payload's drag turned around (it pushes along its velocity relative to the fluid)
+    in a 3 m/s wind (air of 1.225 kg/m³, the line's own drag on) and in a 0.5 m/s current:
+    the run stops with status diverged and the energy guard's message, its strain far from
+    what the other guards watch.  The guard counts the work the wind and the current do
+    through the drag (f · u) and watches such scenes; before, it looked away from them and
+    both runs went on, status ok."""
+    wind = _flight(integrator, {"drag_area": 0.05, "drag_coefficient": 1.0})
+    wind.tether.P[K.P_AIR_RHO] = 1.225
+    wind.tether.P[K.P_ACDN] = 1.2
+    wind.tether.set_wind([3.0, 0.0])
+    current = _wet_flight(integrator, "vb-vfe", False, payload_drag=5e-5)
+    current.tether.set_current([0.5, 0.0])
+    for name, sim in (("wind", wind), ("current", current)):
+        sim.tether.P[K.P_PCD] *= -1.0
+        out = sim.advance(np.arange(1, 1001) / 100)
+        assert sim.status == "diverged", (name, sim.status)
+        assert sim.tether.failure.startswith("energy gained without work at the top"), \
+            (name, sim.tether.failure)
+        assert len(out.t) < 1000 and np.isfinite(out.positions).all()
+        assert (out.tension / (LINE["youngs_modulus"] * AREA)).max() < 0.02, name
+
+
 SCENARIOS = sorted(p.name for p in (Path(__file__).parent.parent / "config" / "scenarios")
                    .glob("*.yaml"))
 

@@ -5,17 +5,17 @@ from numba import njit
 
 from ._layout import (AXIAL_MEAN_LENGTH, BENDING_CURVATURE, BOTTOM_PAYLOAD, ENERGY_GAIN_MAX,
     GUARD_ENERGY, GUARD_FINITE, GUARD_NONE, GUARD_SPEED, GUARD_STRAIN, I_AXIAL, I_BENDING,
-    I_BOTTOM, I_NA, I_NB, I_SLACK, I_VFE, I_WATER, P_DIAM, P_EA, P_EI, P_G, P_L, P_LA0, P_MP,
-    P_CUR, P_CUR_N, P_HW, P_PVOL, P_RHOA, P_RHOA_B, P_RHOW, P_SLACK_SEEN, P_SPEED_MAX,
-    P_STRAIN_MAX, P_WIND, VFE_ALE, WATER_NONE, WATER_SPLIT, W_ALPHA, W_E_MAX, W_E_OUT,
-    W_E_POWER, W_E_REF, W_E_SET, W_E_T0, W_E_WORK, W_GUARD, W_LA, W_LB, W_LDA, W_LDB, W_LEN,
-    W_LEN_A, W_LEN_B, W_PAY, W_TOP_V, _FAST, _G4W, _G4X)
+    I_BOTTOM, I_NA, I_NB, I_SLACK, I_VFE, I_WATER, P_DIAM, P_EA, P_EI, P_G, P_HW, P_L, P_LA0,
+    P_MP, P_PVOL, P_RHOA, P_RHOA_B, P_RHOW, P_SLACK_SEEN, P_SPEED_MAX, P_STRAIN_MAX, VFE_ALE,
+    WATER_NONE, WATER_SPLIT, W_ALPHA, W_E_MAX, W_E_OUT, W_E_POWER, W_E_REF, W_E_SET, W_E_T0,
+    W_E_WORK, W_FLUID, W_GUARD, W_LA, W_LB, W_LDA, W_LDB, W_LEN, W_LEN_A, W_LEN_B, W_PAY,
+    W_TOP_V, _FAST, _G4W, _G4X)
 from ._inputs import _body_lengths
 from ._internal import _curvature_energy
 from ._media import _crossing_xi, _dshape4, _height_above, _shape4, _submerged_interval
 
 __all__ = ['_sigma_star', '_diverged', '_unphysical', '_slack_first_seen', '_energy_watched',
-           '_top_power', '_energy_gained', '_energy', '_buoyancy_potential',
+           '_top_power', '_input_power', '_energy_gained', '_energy', '_buoyancy_potential',
            '_level_work', '_set_level']
 
 
@@ -114,25 +114,12 @@ def _slack_first_seen(P, I, tension, ne):
 @njit(cache=True, **_FAST, error_model="numpy")
 def _energy_watched(P, I):
     """Whether the energy guard watches this line: with the mean-length axial force (the
-    chord of Eq. (17) as printed has no energy of its own), one body or the ALE form of the
-    VFE terms (the paper's Eq. (16) does not keep the material's energy), and the air and the
-    water at rest (no wind, no current: then drag only takes energy out; a current that pushes
-    the line does work the guard does not count).  In water the line's energy holds the
-    potential of the buoyancy by position (_buoyancy_potential) and the level's moves are
-    counted as work (_advance)."""
-    if I[I_AXIAL] != AXIAL_MEAN_LENGTH or (I[I_NB] > 0 and I[I_VFE] != VFE_ALE):
-        return False
-    for c in range(3):
-        if P[P_WIND + c] != 0.0:
-            return False
-    if I[I_WATER] == WATER_NONE:
-        return True
-    if P[P_CUR_N] != 0.0:
-        return False
-    for c in range(3):
-        if P[P_CUR + c] != 0.0:
-            return False
-    return True
+    chord of Eq. (17) as printed has no energy of its own), and one body or the ALE form of
+    the VFE terms (the paper's Eq. (16) does not keep the material's energy).  In water the
+    line's energy holds the potential of the buoyancy by position (_buoyancy_potential) and
+    the level's moves are counted as work (_set_level); a wind or a current works through
+    the drag (_input_power)."""
+    return not (I[I_AXIAL] != AXIAL_MEAN_LENGTH or (I[I_NB] > 0 and I[I_VFE] != VFE_ALE))
 
 
 @njit(cache=True, **_FAST, error_model="numpy")
@@ -261,12 +248,21 @@ def _top_power(q, P, react, tension, W, nd):
 
 
 @njit(cache=True, **_FAST, error_model="numpy")
+def _input_power(q, P, react, tension, W, nd):
+    """The power put into the line from outside, of the last right-hand side: the top's
+    (_top_power) and the wind's and the current's through the drag (W[W_FLUID]: f · u; the
+    drag's f · (ṙ − u) only takes energy out, so the guard may leave it uncounted)."""
+    return _top_power(q, P, react, tension, W, nd) + W[W_FLUID]
+
+
+@njit(cache=True, **_FAST, error_model="numpy")
 def _energy_gained(t, q, v, P, I, sch_t, sch_la, sch_alpha, W, react, tension):
     """The energy guard: True (and the guard's slots set) when the line's energy has grown
-    by more than ENERGY_GAIN_MAX × (its scale + |work at the top|) beyond the work done at the
-    top since W[W_E_T0]; with W[W_E_SET] = 0 it starts counting from the state now.  The
-    scale: the weight of line and payload × L, and the largest kinetic, strain and bending
-    energy seen since then (W[W_E_MAX])."""
+    by more than ENERGY_GAIN_MAX × (its scale + |work put in|) beyond the work put in (at the
+    top, by the level, by the wind and the current: _input_power) since W[W_E_T0]; with
+    W[W_E_SET] = 0 it starts counting from the state now.  The scale: the weight of line and
+    payload × L, and the largest kinetic, strain and bending energy seen since then
+    (W[W_E_MAX])."""
     _energy(t, q, v, P, I, sch_t, sch_la, sch_alpha, W, W[W_E_OUT:W_E_OUT + 4])
     enp = W[W_E_OUT] + W[W_E_OUT + 1] + W[W_E_OUT + 2]      # kinetic, strain, bending
     e = enp + W[W_E_OUT + 3]
@@ -274,7 +270,7 @@ def _energy_gained(t, q, v, P, I, sch_t, sch_la, sch_alpha, W, react, tension):
         W[W_E_MAX] = enp
         W[W_E_REF] = e
         W[W_E_WORK] = 0.0
-        W[W_E_POWER] = _top_power(q, P, react, tension, W, q.shape[1])
+        W[W_E_POWER] = _input_power(q, P, react, tension, W, q.shape[1])
         W[W_E_T0] = t
         W[W_E_SET] = 1.0
         return False

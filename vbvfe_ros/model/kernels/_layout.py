@@ -19,10 +19,10 @@ __all__ = ['_without_refcounts', '_FAST', 'P_EA', 'P_EI', 'P_RHOA', 'P_G', 'P_L'
            'VFE_PAPER', 'VFE_ALE', 'STATUS_OK', 'STATUS_DIVERGED', 'STATUS_BODY_VANISHED',
            'STATUS_NEWTON', 'STATUS_YIELD', 'W_GUARD', 'GUARD_NONE', 'GUARD_FINITE',
            'GUARD_STRAIN', 'GUARD_SPEED', 'GUARD_ENERGY', 'W_E_REF', 'W_E_WORK', 'W_E_MAX',
-           'W_E_POWER', 'W_E_SET', 'W_E_STEPS', 'W_E_T0', 'W_E_OUT', 'ENERGY_EVERY',
-           'ENERGY_EVERY_GA', 'ENERGY_GAIN_MAX', 'W_STEP', 'W_DAMP', 'W_LA', 'W_LB', 'W_LDA',
-           'W_LDB', 'W_LEN_A', 'W_LEN_B', 'W_ALPHA', 'W_LEN', 'W_PAY', 'W_PAYA', 'W_LDDA',
-           'W_LDDB', 'W_TOP_ROW', 'TOP_V', 'TOP_A', 'W_TOP_R',
+           'W_E_POWER', 'W_E_SET', 'W_E_STEPS', 'W_E_T0', 'W_E_OUT', 'W_FLUID',
+           'ENERGY_EVERY', 'ENERGY_EVERY_GA', 'ENERGY_GAIN_MAX', 'W_STEP', 'W_DAMP', 'W_LA',
+           'W_LB', 'W_LDA', 'W_LDB', 'W_LEN_A', 'W_LEN_B', 'W_ALPHA', 'W_LEN', 'W_PAY',
+           'W_PAYA', 'W_LDDA', 'W_LDDB', 'W_TOP_ROW', 'TOP_V', 'TOP_A', 'W_TOP_R',
            'W_TOP_V', 'W_TOP_A', 'W_JA', 'W_JB', 'W_XJ', 'NW', 'ROW_Q', 'ROW_X', 'ROW_Z',
            'ROW_XS', 'ROW_ZS', 'ROW_EL', 'ROW_R0X', 'ROW_R0Z', 'ROW_R1X', 'ROW_R1Z', 'ROW_R3X',
            'ROW_R3Z', 'ROW_R2Z', 'ROW_S', 'ROW_V', 'ROW_VX', 'ROW_VZ', 'ROW_VXS', 'ROW_VZS',
@@ -134,9 +134,9 @@ GUARD_NONE, GUARD_FINITE, GUARD_STRAIN, GUARD_SPEED = 0, 1, 2, 3
 # the energy guard (_energy_gained): energy gained without work at the top (GUARD_ENERGY;
 # W[W_GUARD + 1] the time it is counted from, W[W_GUARD + 2] the energy gained).  The line's
 # energy (_energy: in water with the added mass and the buoyancy's potential by position) and
-# the work at the top and of the level (_move_level) are all there is: drag and the material
-# damping only take energy out.  Not under a wind or a current, whose work it does not count
-# (_energy_watched).
+# the work at the top, of the level (_set_level) and of the fluids' own motion through the
+# drag (W_FLUID) are all there is: the rest of the drag and the material damping only take
+# energy out.
 GUARD_ENERGY = 4
 # W slots: the energy the gain is counted from, the work done at the top since, the largest
 # kinetic + strain + bending energy seen since, the power at the top at the last step, 1.0
@@ -145,6 +145,9 @@ GUARD_ENERGY = 4
 W_E_REF, W_E_WORK, W_E_MAX, W_E_POWER, W_E_SET, W_E_STEPS, W_E_T0 = range(9, 16)
 # W[W_E_OUT:W_E_OUT + 4]: _energy's output
 W_E_OUT = 20
+# W slot: the power the wind and the current put into the line through the drag, of the last
+# right-hand side (Σ f · u over the drag's quadrature, _element_forces; 0 in fluids at rest)
+W_FLUID = 41
 # the guard looks every ENERGY_EVERY explicit steps (_energy costs ~10 axial passes: every 256
 # it was 2–6 % of a Verlet step at N = 40, every 1024 it is within the noise) or
 # ENERGY_EVERY_GA generalized-α steps, and trips at a gain above ENERGY_GAIN_MAX × (the

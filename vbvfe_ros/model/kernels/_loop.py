@@ -13,7 +13,7 @@ from ._rhs import _accel
 from ._explicit import (_nominal_dt, _rk4_step, _verlet_step)
 from ._galpha import (W_GA_ITERS, W_GA_STEPS, _ga_interval, _ga_start)
 from ._diagnostics import (_energy_gained, _energy_watched, _set_level, _sigma_star,
-    _slack_first_seen, _top_power, _unphysical)
+    _input_power, _slack_first_seen, _unphysical)
 
 __all__ = ['_advance']
 
@@ -111,8 +111,8 @@ def _advance(t, q, v, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work,
                           work, tension, react, wq, wv, ka, sq, sa)
             t = ts if h == rem else t + h
             nsteps += 1
-            if watch:                              # the work at the top: trapezoids
-                pw = _top_power(q, P, react, tension, W, nd)
+            if watch:                              # the work put in: trapezoids
+                pw = _input_power(q, P, react, tension, W, nd)
                 W[W_E_WORK] += 0.5 * h * (W[W_E_POWER] + pw)
                 W[W_E_POWER] = pw
                 W[W_E_STEPS] += 1.0

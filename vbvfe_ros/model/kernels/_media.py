@@ -65,11 +65,11 @@ def _element_rates(q, v, i0, l, ld, c):
 
 @njit(cache=True, **_FAST, error_model="numpy")
 def _drag_segment(q, v, P, k, l, ld, joff, s0, xa, xb, rho, cdn, cdt, fluid, f):
-    """_drag_segment_d for the dimension of q."""
+    """_drag_segment_d for the dimension of q (its return: the fluid's power)."""
     if q.shape[1] == 2:
-        _drag_segment_d(q, v, P, k, l, ld, joff, s0, xa, xb, rho, cdn, cdt, fluid, f, 2)
-    else:
-        _drag_segment_d(q, v, P, k, l, ld, joff, s0, xa, xb, rho, cdn, cdt, fluid, f, 3)
+        return _drag_segment_d(q, v, P, k, l, ld, joff, s0, xa, xb, rho, cdn, cdt, fluid, f,
+                               2)
+    return _drag_segment_d(q, v, P, k, l, ld, joff, s0, xa, xb, rho, cdn, cdt, fluid, f, 3)
 
 
 @njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
@@ -85,8 +85,11 @@ def _drag_segment_d(q, v, P, k, l, ld, joff, s0, xa, xb, rho, cdn, cdt, fluid, f
     2.5 % of a hovering pull, under 0.5 m waves).  Every direction of q: the columns a, b, c
     are (x, z, −) in the planar model and (x, y, z) in the spatial one (the missing one
     zero); the fluid's velocity at the height of each Gauss point with a depth table, else
-    once.  d (the dimension of q) is a literal: the planar model computes nothing of the
-    third direction (zeros carried through cost it 35 % of the drag)."""
+    once.  Returns ∫ f · u dx, the power the fluid's own motion puts in through the drag (the
+    rest of the drag's power, f · (ṙ − u) ≤ 0, is what it takes out: the energy guard counts
+    the one as work and may leave the other out).  d (the dimension of q) is a literal: the
+    planar model computes nothing of the third direction (zeros carried through cost it 35 %
+    of the drag)."""
     d = literally(d)
     nd = d
     three = d == 3
@@ -104,6 +107,8 @@ def _drag_segment_d(q, v, P, k, l, ld, joff, s0, xa, xb, rho, cdn, cdt, fluid, f
     uc = P[base + 2] if three else 0.0
     zc = 2 if three else 1                       # the vertical's column (depth table)
     span = xb - xa
+    power = 0.0
+    still = not table and ua == 0.0 and ub == 0.0 and uc == 0.0      # no power to count
     for gp in range(3):
         x = xa + span * _GX[gp]
         s = _shape4(x)
@@ -152,23 +157,31 @@ def _drag_segment_d(q, v, P, k, l, ld, joff, s0, xa, xb, rho, cdn, cdt, fluid, f
         fb = -cv * nb - tt * tb
         fc = -cv * nc - tt * tc
         wl = _GW[gp] * span * l
+        if not still:
+            power += wl * (fa * ua + fb * ub + (fc * uc if three else 0.0))
         for r in range(4):
             sa = wl * s[r] * (l if (r & 1) else 1.0)          # Tᵀ: slope rows × l
             f[i0 + r, 0] += sa * fa
             f[i0 + r, 1] += sa * fb
             if three:
                 f[i0 + r, 2] += sa * fc
+    return power
 
 
 @njit(cache=True, **_FAST, error_model="numpy")
 def _drag(q, v, P, k0, k1, l, ld, joff, s0, rho, cdn, cdt, fluid, f):
-    """Drag on the whole of the elements [k0, k1) (see _drag_segment)."""
+    """Drag on the whole of the elements [k0, k1) (see _drag_segment); returns the fluid's
+    power."""
+    power = 0.0
     if q.shape[1] == 2:
         for k in range(k0, k1):
-            _drag_segment_d(q, v, P, k, l, ld, joff, s0, 0.0, 1.0, rho, cdn, cdt, fluid, f, 2)
+            power += _drag_segment_d(q, v, P, k, l, ld, joff, s0, 0.0, 1.0, rho, cdn, cdt,
+                                     fluid, f, 2)
     else:
         for k in range(k0, k1):
-            _drag_segment_d(q, v, P, k, l, ld, joff, s0, 0.0, 1.0, rho, cdn, cdt, fluid, f, 3)
+            power += _drag_segment_d(q, v, P, k, l, ld, joff, s0, 0.0, 1.0, rho, cdn, cdt,
+                                     fluid, f, 3)
+    return power
 
 
 @njit(cache=True, **_FAST, error_model="numpy", inline="always")
@@ -248,19 +261,22 @@ def _buoyancy_segment(q, k, l, xa, xb, c, f):
 @njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
 def _split_element_loads(q, v, P, k, l, ld, joff, s0, a, b, f):
     """The loads of element k split at the water line (DESIGN §2.5): buoyancy and water drag
-    on its wet part [a, b], air drag on the rest."""
+    on its wet part [a, b], air drag on the rest; returns the fluids' power
+    (_drag_segment_d)."""
+    power = 0.0
     if b > a:
         _buoyancy_segment(q, k, l, a, b, P[P_RHOW] * np.pi * P[P_DIAM] ** 2 / 4.0 * P[P_G] * l,
                           f)
-        _drag_segment(q, v, P, k, l, ld, joff, s0, a, b, P[P_RHOW], P[P_WCDN], P[P_WCDT],
-                      FLUID_WATER, f)
+        power += _drag_segment(q, v, P, k, l, ld, joff, s0, a, b, P[P_RHOW], P[P_WCDN],
+                               P[P_WCDT], FLUID_WATER, f)
     if P[P_AIR_RHO] > 0.0:
         if a > 0.0:
-            _drag_segment(q, v, P, k, l, ld, joff, s0, 0.0, a, P[P_AIR_RHO], P[P_ACDN],
-                          P[P_ACDT], FLUID_AIR, f)
+            power += _drag_segment(q, v, P, k, l, ld, joff, s0, 0.0, a, P[P_AIR_RHO],
+                                   P[P_ACDN], P[P_ACDT], FLUID_AIR, f)
         if b < 1.0:
-            _drag_segment(q, v, P, k, l, ld, joff, s0, max(a, b), 1.0, P[P_AIR_RHO],
-                          P[P_ACDN], P[P_ACDT], FLUID_AIR, f)
+            power += _drag_segment(q, v, P, k, l, ld, joff, s0, max(a, b), 1.0, P[P_AIR_RHO],
+                                   P[P_ACDN], P[P_ACDT], FLUID_AIR, f)
+    return power
 
 
 @njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
@@ -272,11 +288,13 @@ def _medium_by_position(q, v, P, I, lens, f):
     body's (taken off again by the same quadrature, so the two agree to round-off).  Walks
     from the junction outwards and stops at the first element wholly in its body's own
     medium, so on the line it looks at one element a body.  The added mass stays with body
-    B (its mass matrix is constant: that is the method)."""
+    B (its mass matrix is constant: that is the method).  Returns the change it makes to the
+    fluids' power (_drag_segment_d)."""
     na = I[I_NA]
     ne = na + I[I_NB]
     h = P[P_HW]
     rair = P[P_AIR_RHO]
+    power = 0.0
     for k in range(na, ne):                     # body B, down from the junction
         l = lens[W_LB]
         a, b = _crossing_xi(q, k, l, h)
@@ -285,9 +303,9 @@ def _medium_by_position(q, v, P, I, lens, f):
         # off: the buoyancy folded into its weight and the water drag of _drag
         _buoyancy_segment(q, k, l, 0.0, 1.0, -P[P_RHOW] * np.pi * P[P_DIAM] ** 2 / 4.0
                           * P[P_G] * l, f)
-        _drag_segment(q, v, P, k, l, lens[W_LDB], -ne, 0.0, 0.0, 1.0, -P[P_RHOW],
-                      P[P_WCDN], P[P_WCDT], FLUID_WATER, f)
-        _split_element_loads(q, v, P, k, l, lens[W_LDB], -ne, 0.0, a, b, f)
+        power += _drag_segment(q, v, P, k, l, lens[W_LDB], -ne, 0.0, 0.0, 1.0, -P[P_RHOW],
+                               P[P_WCDN], P[P_WCDT], FLUID_WATER, f)
+        power += _split_element_loads(q, v, P, k, l, lens[W_LDB], -ne, 0.0, a, b, f)
     for kk in range(na):                        # body A, up from the junction
         k = na - 1 - kk
         l = lens[W_LA]
@@ -295,9 +313,10 @@ def _medium_by_position(q, v, P, I, lens, f):
         if b <= a:
             break
         if rair > 0.0:                          # off: the air drag of _drag
-            _drag_segment(q, v, P, k, l, lens[W_LDA], 0, -lens[W_PAY], 0.0, 1.0, -rair,
-                          P[P_ACDN], P[P_ACDT], FLUID_AIR, f)
-        _split_element_loads(q, v, P, k, l, lens[W_LDA], 0, -lens[W_PAY], a, b, f)
+            power += _drag_segment(q, v, P, k, l, lens[W_LDA], 0, -lens[W_PAY], 0.0, 1.0,
+                                   -rair, P[P_ACDN], P[P_ACDT], FLUID_AIR, f)
+        power += _split_element_loads(q, v, P, k, l, lens[W_LDA], 0, -lens[W_PAY], a, b, f)
+    return power
 
 
 @njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
@@ -305,16 +324,18 @@ def _split_loads(q, v, P, I, lens, f, w):
     """Conventional reference (one body, fixed mesh; DESIGN §2.5): buoyancy and water drag on
     the part of each element below the water line, air drag on the rest, by quadrature split
     at the crossing.  The parts go to w[ROW_WET_FROM, k], w[ROW_WET_TO, k] for the added mass of
-    _split_mass."""
+    _split_mass.  Returns the fluids' power (_drag_segment_d)."""
     ne = I[I_NA]
     l = lens[W_LA]
     h = P[P_HW]
     rw = row_wet(q.shape[1])
+    power = 0.0
     for k in range(ne):
         a, b = _submerged_interval(q, k, l, h)
         w[rw, k] = a
         w[rw + 1, k] = b
-        _split_element_loads(q, v, P, k, l, lens[W_LDA], 0, -lens[W_PAY], a, b, f)
+        power += _split_element_loads(q, v, P, k, l, lens[W_LDA], 0, -lens[W_PAY], a, b, f)
+    return power
 
 
 @njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
@@ -386,7 +407,8 @@ def submerged_fraction(depth, size):
 def _payload_forces(q, v, P, I, f):
     """Buoyancy ρ_w V g φ and drag −½ ρ C_d A |v| v on the payload at the bottom node, with
     φ the submerged fraction (smooth over the payload's size, a sphere of volume V) and
-    ρ = φ ρ_w + (1 − φ) ρ_air."""
+    ρ = φ ρ_w + (1 − φ) ρ_air.  Returns the fluids' power through the drag, F · u
+    (_drag_segment_d)."""
     ib = 2 * (I[I_NA] + I[I_NB])
     nd = q.shape[1]
     z = nd - 1
@@ -403,16 +425,21 @@ def _payload_forces(q, v, P, I, f):
         # weighted by their densities' shares of ρ (what the two parts of the drag add to)
         wr = phi * P[P_RHOW] / rho if rho > 0.0 else 0.0
         zp = q[ib, z]
-        u0 = v[ib, 0] - (wr * _fluid_at(P, FLUID_WATER, zp, 0, nd)
-                         + (1.0 - wr) * _fluid_at(P, FLUID_AIR, zp, 0, nd))
-        u1 = v[ib, 1] - (wr * _fluid_at(P, FLUID_WATER, zp, 1, nd)
-                         + (1.0 - wr) * _fluid_at(P, FLUID_AIR, zp, 1, nd))
-        u2 = 0.0
+        w0 = wr * _fluid_at(P, FLUID_WATER, zp, 0, nd) + (1.0 - wr) * _fluid_at(
+            P, FLUID_AIR, zp, 0, nd)
+        w1 = wr * _fluid_at(P, FLUID_WATER, zp, 1, nd) + (1.0 - wr) * _fluid_at(
+            P, FLUID_AIR, zp, 1, nd)
+        w2 = 0.0
         if nd == 3:
-            u2 = v[ib, 2] - (wr * _fluid_at(P, FLUID_WATER, zp, 2, nd)
-                             + (1.0 - wr) * _fluid_at(P, FLUID_AIR, zp, 2, nd))
+            w2 = wr * _fluid_at(P, FLUID_WATER, zp, 2, nd) + (1.0 - wr) * _fluid_at(
+                P, FLUID_AIR, zp, 2, nd)
+        u0 = v[ib, 0] - w0
+        u1 = v[ib, 1] - w1
+        u2 = v[ib, 2] - w2 if nd == 3 else 0.0
         cs = c * np.sqrt(u0 * u0 + u1 * u1 + u2 * u2)
         f[ib, 0] -= cs * u0
         f[ib, 1] -= cs * u1
         if nd == 3:
             f[ib, 2] -= cs * u2
+        return -cs * (u0 * w0 + u1 * w1 + u2 * w2)
+    return 0.0
