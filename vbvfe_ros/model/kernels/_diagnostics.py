@@ -112,14 +112,14 @@ def _slack_first_seen(P, I, tension, ne):
 
 
 @njit(cache=True, **_FAST, error_model="numpy")
-def _energy_watched(P, I):
+def _energy_watched(I):
     """Whether the energy guard watches this line: with the mean-length axial force (the
     chord of Eq. (17) as printed has no energy of its own), and one body or the ALE form of
     the VFE terms (the paper's Eq. (16) does not keep the material's energy).  In water the
     line's energy holds the potential of the buoyancy by position (_buoyancy_potential) and
     the level's moves are counted as work (_set_level); a wind or a current works through
     the drag (_input_power)."""
-    return not (I[I_AXIAL] != AXIAL_MEAN_LENGTH or (I[I_NB] > 0 and I[I_VFE] != VFE_ALE))
+    return I[I_AXIAL] == AXIAL_MEAN_LENGTH and (I[I_NB] == 0 or I[I_VFE] == VFE_ALE)
 
 
 @njit(cache=True, **_FAST, error_model="numpy")

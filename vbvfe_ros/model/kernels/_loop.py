@@ -39,7 +39,7 @@ def _advance(t, q, v, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work,
     h = 0.0
     verlet = I[I_INTEGRATOR] == VERLET
     galpha = I[I_INTEGRATOR] == GALPHA
-    watch = _energy_watched(P, I)
+    watch = _energy_watched(I)
     if not watch:
         W[W_E_SET] = 0.0                           # counted afresh once watched again
     every = ENERGY_EVERY_GA if galpha else ENERGY_EVERY
