@@ -170,9 +170,10 @@ def _in_current(current, top_velocity=None, dimension=3, duration=25.0, line_dra
 
 
 def _current_tether(current, top_velocity=None, dimension=3, duration=25.0, line_drag=0.0,
-                    integrator="rk4"):
-    """The tether of _in_current, at rest hanging straight down, not yet run: at 0.8 × the
-    explicit integrator's stability limit, or at 2 ms with generalized-α."""
+                    integrator="rk4", zeta=0.05):
+    """The tether of _in_current (its axial damping ratio zeta), at rest hanging straight
+    down, not yet run: at 0.8 × the explicit integrator's stability limit, or at 2 ms with
+    generalized-α."""
     nd = dimension
     if top_velocity is None:
         top = (0.0,) * nd
@@ -186,7 +187,7 @@ def _current_tether(current, top_velocity=None, dimension=3, duration=25.0, line
                      payload_drag_coefficient=1.0, water_level=1.0,
                      water_drag_normal=1.2 * line_drag, water_drag_tangential=0.008 * line_drag,
                      current=current, top=top, integrator=integrator,
-                     damping=axial_damping(0.05, EA, 2.0, LINE["density"] * AREA, 1.0), **LINE)
+                     damping=axial_damping(zeta, EA, 2.0, LINE["density"] * AREA, 1.0), **LINE)
     if integrator == "generalized-alpha":            # implicit: a step of the motion's scale
         t = Tether(dataclasses.replace(p, dt=2e-3))
         _straight(t, 0.0)
@@ -211,30 +212,29 @@ def test_a_payload_in_a_uniform_current_leans_as_drag_over_net_weight():
 
 @pytest.mark.parametrize("integrator", ["rk4", "verlet", "generalized-alpha"])
 @pytest.mark.parametrize("line_drag", [0.0, 1.0])
-def test_the_energy_guard_counts_the_work_a_current_does_through_the_drag(line_drag,
+def test_in_a_current_the_line_s_energy_changes_by_the_work_the_drag_does(line_drag,
                                                                           integrator):
-    """The energy guard watches in a current and counts the work the water's own motion does
-    through the drag (Σ f · u): held at rest in a current U across the plane, the line and
-    payload dissipate what the current puts in, and the work counted grows at U × the pull
-    on the top along the flow (the drag on all of it: the force balance of the steady
-    state), with the line's drag off at ½ ρ C_d A U³ of the payload (the closed form);
-    within 1e-3 over 10 s after 15 s of settling (measured: U × the pull to 8e-5, 2e-8 with
-    the line's drag on; the closed form to 5e-7).  Without that count the guard
-    had to look away from every scene with a current or a wind."""
+    """The energy guard watches in a current and counts the drag's work: the water's input
+    f · u and the drag's losses f · (ṙ − u).  The line and payload start at rest hanging
+    straight down in 0.5 m/s across the plane, without material damping: the current drags
+    them out to their steady lean (their energy rises by 0.17–0.22 J) while it puts ½ ρ C_d
+    A U³ of the payload in (16 J over the run) and the drag takes that out again.  The
+    count closes the balance: E(t) − E(0) − W(t) within 1e-3 of E's change at every 0.5 s
+    of 25 s (measured 1e-7 J with RK4 and Verlet, 4e-5 J with generalized-α).  Counting the
+    input alone, the gap grew at the drag's losses (12 J in 20 s: the guard blind after
+    seconds); counting nothing, it is E's whole change."""
     from vbvfe_ros.model import _kernels as K
-    u = 0.5
-    t = _current_tether((0.0, u, 0.0), line_drag=line_drag, integrator=integrator)
-    t.run(15.0, 10)
-    w0, t0 = t.W[K.W_E_WORK], t.t
-    s = t.run(10.0, 10)
+    t = _current_tether((0.0, 0.5, 0.0), line_drag=line_drag, integrator=integrator,
+                        zeta=0.0)
+    gained = []
+    for _ in range(50):
+        t.run(0.5, 10)
+        gained.append(t.energy().sum() - t.W[K.W_E_REF] - t.W[K.W_E_WORK])
     assert t.status == "ok", t.failure
     assert t.W[K.W_E_SET] == 1.0 and t.W[K.W_E_T0] == 0.0       # watched, counted from t = 0
-    rate = (t.W[K.W_E_WORK] - w0) / (t.t - t0)
-    pull = u * s.top_force[:, 1].mean()
-    assert abs(rate / pull - 1.0) < 1e-3, (rate, pull)
-    if line_drag == 0.0:
-        closed = 0.5 * 1025.0 * 1.0 * 0.01 * u ** 3
-        assert abs(rate / closed - 1.0) < 1e-3, (rate, closed)
+    change = t.energy().sum() - t.W[K.W_E_REF]
+    assert change > 0.1                                          # the payload leans and rises
+    assert np.abs(gained).max() < 1e-3 * change, (np.abs(gained).max(), change)
 
 
 def test_the_static_equilibrium_in_a_current_is_the_closed_form_and_the_steady_tow():

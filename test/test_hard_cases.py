@@ -489,11 +489,11 @@ def test_under_a_wind_or_a_current_energy_gained_without_work_stops_the_run_sayi
         integrator):
     """The payload's drag turned around (it pushes along its velocity relative to the fluid)
     in a 3 m/s wind (air of 1.225 kg/m³, the line's own drag on) and in a 0.5 m/s current:
-    the run stops with status diverged and the energy guard's message (3.0–3.4 J gained at
-    t = 5.6–8.2 s), its strain (1.2 %, 0.8 %) far from what the other guards watch.  The
-    guard counts the work the wind and the current do
-    through the drag (f · u) and watches such scenes; before, it looked away from them and
-    both runs went on, status ok."""
+    the run stops with status diverged and the energy guard's message (2.8–3.2 J gained at
+    t = 5.3–8.2 s), its strain (1.2–1.3 %, 0.7–0.8 %) far from what the other guards watch.  The
+    guard watches such scenes (before, it looked away from them and both runs went on,
+    status ok) and counts the drag's work (test_3d.py: the balance in a current), a loss of
+    the wrong sign not as one."""
     wind = _flight(integrator, {"drag_area": 0.05, "drag_coefficient": 1.0})
     wind.tether.P[K.P_AIR_RHO] = 1.225
     wind.tether.P[K.P_ACDN] = 1.2

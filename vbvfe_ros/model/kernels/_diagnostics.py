@@ -117,8 +117,8 @@ def _energy_watched(I):
     chord of Eq. (17) as printed has no energy of its own), and one body or the ALE form of
     the VFE terms (the paper's Eq. (16) does not keep the material's energy).  In water the
     line's energy holds the potential of the buoyancy by position (_buoyancy_potential) and
-    the level's moves are counted as work (_set_level); a wind or a current works through
-    the drag (_input_power)."""
+    the level's moves are counted as work (_set_level); the drag's work, with a wind or a
+    current too, is counted (_input_power)."""
     return I[I_AXIAL] == AXIAL_MEAN_LENGTH and (I[I_NB] == 0 or I[I_VFE] == VFE_ALE)
 
 
@@ -250,8 +250,8 @@ def _top_power(q, P, react, tension, W, nd):
 @njit(cache=True, **_FAST, error_model="numpy")
 def _input_power(q, P, react, tension, W, nd):
     """The power put into the line from outside, of the last right-hand side: the top's
-    (_top_power) and the wind's and the current's through the drag (W[W_FLUID]: f · u; the
-    drag's f · (ṙ − u) only takes energy out, so the guard may leave it uncounted)."""
+    (_top_power) and the drag's (W[W_FLUID]: the wind's and the current's input f · u and
+    the drag's losses f · (ṙ − u), a loss of the wrong sign left out)."""
     return _top_power(q, P, react, tension, W, nd) + W[W_FLUID]
 
 
@@ -259,7 +259,7 @@ def _input_power(q, P, react, tension, W, nd):
 def _energy_gained(t, q, v, P, I, sch_t, sch_la, sch_alpha, W, react, tension):
     """The energy guard: True (and the guard's slots set) when the line's energy has grown
     by more than ENERGY_GAIN_MAX × (its scale + |work put in|) beyond the work put in (at the
-    top, by the level, by the wind and the current: _input_power) since W[W_E_T0]; with
+    top, by the level, by the drag: _input_power) since W[W_E_T0]; with
     W[W_E_SET] = 0 it starts counting from the state now.  The scale: the weight of line and
     payload × L, and the largest kinetic, strain and bending energy seen since then
     (W[W_E_MAX])."""

@@ -134,9 +134,9 @@ GUARD_NONE, GUARD_FINITE, GUARD_STRAIN, GUARD_SPEED = 0, 1, 2, 3
 # the energy guard (_energy_gained): energy gained without work at the top (GUARD_ENERGY;
 # W[W_GUARD + 1] the time it is counted from, W[W_GUARD + 2] the energy gained).  The line's
 # energy (_energy: in water with the added mass and the buoyancy's potential by position) and
-# the work at the top, of the level (_set_level) and of the fluids' own motion through the
-# drag (W_FLUID) are all there is: the rest of the drag and the material damping only take
-# energy out.
+# the work at the top, of the level (_set_level) and of the drag (W_FLUID: the fluids' input
+# f · u and the drag's losses; a drag that would gain through the relative velocity is not
+# counted) are all there is: the material damping only takes energy out.
 GUARD_ENERGY = 4
 # W slots: the energy the gain is counted from, the work done at the top since, the largest
 # kinetic + strain + bending energy seen since, the power at the top at the last step, 1.0
@@ -145,8 +145,9 @@ GUARD_ENERGY = 4
 W_E_REF, W_E_WORK, W_E_MAX, W_E_POWER, W_E_SET, W_E_STEPS, W_E_T0 = range(9, 16)
 # W[W_E_OUT:W_E_OUT + 4]: _energy's output
 W_E_OUT = 20
-# W slot: the power the wind and the current put into the line through the drag, of the last
-# right-hand side (Σ f · u over the drag's quadrature, _element_forces; 0 in fluids at rest)
+# W slot: the drag's power of the last right-hand side as the energy guard counts it: the
+# wind's and the current's input f · u and the losses f · (ṙ − u) ≤ 0 over the drag's
+# quadrature (_drag_segment_d, _payload_forces; summed in _element_forces)
 W_FLUID = 41
 # the guard looks every ENERGY_EVERY explicit steps (_energy costs ~10 axial passes: every 256
 # it was 2–6 % of a Verlet step at N = 40, every 1024 it is within the noise) or

@@ -65,7 +65,7 @@ def _element_rates(q, v, i0, l, ld, c):
 
 @njit(cache=True, **_FAST, error_model="numpy")
 def _drag_segment(q, v, P, k, l, ld, joff, s0, xa, xb, rho, cdn, cdt, fluid, f):
-    """_drag_segment_d for the dimension of q (its return: the fluid's power)."""
+    """_drag_segment_d for the dimension of q (its return: the drag's power as counted)."""
     if q.shape[1] == 2:
         return _drag_segment_d(q, v, P, k, l, ld, joff, s0, xa, xb, rho, cdn, cdt, fluid, f,
                                2)
@@ -85,11 +85,13 @@ def _drag_segment_d(q, v, P, k, l, ld, joff, s0, xa, xb, rho, cdn, cdt, fluid, f
     2.5 % of a hovering pull, under 0.5 m waves).  Every direction of q: the columns a, b, c
     are (x, z, −) in the planar model and (x, y, z) in the spatial one (the missing one
     zero); the fluid's velocity at the height of each Gauss point with a depth table, else
-    once.  Returns ∫ f · u dx, the power the fluid's own motion puts in through the drag (the
-    rest of the drag's power, f · (ṙ − u) ≤ 0, is what it takes out: the energy guard counts
-    the one as work and may leave the other out).  d (the dimension of q) is a literal: the
-    planar model computes nothing of the third direction (zeros carried through cost it 35 %
-    of the drag)."""
+    once.  Returns the drag's power for the energy guard: ∫ f · u dx (the fluid's own motion
+    puts it in) + ∫ f · (ṙ − u) dx (= −(c_n |u_n|³ + c_t |u_t|³), what the drag takes out),
+    the latter counted only as a loss: a drag of the wrong sign, which would put energy in
+    through the relative velocity, is not counted, so its energy shows as gained (with a
+    negative rho, a load taken off again, the same count is taken off).  d (the dimension
+    of q) is a literal: the planar model computes nothing of the third direction (zeros
+    carried through cost it 35 % of the drag)."""
     d = literally(d)
     nd = d
     three = d == 3
@@ -108,7 +110,7 @@ def _drag_segment_d(q, v, P, k, l, ld, joff, s0, xa, xb, rho, cdn, cdt, fluid, f
     zc = 2 if three else 1                       # the vertical's column (depth table)
     span = xb - xa
     power = 0.0
-    still = not table and ua == 0.0 and ub == 0.0 and uc == 0.0      # no power to count
+    sg = 1.0 if rho >= 0.0 else -1.0             # −1: taking off a load applied before
     for gp in range(3):
         x = xa + span * _GX[gp]
         s = _shape4(x)
@@ -157,8 +159,9 @@ def _drag_segment_d(q, v, P, k, l, ld, joff, s0, xa, xb, rho, cdn, cdt, fluid, f
         fb = -cv * nb - tt * tb
         fc = -cv * nc - tt * tc
         wl = _GW[gp] * span * l
-        if not still:
-            power += wl * (fa * ua + fb * ub + (fc * uc if three else 0.0))
+        loss = -(cv * vn2 + tt * vt)                      # f · (ṙ − u)
+        power += wl * ((fa * ua + fb * ub + (fc * uc if three else 0.0))
+                       + sg * min(0.0, sg * loss))
         for r in range(4):
             sa = wl * s[r] * (l if (r & 1) else 1.0)          # Tᵀ: slope rows × l
             f[i0 + r, 0] += sa * fa
@@ -170,8 +173,8 @@ def _drag_segment_d(q, v, P, k, l, ld, joff, s0, xa, xb, rho, cdn, cdt, fluid, f
 
 @njit(cache=True, **_FAST, error_model="numpy")
 def _drag(q, v, P, k0, k1, l, ld, joff, s0, rho, cdn, cdt, fluid, f):
-    """Drag on the whole of the elements [k0, k1) (see _drag_segment); returns the fluid's
-    power."""
+    """Drag on the whole of the elements [k0, k1) (see _drag_segment); returns the drag's
+    power as counted."""
     power = 0.0
     if q.shape[1] == 2:
         for k in range(k0, k1):
@@ -261,7 +264,7 @@ def _buoyancy_segment(q, k, l, xa, xb, c, f):
 @njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
 def _split_element_loads(q, v, P, k, l, ld, joff, s0, a, b, f):
     """The loads of element k split at the water line (DESIGN §2.5): buoyancy and water drag
-    on its wet part [a, b], air drag on the rest; returns the fluids' power
+    on its wet part [a, b], air drag on the rest; returns the drag's power as counted
     (_drag_segment_d)."""
     power = 0.0
     if b > a:
@@ -289,7 +292,7 @@ def _medium_by_position(q, v, P, I, lens, f):
     from the junction outwards and stops at the first element wholly in its body's own
     medium, so on the line it looks at one element a body.  The added mass stays with body
     B (its mass matrix is constant: that is the method).  Returns the change it makes to the
-    fluids' power (_drag_segment_d)."""
+    drag's power as counted (_drag_segment_d)."""
     na = I[I_NA]
     ne = na + I[I_NB]
     h = P[P_HW]
@@ -324,7 +327,7 @@ def _split_loads(q, v, P, I, lens, f, w):
     """Conventional reference (one body, fixed mesh; DESIGN §2.5): buoyancy and water drag on
     the part of each element below the water line, air drag on the rest, by quadrature split
     at the crossing.  The parts go to w[ROW_WET_FROM, k], w[ROW_WET_TO, k] for the added mass of
-    _split_mass.  Returns the fluids' power (_drag_segment_d)."""
+    _split_mass.  Returns the drag's power as counted (_drag_segment_d)."""
     ne = I[I_NA]
     l = lens[W_LA]
     h = P[P_HW]
@@ -407,8 +410,8 @@ def submerged_fraction(depth, size):
 def _payload_forces(q, v, P, I, f):
     """Buoyancy ρ_w V g φ and drag −½ ρ C_d A |v| v on the payload at the bottom node, with
     φ the submerged fraction (smooth over the payload's size, a sphere of volume V) and
-    ρ = φ ρ_w + (1 − φ) ρ_air.  Returns the fluids' power through the drag, F · u
-    (_drag_segment_d)."""
+    ρ = φ ρ_w + (1 − φ) ρ_air.  Returns the drag's power for the energy guard, F · u and
+    the loss F · (v − u) ≤ 0 (not counted if it is a gain: _drag_segment_d)."""
     ib = 2 * (I[I_NA] + I[I_NB])
     nd = q.shape[1]
     z = nd - 1
@@ -441,5 +444,6 @@ def _payload_forces(q, v, P, I, f):
         f[ib, 1] -= cs * u1
         if nd == 3:
             f[ib, 2] -= cs * u2
-        return -cs * (u0 * w0 + u1 * w1 + u2 * w2)
+        return -cs * (u0 * w0 + u1 * w1 + u2 * w2) + min(0.0, -cs * (u0 * u0 + u1 * u1
+                                                                      + u2 * u2))
     return 0.0

@@ -21,8 +21,8 @@ def _element_forces(q, v, P, I, lens, f, tension, w, ale):
     w (NW_ROWS, n) is scratch.  Gravity (less buoyancy in water), axial (Eq. 17 as printed,
     or the mean length s), bending, drag and the payload; with ale the ALE terms too
     (_ale_rows).  The line's own forces come from _line_forces, compiled for the dimension
-    of q; drag and the payload are added after.  lens[W_FLUID] <- the power the fluids' own
-    motion puts in through the drag (_drag_segment_d), for the energy guard."""
+    of q; drag and the payload are added after.  lens[W_FLUID] <- the drag's power as the
+    energy guard counts it (_drag_segment_d: the fluids' input and the drag's losses)."""
     if q.shape[1] == 2:
         _line_forces(q, v, P, I, lens, f, tension, w, ale, 2)
     else:
@@ -31,7 +31,7 @@ def _element_forces(q, v, P, I, lens, f, tension, w, ale):
     ne = na + I[I_NB]
     la = lens[W_LA]
     water = I[I_WATER] == WATER_BODY_B
-    power = 0.0                                  # the fluids' power through the drag
+    power = 0.0                                  # the drag's power as counted
     if I[I_WATER] == WATER_SPLIT:
         power += _split_loads(q, v, P, I, lens, f, w)
     elif P[P_AIR_RHO] > 0.0:
