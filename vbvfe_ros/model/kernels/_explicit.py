@@ -2,7 +2,7 @@
 from numba import njit
 
 from ._layout import (I_NB, I_STEP, P_ALS0, P_DT0, P_DTSTAR, P_LC, P_TR0, P_TRF, STEP_COURANT,
-    STEP_FIXED, STEP_REANCHORED, W_ALPHA, W_LA, W_LB, W_LEN_A, W_LEN_B, _FAST)
+    STEP_FIXED, STEP_REANCHORED, W_ALPHA, W_COUNT, W_LA, W_LB, W_LEN_A, W_LEN_B, _FAST)
 from ._rhs import _accel
 
 __all__ = ['_nominal_dt', '_rk4_step', '_verlet_step']
@@ -63,6 +63,8 @@ def _rk4_step(t, h, q, v, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, w
     k1 = sq.reshape(n)
     k2 = sa.reshape(n)
     hh = 0.5 * h
+    count = W[W_COUNT]                          # the drag's power: of the last stage only
+    W[W_COUNT] = 0.0
     _accel(t, q, v, sq, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work, tension, react)
     for i in range(n):
         wqf[i] = qf[i] + hh * vf[i]
@@ -78,6 +80,7 @@ def _rk4_step(t, h, q, v, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, w
         wqf[i] = qf[i] + h * wvf[i]
         wvf[i] = vf[i] + h * kf[i]
         k2[i] += kf[i]
+    W[W_COUNT] = count
     _accel(t + h, wq, wv, ka, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work,
            tension, react)
     h6 = h / 6.0

@@ -19,7 +19,7 @@ __all__ = ['_without_refcounts', '_FAST', 'P_EA', 'P_EI', 'P_RHOA', 'P_G', 'P_L'
            'VFE_PAPER', 'VFE_ALE', 'STATUS_OK', 'STATUS_DIVERGED', 'STATUS_BODY_VANISHED',
            'STATUS_NEWTON', 'STATUS_YIELD', 'W_GUARD', 'GUARD_NONE', 'GUARD_FINITE',
            'GUARD_STRAIN', 'GUARD_SPEED', 'GUARD_ENERGY', 'W_E_REF', 'W_E_WORK', 'W_E_MAX',
-           'W_E_POWER', 'W_E_SET', 'W_E_STEPS', 'W_E_T0', 'W_E_OUT', 'W_FLUID',
+           'W_E_POWER', 'W_E_SET', 'W_E_STEPS', 'W_E_T0', 'W_E_OUT', 'W_FLUID', 'W_COUNT',
            'ENERGY_EVERY', 'ENERGY_EVERY_GA', 'ENERGY_GAIN_MAX', 'W_STEP', 'W_DAMP', 'W_LA',
            'W_LB', 'W_LDA', 'W_LDB', 'W_LEN_A', 'W_LEN_B', 'W_ALPHA', 'W_LEN', 'W_PAY',
            'W_PAYA', 'W_LDDA', 'W_LDDB', 'W_TOP_ROW', 'TOP_V', 'TOP_A', 'W_TOP_R',
@@ -149,6 +149,9 @@ W_E_OUT = 20
 # wind's and the current's input f · u and the losses f · (ṙ − u) ≤ 0 over the drag's
 # quadrature (_drag_segment_d, _payload_forces; summed in _element_forces)
 W_FLUID = 41
+# W slot: 1.0 while the right-hand sides count the drag's power (the energy guard watches and
+# takes the power of that one: Verlet's, RK4's last stage, generalized-α's), else 0.0
+W_COUNT = 42
 # the guard looks every ENERGY_EVERY explicit steps (_energy costs ~10 axial passes: every 256
 # it was 2–6 % of a Verlet step at N = 40, every 1024 it is within the noise) or
 # ENERGY_EVERY_GA generalized-α steps, and trips at a gain above ENERGY_GAIN_MAX × (the

@@ -5,8 +5,8 @@ from numba import njit
 from ._layout import (DAMP_EVERY, ENERGY_EVERY, ENERGY_EVERY_GA, GALPHA, GUARD_NONE,
     I_GA_VALID, I_INTEGRATOR, I_MAX_STEPS, I_NA, I_NB, I_WATER, P_DAMP, P_HW, P_L,
     STATUS_BODY_VANISHED, STATUS_DIVERGED, STATUS_NEWTON, STATUS_OK, STATUS_YIELD, VERLET,
-    WATER_BODY_B, W_ALPHA, W_DAMP, W_E_POWER, W_E_SET, W_E_STEPS, W_E_WORK, W_LEN, W_LEN_A,
-    W_LEN_B, W_PAY, W_STEP, _FAST)
+    WATER_BODY_B, W_ALPHA, W_COUNT, W_DAMP, W_E_POWER, W_E_SET, W_E_STEPS, W_E_WORK, W_LEN,
+    W_LEN_A, W_LEN_B, W_PAY, W_STEP, _FAST)
 from ._inputs import (_body_lengths, _level_at)
 from ._internal import _damping_limit
 from ._rhs import _accel
@@ -40,6 +40,7 @@ def _advance(t, q, v, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work,
     verlet = I[I_INTEGRATOR] == VERLET
     galpha = I[I_INTEGRATOR] == GALPHA
     watch = _energy_watched(I)
+    W[W_COUNT] = 1.0 if watch else 0.0             # the drag's power (_rk4_step: last stage)
     if not watch:
         W[W_E_SET] = 0.0                           # counted afresh once watched again
     every = ENERGY_EVERY_GA if galpha else ENERGY_EVERY

@@ -64,16 +64,17 @@ def _element_rates(q, v, i0, l, ld, c):
 
 
 @njit(cache=True, **_FAST, error_model="numpy")
-def _drag_segment(q, v, P, k, l, ld, joff, s0, xa, xb, rho, cdn, cdt, fluid, f):
+def _drag_segment(q, v, P, k, l, ld, joff, s0, xa, xb, rho, cdn, cdt, fluid, f, count):
     """_drag_segment_d for the dimension of q (its return: the drag's power as counted)."""
     if q.shape[1] == 2:
         return _drag_segment_d(q, v, P, k, l, ld, joff, s0, xa, xb, rho, cdn, cdt, fluid, f,
-                               2)
-    return _drag_segment_d(q, v, P, k, l, ld, joff, s0, xa, xb, rho, cdn, cdt, fluid, f, 3)
+                               count, 2)
+    return _drag_segment_d(q, v, P, k, l, ld, joff, s0, xa, xb, rho, cdn, cdt, fluid, f,
+                           count, 3)
 
 
 @njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
-def _drag_segment_d(q, v, P, k, l, ld, joff, s0, xa, xb, rho, cdn, cdt, fluid, f, d):
+def _drag_segment_d(q, v, P, k, l, ld, joff, s0, xa, xb, rho, cdn, cdt, fluid, f, count, d):
     """Morison drag per unit length, −½ρD C_dn |u_n| u_n − ½ρπD C_dt |u_t| u_t, on the part
     ξ ∈ [xa, xb] of element k, u = the material's velocity relative to the fluid (the wind or
     the current, _fluid_at) split into its parts normal and tangential to the line, by
@@ -89,8 +90,9 @@ def _drag_segment_d(q, v, P, k, l, ld, joff, s0, xa, xb, rho, cdn, cdt, fluid, f
     puts it in) + ∫ f · (ṙ − u) dx (= −(c_n |u_n|³ + c_t |u_t|³), what the drag takes out),
     the latter counted only as a loss: a drag of the wrong sign, which would put energy in
     through the relative velocity, is not counted, so its energy shows as gained (with a
-    negative rho, a load taken off again, the same count is taken off).  d (the dimension
-    of q) is a literal: the planar model computes nothing of the third direction (zeros
+    negative rho, a load taken off again, the same count is taken off); 0 unless count (the
+    right-hand sides whose power the guard takes: 15–20 % of the drag's cost).  d (the
+    dimension of q) is a literal: the planar model computes nothing of the third direction (zeros
     carried through cost it 35 % of the drag)."""
     d = literally(d)
     nd = d
@@ -159,9 +161,10 @@ def _drag_segment_d(q, v, P, k, l, ld, joff, s0, xa, xb, rho, cdn, cdt, fluid, f
         fb = -cv * nb - tt * tb
         fc = -cv * nc - tt * tc
         wl = _GW[gp] * span * l
-        loss = -(cv * vn2 + tt * vt)                      # f · (ṙ − u)
-        power += wl * ((fa * ua + fb * ub + (fc * uc if three else 0.0))
-                       + sg * min(0.0, sg * loss))
+        if count:
+            loss = -(cv * vn2 + tt * vt)                  # f · (ṙ − u)
+            power += wl * ((fa * ua + fb * ub + (fc * uc if three else 0.0))
+                           + sg * min(0.0, sg * loss))
         for r in range(4):
             sa = wl * s[r] * (l if (r & 1) else 1.0)          # Tᵀ: slope rows × l
             f[i0 + r, 0] += sa * fa
@@ -172,18 +175,18 @@ def _drag_segment_d(q, v, P, k, l, ld, joff, s0, xa, xb, rho, cdn, cdt, fluid, f
 
 
 @njit(cache=True, **_FAST, error_model="numpy")
-def _drag(q, v, P, k0, k1, l, ld, joff, s0, rho, cdn, cdt, fluid, f):
+def _drag(q, v, P, k0, k1, l, ld, joff, s0, rho, cdn, cdt, fluid, f, count):
     """Drag on the whole of the elements [k0, k1) (see _drag_segment); returns the drag's
     power as counted."""
     power = 0.0
     if q.shape[1] == 2:
         for k in range(k0, k1):
             power += _drag_segment_d(q, v, P, k, l, ld, joff, s0, 0.0, 1.0, rho, cdn, cdt,
-                                     fluid, f, 2)
+                                     fluid, f, count, 2)
     else:
         for k in range(k0, k1):
             power += _drag_segment_d(q, v, P, k, l, ld, joff, s0, 0.0, 1.0, rho, cdn, cdt,
-                                     fluid, f, 3)
+                                     fluid, f, count, 3)
     return power
 
 
@@ -262,7 +265,7 @@ def _buoyancy_segment(q, k, l, xa, xb, c, f):
 
 
 @njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
-def _split_element_loads(q, v, P, k, l, ld, joff, s0, a, b, f):
+def _split_element_loads(q, v, P, k, l, ld, joff, s0, a, b, f, count):
     """The loads of element k split at the water line (DESIGN §2.5): buoyancy and water drag
     on its wet part [a, b], air drag on the rest; returns the drag's power as counted
     (_drag_segment_d)."""
@@ -271,19 +274,19 @@ def _split_element_loads(q, v, P, k, l, ld, joff, s0, a, b, f):
         _buoyancy_segment(q, k, l, a, b, P[P_RHOW] * np.pi * P[P_DIAM] ** 2 / 4.0 * P[P_G] * l,
                           f)
         power += _drag_segment(q, v, P, k, l, ld, joff, s0, a, b, P[P_RHOW], P[P_WCDN],
-                               P[P_WCDT], FLUID_WATER, f)
+                               P[P_WCDT], FLUID_WATER, f, count)
     if P[P_AIR_RHO] > 0.0:
         if a > 0.0:
             power += _drag_segment(q, v, P, k, l, ld, joff, s0, 0.0, a, P[P_AIR_RHO],
-                                   P[P_ACDN], P[P_ACDT], FLUID_AIR, f)
+                                   P[P_ACDN], P[P_ACDT], FLUID_AIR, f, count)
         if b < 1.0:
             power += _drag_segment(q, v, P, k, l, ld, joff, s0, max(a, b), 1.0, P[P_AIR_RHO],
-                                   P[P_ACDN], P[P_ACDT], FLUID_AIR, f)
+                                   P[P_ACDN], P[P_ACDT], FLUID_AIR, f, count)
     return power
 
 
 @njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
-def _medium_by_position(q, v, P, I, lens, f):
+def _medium_by_position(q, v, P, I, lens, f, count):
     """VB-VFE with body B in water (WATER_BODY_B): the bodies are a mesh device, the media
     follow the water line.  Where the junction is not on it (a crossing faster than the
     tracker, waves), an element of body B above the water, or of body A below it, gets the
@@ -307,8 +310,8 @@ def _medium_by_position(q, v, P, I, lens, f):
         _buoyancy_segment(q, k, l, 0.0, 1.0, -P[P_RHOW] * np.pi * P[P_DIAM] ** 2 / 4.0
                           * P[P_G] * l, f)
         power += _drag_segment(q, v, P, k, l, lens[W_LDB], -ne, 0.0, 0.0, 1.0, -P[P_RHOW],
-                               P[P_WCDN], P[P_WCDT], FLUID_WATER, f)
-        power += _split_element_loads(q, v, P, k, l, lens[W_LDB], -ne, 0.0, a, b, f)
+                               P[P_WCDN], P[P_WCDT], FLUID_WATER, f, count)
+        power += _split_element_loads(q, v, P, k, l, lens[W_LDB], -ne, 0.0, a, b, f, count)
     for kk in range(na):                        # body A, up from the junction
         k = na - 1 - kk
         l = lens[W_LA]
@@ -317,13 +320,14 @@ def _medium_by_position(q, v, P, I, lens, f):
             break
         if rair > 0.0:                          # off: the air drag of _drag
             power += _drag_segment(q, v, P, k, l, lens[W_LDA], 0, -lens[W_PAY], 0.0, 1.0,
-                                   -rair, P[P_ACDN], P[P_ACDT], FLUID_AIR, f)
-        power += _split_element_loads(q, v, P, k, l, lens[W_LDA], 0, -lens[W_PAY], a, b, f)
+                                   -rair, P[P_ACDN], P[P_ACDT], FLUID_AIR, f, count)
+        power += _split_element_loads(q, v, P, k, l, lens[W_LDA], 0, -lens[W_PAY], a, b, f,
+                                      count)
     return power
 
 
 @njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
-def _split_loads(q, v, P, I, lens, f, w):
+def _split_loads(q, v, P, I, lens, f, w, count):
     """Conventional reference (one body, fixed mesh; DESIGN §2.5): buoyancy and water drag on
     the part of each element below the water line, air drag on the rest, by quadrature split
     at the crossing.  The parts go to w[ROW_WET_FROM, k], w[ROW_WET_TO, k] for the added mass of
@@ -337,7 +341,8 @@ def _split_loads(q, v, P, I, lens, f, w):
         a, b = _submerged_interval(q, k, l, h)
         w[rw, k] = a
         w[rw + 1, k] = b
-        power += _split_element_loads(q, v, P, k, l, lens[W_LDA], 0, -lens[W_PAY], a, b, f)
+        power += _split_element_loads(q, v, P, k, l, lens[W_LDA], 0, -lens[W_PAY], a, b, f,
+                                      count)
     return power
 
 
@@ -407,7 +412,7 @@ def submerged_fraction(depth, size):
 
 
 @njit(cache=True, **_FAST, error_model="numpy")
-def _payload_forces(q, v, P, I, f):
+def _payload_forces(q, v, P, I, f, count):
     """Buoyancy ρ_w V g φ and drag −½ ρ C_d A |v| v on the payload at the bottom node, with
     φ the submerged fraction (smooth over the payload's size, a sphere of volume V) and
     ρ = φ ρ_w + (1 − φ) ρ_air.  Returns the drag's power for the energy guard, F · u and
@@ -444,6 +449,7 @@ def _payload_forces(q, v, P, I, f):
         f[ib, 1] -= cs * u1
         if nd == 3:
             f[ib, 2] -= cs * u2
-        return -cs * (u0 * w0 + u1 * w1 + u2 * w2) + min(0.0, -cs * (u0 * u0 + u1 * u1
-                                                                      + u2 * u2))
+        if count:
+            return -cs * (u0 * w0 + u1 * w1 + u2 * w2) + min(0.0, -cs * (u0 * u0 + u1 * u1
+                                                                          + u2 * u2))
     return 0.0

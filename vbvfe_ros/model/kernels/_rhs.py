@@ -4,7 +4,7 @@ from numba import njit
 from ._layout import (BOTTOM_PAYLOAD, BOTTOM_PINNED, FLUID_AIR, FLUID_WATER, I_BOTTOM, I_NA,
     I_NB, I_VFE, I_WATER, P_ACDN, P_ACDT, P_AIR_RHO, P_BX, P_BY, P_BZ, P_G, P_MP, P_RHOW,
     P_TOP_ROW, P_WCDN, P_WCDT, VFE_ALE, WATER_BODY_B, WATER_SPLIT, W_LA, W_LB, W_LDA, W_LDB,
-    W_FLUID, W_PAY, W_TOP_A, W_TOP_R, W_TOP_ROW, W_TOP_V, _FAST)
+    W_COUNT, W_FLUID, W_PAY, W_TOP_A, W_TOP_R, W_TOP_ROW, W_TOP_V, _FAST)
 from ._inputs import (_body_lengths, _top_motion)
 from ._mass import (_mass_solve, _solve, _ybar)
 from ._vfe import _vfe_velocity_terms
@@ -22,7 +22,8 @@ def _element_forces(q, v, P, I, lens, f, tension, w, ale):
     or the mean length s), bending, drag and the payload; with ale the ALE terms too
     (_ale_rows).  The line's own forces come from _line_forces, compiled for the dimension
     of q; drag and the payload are added after.  lens[W_FLUID] <- the drag's power as the
-    energy guard counts it (_drag_segment_d: the fluids' input and the drag's losses)."""
+    energy guard counts it (_drag_segment_d: the fluids' input and the drag's losses) if
+    lens[W_COUNT] is set, else 0."""
     if q.shape[1] == 2:
         _line_forces(q, v, P, I, lens, f, tension, w, ale, 2)
     else:
@@ -32,23 +33,24 @@ def _element_forces(q, v, P, I, lens, f, tension, w, ale):
     la = lens[W_LA]
     water = I[I_WATER] == WATER_BODY_B
     power = 0.0                                  # the drag's power as counted
+    count = lens[W_COUNT] != 0.0
     if I[I_WATER] == WATER_SPLIT:
-        power += _split_loads(q, v, P, I, lens, f, w)
+        power += _split_loads(q, v, P, I, lens, f, w, count)
     elif P[P_AIR_RHO] > 0.0:
         power += _drag(q, v, P, 0, na, la, lens[W_LDA], 0, -lens[W_PAY], P[P_AIR_RHO],
-                       P[P_ACDN], P[P_ACDT], FLUID_AIR, f)
+                       P[P_ACDN], P[P_ACDT], FLUID_AIR, f, count)
     if ne > na:
         lb = lens[W_LB]
         if water:
             power += _drag(q, v, P, na, ne, lb, lens[W_LDB], -ne, 0.0, P[P_RHOW], P[P_WCDN],
-                           P[P_WCDT], FLUID_WATER, f)
-            power += _medium_by_position(q, v, P, I, lens, f)
+                           P[P_WCDT], FLUID_WATER, f, count)
+            power += _medium_by_position(q, v, P, I, lens, f, count)
         elif P[P_AIR_RHO] > 0.0:
             power += _drag(q, v, P, na, ne, lb, lens[W_LDB], -ne, 0.0, P[P_AIR_RHO],
-                           P[P_ACDN], P[P_ACDT], FLUID_AIR, f)
+                           P[P_ACDN], P[P_ACDT], FLUID_AIR, f, count)
     if I[I_BOTTOM] == BOTTOM_PAYLOAD:
         f[2 * ne, q.shape[1] - 1] -= P[P_MP] * P[P_G]
-        power += _payload_forces(q, v, P, I, f)
+        power += _payload_forces(q, v, P, I, f, count)
     lens[W_FLUID] = power
 
 
