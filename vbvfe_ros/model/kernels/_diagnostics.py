@@ -297,10 +297,9 @@ def _energy(t, q, v, P, I, sch_t, sch_la, sch_alpha, W, out):
     domain at the state; in water the kinetic energy with the added mass where the model
     puts it (body B's, or the wet part of each element of the conventional split), and the
     potential of the buoyancy by position in the last (_buoyancy_potential).  The kinetic
-    energy is the material's,
-    ½ m ∫₀¹ |ṙ|² dξ with the material velocity ṙ = S ė − c(ξ) S_ξ e, c = u + (l̇/l)(j + ξ) (j
-    the element's index from its body's end j = 0, u that end's speed −L̇/l on A, 0 on B,
-    _ale_rows), not the mesh points' S ė: a VFE
+    energy is the material's, ½ m ∫₀¹ |ṙ|² dξ with the material velocity
+    ṙ = S ė − c(ξ) S_ξ e, c = u + (l̇/l)(j + ξ) (j the element's index from its body's end
+    j = 0, u that end's speed −L̇/l on A, 0 on B, _ale_rows), not the mesh points' S ė: a VFE
     node slides along the material (4-point Gauss, exact for the degree-6 integrand).
     Bending: ½ (EI/l³) eᵀK̄_t e, or the curvature's energy (_curvature_energy)."""
     _body_lengths(t, P, I, sch_t, sch_la, sch_alpha, W)

@@ -138,8 +138,9 @@ GUARD_NONE, GUARD_FINITE, GUARD_STRAIN, GUARD_SPEED = 0, 1, 2, 3
 # f · u and the drag's losses; a drag that would gain through the relative velocity is not
 # counted) are all there is: the material damping only takes energy out.
 GUARD_ENERGY = 4
-# W slots: the energy the gain is counted from, the work done at the top since, the largest
-# kinetic + strain + bending energy seen since, the power at the top at the last step, 1.0
+# W slots: the energy the gain is counted from, the work put in since (_input_power, the
+# level's), the largest kinetic + strain + bending energy seen since, the power put in at the
+# last step, 1.0
 # once counting (0.0: start again at the next step: the caller changed the state or the
 # scene), steps since the last look, the time counted from
 W_E_REF, W_E_WORK, W_E_MAX, W_E_POWER, W_E_SET, W_E_STEPS, W_E_T0 = range(9, 16)

@@ -91,9 +91,9 @@ def _drag_segment_d(q, v, P, k, l, ld, joff, s0, xa, xb, rho, cdn, cdt, fluid, f
     the latter counted only as a loss: a drag of the wrong sign, which would put energy in
     through the relative velocity, is not counted, so its energy shows as gained (with a
     negative rho, a load taken off again, the same count is taken off); 0 unless count (the
-    right-hand sides whose power the guard takes: 15–20 % of the drag's cost).  d (the
-    dimension of q) is a literal: the planar model computes nothing of the third direction (zeros
-    carried through cost it 35 % of the drag)."""
+    right-hand sides whose power the guard takes: 15–20 % of a force pass with drag).  d (the
+    dimension of q) is a literal: the planar model computes nothing of the third direction
+    (zeros carried through cost it 35 % of the drag)."""
     d = literally(d)
     nd = d
     three = d == 3
