@@ -165,3 +165,66 @@ def test_mass_solve_matches_a_dense_solve(case):
         W = lens.copy()
         K._mass_solve(a, t.P, t.I, W, t.mass, t.q, t.v, *ry)
         np.testing.assert_allclose(a, expected, rtol=0, atol=1e-9 * np.abs(x).max())
+
+
+def _fixed_case(d, **kw):
+    """One body in air under a moving top, the state disturbed (bent, moving), in d = 2 or 3."""
+    law = dict(LINE, compression=kw.pop("compression", True))
+    top = [[0.0] + [0.0] * d, [1.0, 0.4] + [0.3] * (d - 2) + [0.2]]
+    if "wind" in kw:
+        kw["wind"] = kw["wind"][:d - 1] + kw["wind"][-1:]
+    t = Tether(TetherParams(elements=(12,), top=top, dimension=d, **dict(law, **kw)))
+    rng = np.random.default_rng(3)
+    s = t.node_arclength()
+    t.q[0::2, 0] = 0.3 * np.sin(s)
+    t.q[0::2, -1] = -s
+    t.q[1::2, 0] = 0.3 * np.cos(s)
+    t.q[1::2, -1] = -1.0
+    t.q += 0.01 * rng.standard_normal(t.q.shape)
+    t.v[:] = rng.standard_normal(t.q.shape)
+    return t
+
+
+def _rhs(t, form, time=0.3):
+    a = np.full_like(t.q, np.nan)
+    q, v, W = t.q.copy(), t.v.copy(), t.W.copy()
+    tension = np.zeros(t.n_elements)
+    react = np.zeros(3)
+    work = np.zeros_like(t.work)
+    form(time, q, v, a, t.P, t.I, t.sch_t, t.sch_la, t.sch_alpha, t.tr_t, t.tr_c, W, t.mass,
+         work, tension, react)
+    return a, q, v, tension, react, W
+
+
+@pytest.mark.parametrize("d", [2, 3])
+@pytest.mark.parametrize("case", [
+    dict(),
+    dict(bottom="payload", payload_mass=0.5, payload_volume=1e-4, payload_drag_area=0.005),
+    dict(bottom="payload", payload_mass=0.5, compression=False, damping=3.0),
+    dict(compression=False, air_density=1.225, wind=(3.0, 1.0, 0.5), air_drag_tangential=0.01),
+], ids=["free end", "payload", "slack line, damped", "wind"])
+def test_the_fixed_line_s_right_hand_side_gives_the_general_one_s_numbers(d, case):
+    """The explicit steppers take _accel_fixed_line for a line that never changes length and
+    holds only at its top (_accel_fixed): q̈, the prescribed rows, the tensions, the top's
+    pull and the drag's power as counted must be _accel's, to round-off."""
+    t = _fixed_case(d, **case)
+    assert K._accel_fixed(t.P, t.I)
+    t.W[K.W_COUNT] = 1.0                   # the drag's power counted (as the guard does)
+    t.W[K.W_STEP] = 1e-5                   # an explicit step's damping (_damping_limit)
+    t.W[K.W_DAMP] = t.P[K.P_DAMP]
+    general = _rhs(t, K._accel)
+    fixed = _rhs(t, K._accel_fixed_line)
+    assert np.isfinite(general[0]).all()
+    for g, f in zip(general, fixed):
+        np.testing.assert_allclose(f, g, rtol=1e-13, atol=1e-13 * np.abs(g).max())
+
+
+@pytest.mark.parametrize("case", [
+    dict(elements=(7, 5), length_a=4.0),                          # two bodies
+    dict(elements=(12,), bottom="pinned", bottom_point=(0.0, -9.0)),
+    dict(elements=(12,), winch=[[0.0, 0.2, 10.0], [1.0, 0.2, 10.2]]),   # paying out
+    dict(elements=(12,), water_level=-5.0),                       # the split mass
+])
+def test_a_line_of_changing_length_or_held_below_takes_the_general_right_hand_side(case):
+    t = Tether(TetherParams(**dict(LINE, **case)))
+    assert not K._accel_fixed(t.P, t.I)

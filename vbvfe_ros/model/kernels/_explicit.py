@@ -1,9 +1,9 @@
 """The explicit steppers (RK4, velocity Verlet) and the step rules."""
-from numba import njit
+from numba import literally, njit
 
 from ._layout import (I_NB, I_STEP, P_ALS0, P_DT0, P_DTSTAR, P_LC, P_TR0, P_TRF, STEP_COURANT,
     STEP_FIXED, STEP_REANCHORED, W_ALPHA, W_COUNT, W_LA, W_LB, W_LEN_A, W_LEN_B, _FAST)
-from ._rhs import _accel
+from ._rhs import _accel_of
 
 __all__ = ['_nominal_dt', '_rk4_step', '_verlet_step']
 
@@ -45,7 +45,7 @@ def _nominal_dt(t, P, I, W):
 
 @njit(cache=True, **_FAST, error_model="numpy")
 def _rk4_step(t, h, q, v, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work, tension,
-              react, wq, wv, ka, sq, sa):
+              react, wq, wv, ka, sq, sa, form):
     """One classical RK4 step of (q, v) in place; wq, wv (the stage states) and sq, sa, ka
     (k1, k2, then k3 and k4) are scratch arrays.  For q̇ = v, v̇ = a the step is
     q + h v + (h²/6)(k1 + k2 + k3), v + (h/6)(k1 + 2 (k2 + k3) + k4): the stages keep their
@@ -53,7 +53,9 @@ def _rk4_step(t, h, q, v, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, w
     ka takes k4), 9 stores an entry a step instead of 14.  The vector updates are
     branch-free loops over flat views (the same loops over the (n, 2) arrays: 0.72 µs a
     step at N = 40, flat: 0.28 µs; with the stage logic inside them: +3 µs), and the
-    stages are written out (a loop over them: +4 µs a step for VB-VFE 20+20)."""
+    stages are written out (a loop over them: +4 µs a step for VB-VFE 20+20).  form: the
+    right-hand side's form, a literal (_accel_of)."""
+    form = literally(form)
     n = q.size
     qf = q.reshape(n)
     vf = v.reshape(n)
@@ -65,24 +67,25 @@ def _rk4_step(t, h, q, v, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, w
     hh = 0.5 * h
     count = W[W_COUNT]                          # the drag's power: of the last stage only
     W[W_COUNT] = 0.0
-    _accel(t, q, v, sq, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work, tension, react)
+    _accel_of(t, q, v, sq, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work, tension,
+              react, form)
     for i in range(n):
         wqf[i] = qf[i] + hh * vf[i]
         wvf[i] = vf[i] + hh * k1[i]
-    _accel(t + hh, wq, wv, sa, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work,
-           tension, react)
+    _accel_of(t + hh, wq, wv, sa, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work,
+              tension, react, form)
     for i in range(n):
         wqf[i] = qf[i] + hh * wvf[i]
         wvf[i] = vf[i] + hh * k2[i]
-    _accel(t + hh, wq, wv, ka, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work,
-           tension, react)
+    _accel_of(t + hh, wq, wv, ka, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work,
+              tension, react, form)
     for i in range(n):
         wqf[i] = qf[i] + h * wvf[i]
         wvf[i] = vf[i] + h * kf[i]
         k2[i] += kf[i]
     W[W_COUNT] = count
-    _accel(t + h, wq, wv, ka, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work,
-           tension, react)
+    _accel_of(t + h, wq, wv, ka, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work,
+              tension, react, form)
     h6 = h / 6.0
     hh6 = h * h6
     for i in range(n):
@@ -92,11 +95,12 @@ def _rk4_step(t, h, q, v, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, w
 
 @njit(cache=True, **_FAST, error_model="numpy")
 def _verlet_step(t, h, q, v, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work, tension,
-                 react, ka, vh, vp):
+                 react, ka, vh, vp, form):
     """One velocity-Verlet (Störmer–Verlet) step, one force evaluation: ka holds a(t, q, v) on
     entry and a(t + h) on exit.  The velocity-dependent forces (VFE terms, drag) see the
     predicted v + h a_n at the end of the step, which keeps the scheme second order; with
-    forces of position only it is the symplectic Störmer–Verlet."""
+    forces of position only it is the symplectic Störmer–Verlet.  form: as _rk4_step's."""
+    form = literally(form)
     n = q.size
     qf = q.reshape(n)
     vf = v.reshape(n)
@@ -108,7 +112,7 @@ def _verlet_step(t, h, q, v, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass
         vhf[i] = vf[i] + hh * kf[i]
         qf[i] += h * vhf[i]
         vpf[i] = vhf[i] + hh * kf[i]
-    _accel(t + h, q, vp, ka, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work, tension,
-           react)
+    _accel_of(t + h, q, vp, ka, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work,
+              tension, react, form)
     for i in range(n):
         vf[i] = vhf[i] + hh * kf[i]

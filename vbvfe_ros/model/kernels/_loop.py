@@ -9,7 +9,7 @@ from ._layout import (DAMP_EVERY, ENERGY_EVERY, ENERGY_EVERY_GA, GALPHA, GUARD_N
     W_LEN_A, W_LEN_B, W_PAY, W_STEP, _FAST)
 from ._inputs import (_body_lengths, _level_at)
 from ._internal import _damping_limit
-from ._rhs import _accel
+from ._rhs import (ACCEL_ANY, ACCEL_FIXED, _accel, _accel_fixed)
 from ._explicit import (_nominal_dt, _rk4_step, _verlet_step)
 from ._galpha import (W_GA_ITERS, W_GA_STEPS, _ga_interval, _ga_start)
 from ._diagnostics import (_energy_gained, _energy_watched, _set_level, _sigma_star,
@@ -39,6 +39,7 @@ def _advance(t, q, v, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work,
     h = 0.0
     verlet = I[I_INTEGRATOR] == VERLET
     galpha = I[I_INTEGRATOR] == GALPHA
+    fixed = _accel_fixed(P, I)                     # the steppers' form of the right-hand side
     watch = _energy_watched(I)
     W[W_COUNT] = 1.0 if watch else 0.0             # the drag's power (_rk4_step: last stage)
     if not watch:
@@ -104,12 +105,18 @@ def _advance(t, q, v, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work,
                     I[I_GA_VALID] = 0
                     return STATUS_NEWTON, t + done, s, nsteps + k
                 nsteps += k - 1                   # (+1 below)
+            elif verlet and fixed:
+                _verlet_step(t, h, q, v, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass,
+                             work, tension, react, ka, wv, wq, ACCEL_FIXED)
             elif verlet:
                 _verlet_step(t, h, q, v, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass,
-                             work, tension, react, ka, wv, wq)
+                             work, tension, react, ka, wv, wq, ACCEL_ANY)
+            elif fixed:
+                _rk4_step(t, h, q, v, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass,
+                          work, tension, react, wq, wv, ka, sq, sa, ACCEL_FIXED)
             else:
                 _rk4_step(t, h, q, v, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass,
-                          work, tension, react, wq, wv, ka, sq, sa)
+                          work, tension, react, wq, wv, ka, sq, sa, ACCEL_ANY)
             t = ts if h == rem else t + h
             nsteps += 1
             if watch:                              # the work put in: trapezoids

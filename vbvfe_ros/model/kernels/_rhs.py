@@ -1,17 +1,18 @@
 """The right-hand side: q̈ of a state (forces, VFE terms, mass solve) and the force on the top."""
-from numba import njit
+from numba import literally, njit
 
 from ._layout import (BOTTOM_PAYLOAD, BOTTOM_PINNED, FLUID_AIR, FLUID_WATER, I_BOTTOM, I_NA,
     I_NB, I_VFE, I_WATER, P_ACDN, P_ACDT, P_AIR_RHO, P_BX, P_BY, P_BZ, P_G, P_MP, P_RHOW,
-    P_TOP_ROW, P_WCDN, P_WCDT, VFE_ALE, WATER_BODY_B, WATER_SPLIT, W_LA, W_LB, W_LDA, W_LDB,
-    W_COUNT, W_FLUID, W_PAY, W_TOP_A, W_TOP_R, W_TOP_ROW, W_TOP_V, _FAST)
+    P_TOP_ROW, P_WCDN, P_WCDT, P_WINCH_N, VFE_ALE, WATER_BODY_B, WATER_SPLIT, W_LA, W_LB,
+    W_LDA, W_LDB, W_COUNT, W_FLUID, W_PAY, W_TOP_A, W_TOP_R, W_TOP_ROW, W_TOP_V, _FAST)
 from ._inputs import (_body_lengths, _top_motion)
 from ._mass import (_mass_solve, _solve, _ybar)
 from ._vfe import _vfe_velocity_terms
 from ._internal import _line_forces
 from ._media import (_drag, _medium_by_position, _payload_forces, _split_loads, _split_mass)
 
-__all__ = ['_element_forces', '_pin_bottom', '_accel']
+__all__ = ['_element_forces', '_pin_bottom', '_accel', '_accel_fixed', '_accel_fixed_line',
+           '_accel_of', 'ACCEL_FIXED', 'ACCEL_ANY']
 
 
 @njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
@@ -66,6 +67,26 @@ def _pin_bottom(q, v, P, ib):
         v[ib, c] = 0.0
 
 
+#: the forms of the right-hand side the explicit steppers take (_accel_of): a line that never
+#: changes length and holds only at its top (_accel_fixed), and every other (_accel)
+ACCEL_FIXED, ACCEL_ANY = 0, 1
+
+
+@njit(cache=True, **_FAST, error_model="numpy")
+def _top_rows(t, q, v, P, W, tr_t, tr_c):
+    """The top's rows: its mass row [W_TOP_ROW:W_TOP_ROW + 4] (from l_A, W_LA), its motion
+    (W_TOP_R, W_TOP_V, W_TOP_A) and the prescribed rows 0 of q and v."""
+    la = W[W_LA]
+    W[W_TOP_ROW] = la * P[P_TOP_ROW]                # M[0, 0:4] = l_A (D M̄_A D)[0, 0:4]
+    W[W_TOP_ROW + 1] = la * la * P[P_TOP_ROW + 1]
+    W[W_TOP_ROW + 2] = la * P[P_TOP_ROW + 2]
+    W[W_TOP_ROW + 3] = la * la * P[P_TOP_ROW + 3]
+    _top_motion(t, tr_t, tr_c, W, W_TOP_R)
+    for c in range(q.shape[1]):
+        q[0, c] = W[W_TOP_R + c]
+        v[0, c] = W[W_TOP_V + c]
+
+
 @njit(cache=True, **_FAST, error_model="numpy")
 def _accel(t, q, v, a, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work, tension,
            react):
@@ -78,16 +99,8 @@ def _accel(t, q, v, a, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work
     ne = I[I_NA] + I[I_NB]
     nd = q.shape[1]
     _body_lengths(t, P, I, sch_t, sch_la, sch_alpha, W)
-    la = W[W_LA]
-    W[W_TOP_ROW] = la * P[P_TOP_ROW]                # M[0, 0:4] = l_A (D M̄_A D)[0, 0:4]
-    W[W_TOP_ROW + 1] = la * la * P[P_TOP_ROW + 1]
-    W[W_TOP_ROW + 2] = la * P[P_TOP_ROW + 2]
-    W[W_TOP_ROW + 3] = la * la * P[P_TOP_ROW + 3]
-    _top_motion(t, tr_t, tr_c, W, W_TOP_R)
+    _top_rows(t, q, v, P, W, tr_t, tr_c)
     ib = 2 * ne
-    for c in range(nd):
-        q[0, c] = W[W_TOP_R + c]
-        v[0, c] = W[W_TOP_V + c]
     pinned = I[I_BOTTOM] == BOTTOM_PINNED
     if pinned:
         _pin_bottom(q, v, P, ib)
@@ -126,3 +139,51 @@ def _accel(t, q, v, a, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work
         for j in range(4):
             s -= W[W_TOP_ROW + j] * (a[j, c] + _ybar(q, v, j, c, ra))
         react[c] = s
+
+
+@njit(cache=True, **_FAST, error_model="numpy")
+def _accel_fixed(P, I):
+    """Whether the right-hand side may take the form _accel_fixed_line: one body without a
+    winch (its elements never change length: no VFE terms), no pinned bottom, no split mass
+    at the water line.  Fixed for a call of the time loop (its topology and winch hold)."""
+    return (I[I_NB] == 0 and P[P_WINCH_N] == 0.0 and I[I_BOTTOM] != BOTTOM_PINNED
+            and I[I_WATER] != WATER_SPLIT)
+
+
+@njit(cache=True, **_FAST, error_model="numpy")
+def _accel_fixed_line(t, q, v, a, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work,
+                      tension, react):
+    """_accel of a scene _accel_fixed admits, the same numbers (the VFE rates are 0 there),
+    written without the paths such a scene never takes.  Through _accel, with those paths
+    compiled in, a step of a payload line in air (N = 40) cost 1.2x this form's with RK4 and
+    1.26x with Verlet (side by side; the README's line law's cost)."""
+    nd = q.shape[1]
+    _body_lengths(t, P, I, sch_t, sch_la, sch_alpha, W)
+    _top_rows(t, q, v, P, W, tr_t, tr_c)
+    _element_forces(q, v, P, I, W, a, tension, work, False)
+    for c in range(nd):
+        ac = W[W_TOP_A + c]
+        react[c] = a[0, c]                      # completed after the solve
+        for j in range(1, 4):                   # prescribed top acceleration moved right
+            a[j, c] -= W[W_TOP_ROW + j] * ac
+        a[0, c] = ac
+    _mass_solve(a, P, I, W, mass, q, v, 0.0, 0.0)
+    for c in range(nd):
+        s = react[c]                            # F_0 − Σ M[0, j] q̈_j
+        for j in range(4):
+            s -= W[W_TOP_ROW + j] * a[j, c]
+        react[c] = s
+
+
+@njit(cache=True, **_FAST, error_model="numpy")
+def _accel_of(t, q, v, a, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work, tension,
+              react, form):
+    """_accel in the form given (a literal: ACCEL_FIXED, _accel_fixed_line; ACCEL_ANY,
+    _accel): the explicit steppers' right-hand side, compiled apart for each form."""
+    form = literally(form)
+    if form == ACCEL_FIXED:
+        _accel_fixed_line(t, q, v, a, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass,
+                          work, tension, react)
+    else:
+        _accel(t, q, v, a, P, I, sch_t, sch_la, sch_alpha, tr_t, tr_c, W, mass, work, tension,
+               react)
