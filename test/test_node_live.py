@@ -427,4 +427,8 @@ def test_in_lockstep_a_pause_holds_the_poses_and_the_node_steps_to_them_when_res
     reply = client.call(srv.SetBool, "/sim_node/pause", srv.SetBool.Request(data=False))
     assert reply is not None and reply.success, reply
     assert client.spin_until(lambda: client.sim_time() >= 0.3 - 1e-9, 30)
-    assert client.diagnostics()["input.pose.accepted"] == "2"
+    # the /diagnostics of the steps to it come on their own topic: /clock's 0.3 can arrive
+    # first (seen once in a loaded clean clone); the heartbeat repeats the last of them
+    assert client.spin_until(
+        lambda: (client.diagnostics() or {}).get("input.pose.accepted") == "2", 30), \
+        client.diagnostics()
