@@ -228,3 +228,53 @@ def test_the_fixed_line_s_right_hand_side_gives_the_general_one_s_numbers(d, cas
 def test_a_line_of_changing_length_or_held_below_takes_the_general_right_hand_side(case):
     t = Tether(TetherParams(**dict(LINE, **case)))
     assert not K._accel_fixed(t.P, t.I)
+
+
+@pytest.mark.parametrize("d", [2, 3])
+@pytest.mark.parametrize("fluid, rho, k0, k1, joff, s0, ld", [
+    (K.FLUID_WATER, 1025.0, 4, 17, -17, 0.0, -0.03),      # body B of 13 in water, sliding
+    (K.FLUID_AIR, 1.2, 0, 9, 0, -0.4, 0.05),              # body A under a winch paying out
+    (K.FLUID_WATER, -1025.0, 3, 4, -17, 0.0, 0.02),       # a load taken off again (ρ < 0)
+    (K.FLUID_AIR, 1.2, 0, 17, 0, 0.0, 0.0),               # one body at rest in the mesh
+])
+def test_the_vectorised_drag_of_whole_elements_gives_the_element_by_element_quadrature(
+        d, fluid, rho, k0, k1, joff, s0, ld):
+    """_drag's rows of a uniform fluid (every element in one vectorised loop, assembled per
+    node afterwards) against _drag_segment on each element in turn: the forces and the
+    power the energy guard counts, to round-off."""
+    top = (0.0, 0.0, 0.0) if d == 3 else (0.0, 0.0)
+    t = Tether(TetherParams(elements=(17,), **dict(LINE, dimension=d, top=top, current=(
+        (0.4, -0.3, 0.05) if d == 3 else (0.4, 0.05)), air_density=1.2,
+        wind=(2.0, 1.0, -0.5) if d == 3 else (2.0, -0.5))))
+    rng = np.random.default_rng(7)
+    n = t.q.shape[0]
+    s = np.linspace(0.0, 10.0, n // 2)
+    t.q[0::2, 0] = 0.8 * np.sin(0.7 * s)
+    t.q[0::2, d - 1] = -s
+    t.q[1::2, 0] = 0.56 * np.cos(0.7 * s)
+    t.q[1::2, d - 1] = -1.0
+    if d == 3:
+        t.q[0::2, 1] = 0.5 * np.cos(0.4 * s)
+        t.q[1::2, 1] = -0.2 * np.sin(0.4 * s)
+    t.q[1::2] += 0.02 * rng.standard_normal((n // 2, d))
+    t.v[:] = rng.standard_normal((n, d))
+    l = 10.0 / 17
+    w = np.full((K.NW_ROWS, t.work.shape[1]), np.nan)
+    K._node_arrays(t.q, w, 0, n // 2, d)
+    K._node_arrays(t.v, w, K.row_v(d), n // 2, d)
+    f0 = rng.standard_normal((n, d))             # the forces the drag adds to
+    f, ref = f0.copy(), f0.copy()
+    cdn, cdt = (t.P[K.P_WCDN], t.P[K.P_WCDT]) if fluid == K.FLUID_WATER else (
+        t.P[K.P_ACDN], 0.01)
+    power = K._drag(t.q, t.v, t.P, w, k0, k1, l, ld, joff, s0, rho, cdn, cdt, fluid, f, True)
+    p_ref = 0.0
+    for k in range(k0, k1):
+        p_ref += K._drag_segment(t.q, t.v, t.P, k, l, ld, joff, s0, 0.0, 1.0, rho, cdn, cdt,
+                                 fluid, ref, True)
+    drag = ref - f0
+    assert np.abs(drag).max() > 1e-3 and p_ref != 0.0
+    np.testing.assert_allclose(f, ref, rtol=0, atol=1e-13 * np.abs(ref).max())
+    assert abs(power - p_ref) <= 1e-12 * abs(p_ref)
+    assert np.all(drag[:2 * k0] == 0.0) and np.all(drag[2 * k1 + 2:] == 0.0)
+    assert K._drag(t.q, t.v, t.P, w, k0, k1, l, ld, joff, s0, rho, cdn, cdt, fluid, f,
+                   False) == 0.0

@@ -24,4 +24,13 @@ increments and decrements of the array arguments and views at every kernel call 
 
 The modules, in the order they build on each other: _layout, _inputs, _mass, _vfe,
 _internal, _media, _rhs, _explicit, _galpha, _diagnostics, _loop, _helpers; ``model._kernels``
-re-exports every name (the rest of the package reads the kernels as ``_kernels``)."""
+re-exports every name (the rest of the package reads the kernels as ``_kernels``).  Importing
+the package imports them all and drops their on-disk cache if any of their sources changed
+since it was built (_cache_guard: numba sees only a function's own file)."""
+from . import (_layout, _inputs, _mass, _vfe, _internal, _media, _rhs, _explicit, _galpha,
+               _diagnostics, _loop, _helpers)
+from ._cache_guard import refresh
+
+#: how many kernels' cache entries this process found stale and dropped at import
+CACHE_DROPPED = refresh((_layout, _inputs, _mass, _vfe, _internal, _media, _rhs, _explicit,
+                         _galpha, _diagnostics, _loop, _helpers))

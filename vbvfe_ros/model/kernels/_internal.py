@@ -37,21 +37,24 @@ def _chord_and_mean_sq(w, k, k1u, l, d):
 
 
 @njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
-def _axial_lengths(w, k0, k1, l, paper, d):
-    """Each element's length measure s of the elements [k0, k1) of one body into
-    w[row_s(d), k], from the node arrays w[0:2d]: the mean length, s² = eᵀ K̄_l e with
+def _axial_lengths(w, na, ne, la, lb, paper, d):
+    """Each element's length measure s of the elements [0, ne) of the line (those below na
+    of body A, rest length la; the others of body B, lb) into w[row_s(d), k], from the node
+    arrays w[0:2d]: the mean length, s² = eᵀ K̄_l e with
     K̄_l = (1/30)[[36,3,-36,3],[3,4,-3,-1],[-36,-3,36,-3],[3,-1,-3,4]] on every direction, or
     the chord d of Eq. (17) with paper: the squares blended, one square root (a root costs as
     much as the rest of the element).  The first of the loops of the axial pass
-    (_axial_rows the others): split so, each loop vectorises from fewer elements a body and
-    with fewer alias checks, and the damped pass takes s from its rate loop (_stretch_rate)
-    instead.  d (the dimension) is a literal: the loop over the directions is unrolled."""
+    (_axial_rows the others): split so, each loop vectorises with fewer alias checks, and
+    the damped pass takes s from its rate loop (_stretch_rate) instead.  One loop over both
+    bodies, each element's l a select (see _axial_rows).  d (the dimension) is a literal:
+    the loop over the directions is unrolled."""
     d = literally(d)
     rs = row_s(d)
     pf = 1.0 if paper else 0.0                   # a blend, not a branch: the loop vectorises
-    for kk in range(k0, k1):
+    for kk in range(ne):
         k = np.uint64(kk)
         k1u = k + np.uint64(1)
+        l = la if kk < na else lb
         dd, s2 = _chord_and_mean_sq(w, k, k1u, l, d)
         w[rs, k] = np.sqrt(pf * dd + (1.0 - pf) * s2)
 
@@ -65,9 +68,10 @@ def _row_factors(cax, cb):
 
 
 @njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
-def _axial_rows(w, k0, k1, l, ea, ei, mg, tension, nv, slack, d):
+def _axial_rows(w, na, ne, la, lb, ea, ei, mga, mgb, tension, nv, slack, d):
     """Element rows of cax K̄_l e + cb K̄_t e + m g ∫S (gravity on the vertical, the last
-    direction) for the elements [k0, k1) of one body, from the node arrays w[0:2d] and the
+    direction) for the elements [0, ne) of the line (those below na of body A: rest length
+    la, weight mga; the others of body B: lb, mgb), from the node arrays w[0:2d] and the
     length measures s in w[row_s(d)] (_axial_lengths or _stretch_rate) into
     w[2d:5d + 1] = (r0 (d), r1 (d), r3 (d), r2 of the vertical); r2 = −r0 on the other
     directions.  The axial force is N = EA (s − l)/l + nv (nv: the line's damping force,
@@ -76,18 +80,27 @@ def _axial_rows(w, k0, k1, l, ea, ei, mg, tension, nv, slack, d):
     elastic beam.  Three kinds of loop, each unit-stride and branch-free so that it
     vectorises (the unsigned index spares the wraparound select that keeps the compiler from
     it): cax over the elements (in place of s), then the rows of each horizontal direction,
-    then those of the vertical.  d is a literal (bench/results_dimension.md: this split shape
-    keeps the planar pass's speed, and vectorises at d = 3 where one loop does not)."""
+    then those of the vertical.  Each loop runs over both bodies, an element's body
+    constants a select on its index: a loop a body left each its own scalar remainder (20
+    elements a body are two 8-wide vector iterations and four scalar ones), and VB-VFE 20+20
+    cost 1.2x VB-VFE 24+24 (bench/results_vbvfe_step.md).  d is a literal
+    (bench/results_dimension.md: this split shape keeps the planar pass's speed, and
+    vectorises at d = 3 where one loop does not)."""
     d = literally(d)
     rs = row_s(d)
     r0r = row_el(d)
     r1r = r0r + d
     r3r = r0r + 2 * d
     r2r = r0r + 3 * d
-    eal = ea / l
-    cb = ei / (l * l * l)
-    for kk in range(k0, k1):
+    eala = ea / la
+    ealb = ea / lb
+    cba = ei / (la * la * la)
+    cbb = ei / (lb * lb * lb)
+    for kk in range(ne):
         k = np.uint64(kk)
+        a = kk < na
+        l = la if a else lb
+        eal = eala if a else ealb
         s = w[rs, k]
         n = eal * (s - l) + nv
         taut = 1.0 if s > TAUT * l else 0.0
@@ -96,25 +109,30 @@ def _axial_rows(w, k0, k1, l, ea, ei, mg, tension, nv, slack, d):
         w[rs, k] = n / s                         # cax: (EA/l)(s - l)/s without damping
     # r0 = A Δ + B (a + b), r1 = C Δ + D a + E b, r3 = C Δ + E a + D b; ∫S = [½, 1/12, ½, −1/12]
     for c in range(d - 1):
-        for kk in range(k0, k1):
+        for kk in range(ne):
             k = np.uint64(kk)
             k1u = k + np.uint64(1)
-            ca, cbb, cc, cd, ce = _row_factors(w[rs, k], cb)
+            a = kk < na
+            l = la if a else lb
+            ca, cbe, cc, cd, ce = _row_factors(w[rs, k], cba if a else cbb)
             dx = w[c, k1u] - w[c, k]
             ax = l * w[d + c, k]
             bx = l * w[d + c, k1u]
-            w[r0r + c, k] = ca * dx + cbb * (ax + bx)
+            w[r0r + c, k] = ca * dx + cbe * (ax + bx)
             w[r1r + c, k] = l * (cc * dx + cd * ax + ce * bx)
             w[r3r + c, k] = l * (cc * dx + ce * ax + cd * bx)
     c = d - 1
-    for kk in range(k0, k1):
+    for kk in range(ne):
         k = np.uint64(kk)
         k1u = k + np.uint64(1)
-        ca, cbb, cc, cd, ce = _row_factors(w[rs, k], cb)
+        a = kk < na
+        l = la if a else lb
+        mg = mga if a else mgb
+        ca, cbe, cc, cd, ce = _row_factors(w[rs, k], cba if a else cbb)
         dz = w[c, k1u] - w[c, k]
         az = l * w[d + c, k]
         bz = l * w[d + c, k1u]
-        r0z = ca * dz + cbb * (az + bz) + 0.5 * mg
+        r0z = ca * dz + cbe * (az + bz) + 0.5 * mg
         w[r0r + c, k] = r0z
         w[r2r, k] = r0z - mg
         w[r1r + c, k] = l * (cc * dz + cd * az + ce * bz + mg * (1.0 / 12.0))
@@ -265,8 +283,9 @@ def _curvature_tangent(band, k, l, ei, bp, ex, ez):
 
 
 @njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
-def _stretch_rate(w, k0, k1, l, ld, paper, slack, d):
-    """Σ ṡ_k over the elements [k0, k1) of one body that carry axial force (with slack, those
+def _stretch_rate(w, na, ne, la, lb, lda, ldb, paper, slack, d):
+    """Σ ṡ_k over the elements [0, ne) of the line (below na of body A: l = la, l̇ = lda; the
+    others of body B: lb, ldb; one loop, see _axial_rows) that carry axial force (with slack, those
     longer than TAUT × their rest length l; else all): ṡ the rate of
     the element's length measure s (the mean length √(eᵀK̄_l e), or the chord with paper), from
     the node arrays of q in w[0:2d] and of v in w[row_v(d):row_v(d) + 2d];
@@ -280,9 +299,12 @@ def _stretch_rate(w, k0, k1, l, ld, paper, slack, d):
     rv = row_v(d)
     rr = row_el(d) + 3 * d
     pf = 1.0 if paper else 0.0
-    for kk in range(k0, k1):
+    for kk in range(ne):
         k = np.uint64(kk)
         k1u = k + np.uint64(1)
+        a = kk < na
+        l = la if a else lb
+        ld = lda if a else ldb
         d2 = dab = aabb = ab = -0.0
         dd = ddab = aadd = abd = -0.0
         for c in range(d):
@@ -307,7 +329,10 @@ def _stretch_rate(w, k0, k1, l, ld, paper, slack, d):
         w[rs, k] = s                             # for _axial_rows
         on = 1.0 - slack * (0.0 if s > TAUT * l else 1.0)
         w[rr, k] = on * (pf * dd + (1.0 - pf) * ds2) / s
-    return _row_sum(w, rr, k0, k1)
+    out = _row_sum(w, rr, 0, na)                 # a sum a body: the same bits as before
+    if ne > na:
+        out += _row_sum(w, rr, na, ne)
+    return out
 
 
 @njit(cache=True, **_FAST, fastmath={"contract", "reassoc"}, error_model="numpy")
@@ -523,14 +548,15 @@ def _node_arrays(x, w, r0, nn, d):
 
 
 @njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
-def _line_forces(q, v, P, I, lens, f, tension, w, ale, d):
+def _line_forces(q, v, P, I, lens, f, tension, w, ale, vel, d):
     """The line's own forces into f (every row written): gravity (less buoyancy in body B in
-    water), axial, bending, the line's damping and, with ale, the ALE terms.  The state is
-    copied to node arrays, the element rows computed in vectorised loops (_axial_rows,
-    _ale_rows), then gathered into f per node in one pass (_gather_rows, _gather_rows_ale).
-    Straight-line calls, one per body: with a loop over the bodies around them the compiler
-    stopped vectorising (0.67 µs -> 0.32 µs at N = 40).  d is a literal (2 or 3): every loop
-    over the directions is unrolled."""
+    water), axial, bending, the line's damping and, with ale, the ALE terms; v's node arrays
+    are left in w with ale, damping or vel (the drag's, _drag).  The state is copied to node
+    arrays, the element rows computed in vectorised loops over the whole line (_axial_rows,
+    _ale_rows: each element's body constants a select), then gathered into f per node in
+    one pass (_gather_rows, _gather_rows_ale).  Straight-line calls: with a loop over the
+    bodies around them the compiler stopped vectorising (0.67 µs -> 0.32 µs at N = 40).  d
+    is a literal (2 or 3): every loop over the directions is unrolled."""
     d = literally(d)
     na = I[I_NA]
     ne = na + I[I_NB]
@@ -544,10 +570,11 @@ def _line_forces(q, v, P, I, lens, f, tension, w, ale, d):
     slack = 1.0 if I[I_SLACK] else 0.0
     damp = P[P_DAMP]
     _node_arrays(q, w, 0, ne + 1, d)
-    if ale or damp > 0.0:                        # v's node arrays: ALE terms and damping
+    if ale or vel or damp > 0.0:                 # v's node arrays: ALE, damping, drag (vel)
         _node_arrays(v, w, row_v(d), ne + 1, d)
     water = I[I_WATER] == WATER_BODY_B
     la = lens[W_LA]
+    lb = lens[W_LB]
     nv = 0.0
     if damp > 0.0:
         # Kelvin–Voigt on the mean strain rate of the line, ε̄̇ = Σ ṡ / L over its taut
@@ -556,9 +583,7 @@ def _line_forces(q, v, P, I, lens, f, tension, w, ale, d):
         # set the explicit step).  Over L, not over the taut length: one element taut in a
         # slack line is then damped by c/L, not as a dashpot c/l of its own (that is a
         # 4c/(ρA l²) rate, 20× above RK4's step on the snap)
-        rate = _stretch_rate(w, 0, na, la, lens[W_LDA], paper, slack, d)
-        if ne > na:
-            rate += _stretch_rate(w, na, ne, lens[W_LB], lens[W_LDB], paper, slack, d)
+        rate = _stretch_rate(w, na, ne, la, lb, lens[W_LDA], lens[W_LDB], paper, slack, d)
         # Σ ṡ is the growth of the line's arc length; the material's share of it is that less
         # what the drum pays out, L̇ at the top's stretch s_0/l (a winch paying out read as a
         # stretch rate was a dashpot force c L̇ / L, the whole pull of a payload at ζ = 0.3 and
@@ -566,7 +591,7 @@ def _line_forces(q, v, P, I, lens, f, tension, w, ale, d):
         # over a line strained unevenly (a hanging one) reads as a stretch of its own
         pay = lens[W_PAY]
         if pay != 0.0:
-            ltop = la if na > 0 else lens[W_LB]
+            ltop = la if na > 0 else lb
             s0 = w[row_s(d), 0]
             if slack == 0.0 or s0 > TAUT * ltop:
                 rate -= s0 / ltop * pay
@@ -575,19 +600,14 @@ def _line_forces(q, v, P, I, lens, f, tension, w, ale, d):
             damp = lens[W_DAMP]
         nv = damp * rate / lens[W_LEN]
     else:
-        _axial_lengths(w, 0, na, la, paper, d)
-        if ne > na:
-            _axial_lengths(w, na, ne, lens[W_LB], paper, d)
-    _axial_rows(w, 0, na, la, ea, eil, rhoa * la * g, tension, nv, slack, d)
+        _axial_lengths(w, na, ne, la, lb, paper, d)
+    # body B in water: buoyancy ρ_w A g folded into its weight
+    area = np.pi * P[P_DIAM] ** 2 / 4.0
+    mgb = lb * g * (rhoa - (P[P_RHOW] * area if water else 0.0))
+    _axial_rows(w, na, ne, la, lb, ea, eil, rhoa * la * g, mgb, tension, nv, slack, d)
     if d == 2 and curv:                          # planar only (Tether refuses it in 3D)
         _curvature_rows(w, 0, na, la, ei)
-    if ne > na:
-        lb = lens[W_LB]
-        # body B in water: buoyancy ρ_w A g folded into its weight
-        area = np.pi * P[P_DIAM] ** 2 / 4.0
-        mgb = lb * g * (rhoa - (P[P_RHOW] * area if water else 0.0))
-        _axial_rows(w, na, ne, lb, ea, eil, mgb, tension, nv, slack, d)
-        if d == 2 and curv:
+        if ne > na:
             _curvature_rows(w, na, ne, lb, ei)
     if ale:
         # a body at rest (l̇ = 0, its ends fixed in the material) gives zero rows
@@ -595,25 +615,20 @@ def _line_forces(q, v, P, I, lens, f, tension, w, ale, d):
         # of a VB-VFE step).  The top of A moves in the material at the winch's −L̇.
         ma = rhoa * la
         ua = -lens[W_PAY] / la
-        _ale_rows(w, 0, 0, na, 0, la, lens[W_LDA], ua, ma, d)
-        _ale_rows(w, 1, 0, na, 0, la, lens[W_LDA], ua, ma, d)
+        mb = P[P_RHOA_B] * lb
+        lda = lens[W_LDA]
+        ldb = lens[W_LDB]
+        _ale_rows(w, 0, na, ne, la, lb, lda, ldb, ua, ma, mb, d)
+        _ale_rows(w, 1, na, ne, la, lb, lda, ldb, ua, ma, mb, d)
         if d == 3:
-            _ale_rows(w, 2, 0, na, 0, la, lens[W_LDA], ua, ma, d)
-        accel = lens[W_PAYA] != 0.0
-        if accel:
+            _ale_rows(w, 2, na, ne, la, lb, lda, ldb, ua, ma, mb, d)
+        if lens[W_PAYA] != 0.0:
             uaa = -lens[W_PAYA] / la
             for c in range(d):
                 _ale_accel_rows(w, c, 0, na, 0, la, lens[W_LDDA], uaa, ma, d)
-        if ne > na:
-            mb = P[P_RHOA_B] * lens[W_LB]
-            _ale_rows(w, 0, na, ne, na - ne, lens[W_LB], lens[W_LDB], 0.0, mb, d)
-            _ale_rows(w, 1, na, ne, na - ne, lens[W_LB], lens[W_LDB], 0.0, mb, d)
-            if d == 3:
-                _ale_rows(w, 2, na, ne, na - ne, lens[W_LB], lens[W_LDB], 0.0, mb, d)
-            if accel:
+            if ne > na:
                 for c in range(d):
-                    _ale_accel_rows(w, c, na, ne, na - ne, lens[W_LB], lens[W_LDDB], 0.0, mb,
-                                    d)
+                    _ale_accel_rows(w, c, na, ne, na - ne, lb, lens[W_LDDB], 0.0, mb, d)
         _gather_rows_ale(f, w, ne, d)
     else:
         _gather_rows(f, w, ne, d)

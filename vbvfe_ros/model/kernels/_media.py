@@ -8,11 +8,13 @@ from ._layout import (BOTTOM_PAYLOAD, BOTTOM_PINNED, CUR_ROW, FLUID_AIR, FLUID_W
     I_NA, I_NB, I_WATER, M_BAND, P_ACDN, P_ACDT, P_AIR_RHO, P_CUR, P_CUR_N, P_CUR_TAB, P_DIAM,
     P_G, P_HW, P_MP, P_PAREA, P_PCD, P_PVOL, P_RHOA, P_RHOA_B, P_RHOW, P_WCDN, P_WCDT, P_WIND,
     WATER_NONE, W_LA, W_LB, W_LDA, W_LDB, W_PAY, W_TOP_ROW, _FAST, _G4W, _G4X, _GW, _GX, _M,
-    row_wet)
+    row_ale, row_el, row_v, row_wet)
+from ._internal import _row_sum
 from ._mass import _factor
 
 __all__ = ['_shape4', '_dshape4', '_fluid_at', '_element_rates', '_drag_segment',
-           '_drag_segment_d', '_drag', '_height_above', '_submerged_interval', '_crossing_xi',
+           '_drag_segment_d', '_dot4', '_drag_point', '_drag_rows', '_add_drag_rows', '_drag',
+           '_height_above', '_submerged_interval', '_crossing_xi',
            '_buoyancy_segment', '_split_element_loads', '_medium_by_position', '_split_loads',
            '_split_mass', 'submerged_fraction', '_payload_forces']
 
@@ -174,20 +176,180 @@ def _drag_segment_d(q, v, P, k, l, ld, joff, s0, xa, xb, rho, cdn, cdt, fluid, f
     return power
 
 
+def _gauss_shapes():
+    """(S, S_ξ) of the element's cubic shape functions at each 3-point Gauss point of _GX, as
+    tuples of floats (constants of the compiled drag)."""
+    out = []
+    for x in _GX:
+        x = float(x)
+        out.append(((1 - 3 * x * x + 2 * x**3, x - 2 * x * x + x**3, 3 * x * x - 2 * x**3,
+                     -x * x + x**3),
+                    (-6 * x + 6 * x * x, 1 - 4 * x + 3 * x * x, 6 * x - 6 * x * x,
+                     -2 * x + 3 * x * x)))
+    return tuple(out)
+
+
+_GSH = _gauss_shapes()
+_GX0, _GX1, _GX2 = (float(x) for x in _GX)
+_GW0, _GW1, _GW2 = (float(x) for x in _GW)
+
+
+@njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy", inline="always")
+def _dot4(a, b):
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3]
+
+
+@njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy", inline="always")
+def _drag_point(ea, eda, eb, edb, ec, edc, sh, cm, ua, ub, uc, cn, ct, sg, three):
+    """The drag per unit length (fa, fb, fc) at one Gauss point (shapes sh = (S, S_ξ)) and its
+    power as _drag_segment_d counts it, per unit length: the same law, written for the
+    vectorised loop of _drag_rows."""
+    s, sd = sh
+    ta = _dot4(sd, ea)
+    tb = _dot4(sd, eb)
+    va = _dot4(s, eda) - cm * ta - ua
+    vb = _dot4(s, edb) - cm * tb - ub
+    tn2 = ta * ta + tb * tb
+    tc = vc = 0.0
+    if three:
+        tc = _dot4(sd, ec)
+        vc = _dot4(s, edc) - cm * tc - uc
+        tn2 += tc * tc
+    it = 1.0 / np.sqrt(tn2)
+    ta *= it
+    tb *= it
+    vt = va * ta + vb * tb
+    if three:
+        tc *= it
+        vt += vc * tc
+    na = va - vt * ta
+    nb = vb - vt * tb
+    vn2 = na * na + nb * nb
+    nc = 0.0
+    if three:
+        nc = vc - vt * tc
+        vn2 += nc * nc
+    tt = ct * abs(vt) * vt
+    cv = cn * np.sqrt(vn2)
+    fa = -cv * na - tt * ta
+    fb = -cv * nb - tt * tb
+    fc = -cv * nc - tt * tc
+    loss = -(cv * vn2 + tt * vt)                  # f · (ṙ − u)
+    pw = (fa * ua + fb * ub + (fc * uc if three else 0.0)) + sg * min(0.0, sg * loss)
+    return fa, fb, fc, pw
+
+
+@njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
+def _drag_rows(w, k0, k1, l, ld, joff, s0, cn, ct, sg, ua, ub, uc, gp, d):
+    """The drag per unit length at Gauss point gp (_GX) of each element of [k0, k1) of one
+    body (a fluid of uniform velocity (ua, ub, uc); the law of _drag_segment_d), from the
+    node arrays of q in w[0:2d] and of v in w[row_v(d):+2d]: direction c into
+    w[row_ale(d) + d gp + c] (free once _gather_rows_ale has read them), the counted power
+    per unit length into w[row_el(d) + gp] (free once _gather_rows has).  Unit-stride and
+    branch-free: the loop vectorises.  One Gauss point a loop: with the three in one, the
+    compiler needed too many runtime alias checks and left it scalar (element by element,
+    _drag_segment_d cost 55 ns an element, 1.3 µs a right-hand side for body B of 24
+    elements in water, more than the rest of the force pass).  d is a literal."""
+    d = literally(d)
+    three = d == 3
+    rv = row_v(d)
+    ro = row_ale(d) + d * gp
+    rp = row_el(d) + gp
+    sh = _GSH[0] if gp == 0 else (_GSH[1] if gp == 1 else _GSH[2])
+    x = _GX0 if gp == 0 else (_GX1 if gp == 1 else _GX2)
+    for kk in range(k0, k1):
+        k = np.uint64(kk)
+        k1u = k + np.uint64(1)
+        ea = (w[0, k], l * w[d, k], w[0, k1u], l * w[d, k1u])
+        eda = (w[rv, k], ld * w[d, k] + l * w[rv + d, k], w[rv, k1u],
+               ld * w[d, k1u] + l * w[rv + d, k1u])
+        eb = (w[1, k], l * w[d + 1, k], w[1, k1u], l * w[d + 1, k1u])
+        edb = (w[rv + 1, k], ld * w[d + 1, k] + l * w[rv + d + 1, k], w[rv + 1, k1u],
+               ld * w[d + 1, k1u] + l * w[rv + d + 1, k1u])
+        ec = edc = (0.0, 0.0, 0.0, 0.0)
+        if three:
+            ec = (w[2, k], l * w[d + 2, k], w[2, k1u], l * w[d + 2, k1u])
+            edc = (w[rv + 2, k], ld * w[d + 2, k] + l * w[rv + d + 2, k], w[rv + 2, k1u],
+                   ld * w[d + 2, k1u] + l * w[rv + d + 2, k1u])
+        cm = (s0 + ld * (float(kk + joff) + x)) / l
+        fa, fb, fc, pw = _drag_point(ea, eda, eb, edb, ec, edc, sh, cm, ua, ub, uc, cn, ct,
+                                     sg, three)
+        w[ro, k] = fa
+        w[ro + 1, k] = fb
+        if three:
+            w[ro + 2, k] = fc
+        w[rp, k] = pw
+
+
+@njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
+def _add_drag_rows(f, w, k0, k1, l, d):
+    """f += Tᵀ ∫ S f dx of the elements [k0, k1) (k1 > k0) from the Gauss points' drag of
+    _drag_rows (weights _GW, × l on dx and on the slope rows), assembled per node: node i
+    takes element i's rows 0, 1 and element i − 1's rows 2, 3.  d a literal."""
+    d = literally(d)
+    ro = row_ale(d)
+    w0 = _GW0 * l
+    w1 = _GW1 * l
+    w2 = _GW2 * l
+    # the weights of each row r: w_gp S_r(ξ_gp), slope rows × l
+    a0 = (w0 * _GSH[0][0][0], w1 * _GSH[1][0][0], w2 * _GSH[2][0][0])
+    a1 = (l * w0 * _GSH[0][0][1], l * w1 * _GSH[1][0][1], l * w2 * _GSH[2][0][1])
+    a2 = (w0 * _GSH[0][0][2], w1 * _GSH[1][0][2], w2 * _GSH[2][0][2])
+    a3 = (l * w0 * _GSH[0][0][3], l * w1 * _GSH[1][0][3], l * w2 * _GSH[2][0][3])
+    for c in range(d):
+        r0 = ro + c
+        r1 = ro + d + c
+        r2 = ro + 2 * d + c
+        f[2 * k0, c] += a0[0] * w[r0, k0] + a0[1] * w[r1, k0] + a0[2] * w[r2, k0]
+        f[2 * k0 + 1, c] += a1[0] * w[r0, k0] + a1[1] * w[r1, k0] + a1[2] * w[r2, k0]
+        for ii in range(k0 + 1, k1):
+            i = np.uint64(ii)
+            p = i - np.uint64(1)
+            f[2 * i, c] += ((a0[0] * w[r0, i] + a0[1] * w[r1, i] + a0[2] * w[r2, i])
+                            + (a2[0] * w[r0, p] + a2[1] * w[r1, p] + a2[2] * w[r2, p]))
+            f[2 * i + 1, c] += ((a1[0] * w[r0, i] + a1[1] * w[r1, i] + a1[2] * w[r2, i])
+                                + (a3[0] * w[r0, p] + a3[1] * w[r1, p] + a3[2] * w[r2, p]))
+        e = k1 - 1
+        f[2 * k1, c] += a2[0] * w[r0, e] + a2[1] * w[r1, e] + a2[2] * w[r2, e]
+        f[2 * k1 + 1, c] += a3[0] * w[r0, e] + a3[1] * w[r1, e] + a3[2] * w[r2, e]
+
+
 @njit(cache=True, **_FAST, error_model="numpy")
-def _drag(q, v, P, k0, k1, l, ld, joff, s0, rho, cdn, cdt, fluid, f, count):
-    """Drag on the whole of the elements [k0, k1) (see _drag_segment); returns the drag's
-    power as counted."""
-    power = 0.0
-    if q.shape[1] == 2:
+def _drag(q, v, P, w, k0, k1, l, ld, joff, s0, rho, cdn, cdt, fluid, f, count):
+    """Drag on the whole of the elements [k0, k1) (see _drag_segment_d); returns the drag's
+    power as counted.  A uniform fluid through the vectorised rows of _drag_rows (w: the
+    node arrays of q and v, _line_forces(vel)); a current given by a depth table element by
+    element (its velocity at each Gauss point's height)."""
+    if k1 <= k0:
+        return 0.0
+    d = q.shape[1]
+    if fluid == FLUID_WATER and P[P_CUR_N] > 0.0:
+        power = 0.0
         for k in range(k0, k1):
-            power += _drag_segment_d(q, v, P, k, l, ld, joff, s0, 0.0, 1.0, rho, cdn, cdt,
-                                     fluid, f, count, 2)
+            power += _drag_segment(q, v, P, k, l, ld, joff, s0, 0.0, 1.0, rho, cdn, cdt,
+                                   fluid, f, count)
+        return power
+    base = P_WIND if fluid == FLUID_AIR else P_CUR
+    diameter = P[P_DIAM]
+    cn = 0.5 * rho * diameter * cdn
+    ct = 0.5 * rho * np.pi * diameter * cdt
+    sg = 1.0 if rho >= 0.0 else -1.0
+    if d == 2:
+        for gp in range(3):
+            _drag_rows(w, k0, k1, l, ld, joff, s0, cn, ct, sg, P[base], P[base + 1], 0.0, gp,
+                       2)
+        _add_drag_rows(f, w, k0, k1, l, 2)
+        rp = row_el(2)
     else:
-        for k in range(k0, k1):
-            power += _drag_segment_d(q, v, P, k, l, ld, joff, s0, 0.0, 1.0, rho, cdn, cdt,
-                                     fluid, f, count, 3)
-    return power
+        for gp in range(3):
+            _drag_rows(w, k0, k1, l, ld, joff, s0, cn, ct, sg, P[base], P[base + 1],
+                       P[base + 2], gp, 3)
+        _add_drag_rows(f, w, k0, k1, l, 3)
+        rp = row_el(3)
+    if not count:
+        return 0.0
+    return l * (_GW0 * _row_sum(w, rp, k0, k1) + _GW1 * _row_sum(w, rp + 1, k0, k1)
+                + _GW2 * _row_sum(w, rp + 2, k0, k1))
 
 
 @njit(cache=True, **_FAST, error_model="numpy", inline="always")

@@ -25,29 +25,31 @@ def _element_forces(q, v, P, I, lens, f, tension, w, ale):
     of q; drag and the payload are added after.  lens[W_FLUID] <- the drag's power as the
     energy guard counts it (_drag_segment_d: the fluids' input and the drag's losses) if
     lens[W_COUNT] is set, else 0."""
-    if q.shape[1] == 2:
-        _line_forces(q, v, P, I, lens, f, tension, w, ale, 2)
-    else:
-        _line_forces(q, v, P, I, lens, f, tension, w, ale, 3)
     na = I[I_NA]
     ne = na + I[I_NB]
-    la = lens[W_LA]
     water = I[I_WATER] == WATER_BODY_B
+    # the drag of whole bodies (_drag) reads v's node arrays
+    vel = I[I_WATER] != WATER_SPLIT and (P[P_AIR_RHO] > 0.0 or (water and ne > na))
+    if q.shape[1] == 2:
+        _line_forces(q, v, P, I, lens, f, tension, w, ale, vel, 2)
+    else:
+        _line_forces(q, v, P, I, lens, f, tension, w, ale, vel, 3)
+    la = lens[W_LA]
     power = 0.0                                  # the drag's power as counted
     count = lens[W_COUNT] != 0.0
     if I[I_WATER] == WATER_SPLIT:
         power += _split_loads(q, v, P, I, lens, f, w, count)
     elif P[P_AIR_RHO] > 0.0:
-        power += _drag(q, v, P, 0, na, la, lens[W_LDA], 0, -lens[W_PAY], P[P_AIR_RHO],
+        power += _drag(q, v, P, w, 0, na, la, lens[W_LDA], 0, -lens[W_PAY], P[P_AIR_RHO],
                        P[P_ACDN], P[P_ACDT], FLUID_AIR, f, count)
     if ne > na:
         lb = lens[W_LB]
         if water:
-            power += _drag(q, v, P, na, ne, lb, lens[W_LDB], -ne, 0.0, P[P_RHOW], P[P_WCDN],
-                           P[P_WCDT], FLUID_WATER, f, count)
+            power += _drag(q, v, P, w, na, ne, lb, lens[W_LDB], -ne, 0.0, P[P_RHOW],
+                           P[P_WCDN], P[P_WCDT], FLUID_WATER, f, count)
             power += _medium_by_position(q, v, P, I, lens, f, count)
         elif P[P_AIR_RHO] > 0.0:
-            power += _drag(q, v, P, na, ne, lb, lens[W_LDB], -ne, 0.0, P[P_AIR_RHO],
+            power += _drag(q, v, P, w, na, ne, lb, lens[W_LDB], -ne, 0.0, P[P_AIR_RHO],
                            P[P_ACDN], P[P_ACDT], FLUID_AIR, f, count)
     if I[I_BOTTOM] == BOTTOM_PAYLOAD:
         f[2 * ne, q.shape[1] - 1] -= P[P_MP] * P[P_G]

@@ -37,7 +37,7 @@ def _vfe_velocity_terms(q, v, P, I, lens, f, ra, rb):
 
 
 @njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
-def _ale_rows(w, c, k0, k1, j0, l, ld, u, m, d):
+def _ale_rows(w, c, na, ne, la, lb, lda, ldb, ua, ma, mb, d):
     """The terms that the material's kinetic energy adds to Eq. (16) when the nodes slide
     along the material (vfe: ale): the material velocity is v = S ė − c(ξ) S_ξ e with
     c = u + (l̇/l)(j + ξ) (element lengths a second), j the element's index counted from the
@@ -46,10 +46,12 @@ def _ale_rows(w, c, k0, k1, j0, l, ld, u, m, d):
     point).  T = ½ m ∫|v|² dξ gives, on the right-hand side, m (C1 − C1ᵀ) ė + m C2 e with
     C1 = ∫ c Sᵀ S_ξ, C2 = ∫ c² S_ξᵀ S_ξ (the terms in ṁ and Ċ1 cancel while the ends move at
     constant speeds; _ale_accel_rows adds them otherwise).
-    Here: the rows of direction c of the elements [k0, k1) of one body into
+    Here: the rows of direction c of the elements [0, ne) of the line into
     w[row_ale(d) + 4c:+4] (the slope rows already × l; gathered by _gather_rows_ale), from
-    the node arrays of q in w[0:2d] and of v in w[row_v(d):+2d] (d a literal);
-    j = j0 + (k − k0).  On each element c = p + r ξ with r = l̇/l and p = u + r j, and the
+    the node arrays of q in w[0:2d] and of v in w[row_v(d):+2d] (d a literal): those below
+    na of body A (length la, rate lda, mass ma, j = k, u = ua), the others of body B (lb,
+    ldb, mb, j = k − ne, u = 0), in one loop, the body's constants a select (see
+    _axial_rows).  On each element c = p + r ξ with r = l̇/l and p = u + r j, and the
     matrices (p CA0 + r CA1) (antisymmetric: 6 entries, a..) and (p² CB0 + 2 p r CB1 +
     r² CB2) (b..) are formed from their integer entries (420 × the matrices of
     element.CONV_A, CONV_B: the equivalence test checks them); rows 0 and 2 of the CB
@@ -60,13 +62,20 @@ def _ale_rows(w, c, k0, k1, j0, l, ld, u, m, d):
     d = literally(d)
     rv = row_v(d)
     ra = row_ale(d) + 4 * c
-    r = ld / l
-    k420 = m / 420.0                      # the matrices below are 420 × CA, 420 × CB
-    rr = r * r
-    for kk in range(k0, k1):
+    r_a = lda / la
+    r_b = ldb / lb
+    k420a = ma / 420.0                    # the matrices below are 420 × CA, 420 × CB
+    k420b = mb / 420.0
+    for kk in range(ne):
         k = np.uint64(kk)                 # unsigned: no wraparound select, the loop vectorises
         k1u = k + np.uint64(1)
-        p = u + r * float(j0 + (kk - k0))
+        a = kk < na
+        l = la if a else lb
+        ld = lda if a else ldb
+        r = r_a if a else r_b
+        k420 = k420a if a else k420b
+        rr = r * r
+        p = ua + r * float(kk) if a else r * float(kk - ne)
         pp = p * p
         pr = p * r
         a01 = k420 * (84.0 * p + 14.0 * r)
