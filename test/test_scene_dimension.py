@@ -19,7 +19,7 @@ from vbvfe_ros.scenario import ScenarioError, first_off_plane, load_scenario, pa
 ROOT = Path(__file__).resolve().parents[1]
 SHIPPED = sorted((ROOT / "config" / "scenarios").glob("*.yaml"))
 #: the shipped scenes that leave the x–z plane, and the first key that does
-SHIPPED_SPATIAL = {"winch_sampling.yaml": "air.wind[1]"}       # the wind blows across
+SHIPPED_SPATIAL = {"winch_sampling.yaml": "top.trajectory[3][2]"}   # the drone drifts in y
 
 BASE = {
     "duration": 1.0,

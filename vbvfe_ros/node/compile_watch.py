@@ -1,10 +1,10 @@
 """Numba's compilations while a block runs: a line before the first, the time they took.
 
-The kernels are compiled with `cache=True`: the first start compiles them (about a minute),
-later starts load them from the on-disk cache in a second.  numba announces each compilation
-with a "numba:compile" event (its event API), which is sent only when a function is compiled,
-not when it is loaded from the cache: so the first such event says the cache is cold, at no
-cost.  No ROS here.
+The kernels are compiled with `cache=True`: the first start compiles them (two to three
+minutes on a 2-core machine), later starts load them from the on-disk cache in a second.
+numba announces each compilation with a "numba:compile" event (its event API), which is
+sent only when a function is compiled, not when it is loaded from the cache: so the first
+such event says the cache is cold, at no cost.  No ROS here.
 """
 import time
 

@@ -169,7 +169,7 @@ class SimNode:
         # the wait, and how long it took after
         try:
             with CompileWatch(lambda: self.log.info(
-                    "compiling the numba kernels (first start only, about a minute)...")) as watch:
+                    "compiling the numba kernels (first start only, two to three minutes)...")) as watch:
                 self.core = _in_a_thread(lambda: SimCore(config, self._emit, self._log))
         except BaseException:
             self.close()             # e.g. SIGINT while compiling: a recording begun is finished
