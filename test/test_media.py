@@ -193,3 +193,54 @@ def test_vbvfe_tracking_follows_the_conventional_reference_while_the_drone_desce
     assert lag[(b.t > 1.5) & (b.t < 6.0)].max() < 1e-3
     assert lag[b.t > 1.5].max() < 2e-3 and lag[-1] < 1e-3
     assert b.boundary[:, 0].min() < b.boundary[0, 0] - 0.9     # L_A followed 1 m of descent
+
+
+@pytest.mark.parametrize("d", [2, 3])
+@pytest.mark.parametrize("whole", [True, False], ids=["vectorised", "element_by_element"])
+def test_a_straight_line_in_a_uniform_flow_takes_the_morison_drag_of_its_length(d, whole):
+    """A straight, unstretched line at rest in its mesh, moving at a uniform velocity V through
+    a uniform current U: per unit length −½ρ D C_dn |u_n| u_n − ½ρπ D C_dt |u_t| u_t on
+    u = V − U split along the tangent, so the position rows of the generalised force sum to
+    L times that (the position shape functions sum to 1; Gauss is exact on a straight line),
+    and the power the energy guard counts is its f · U + f · (V − U) over the length.  Both
+    quadratures of the drag: the vectorised one over whole elements (_drag) and the
+    element-by-element one (_drag_segment)."""
+    from vbvfe_ros.model import _kernels as K
+    rho, diam, cdn, cdt, length, ne = 1025.0, 2e-3, 1.2, 0.3, 6.0, 12
+    if d == 3:
+        tangent = np.array([0.3, -0.4, -0.866])
+        vel, cur = np.array([0.7, 0.2, -0.3]), np.array([-0.2, 0.5, 0.1])
+    else:
+        tangent = np.array([0.5, -0.866])
+        vel, cur = np.array([0.7, -0.3]), np.array([-0.2, 0.1])
+    tangent /= np.linalg.norm(tangent)
+    t = Tether(TetherParams(length=length, elements=(ne,), diameter=diam, density=1780.0,
+                            youngs_modulus=1.3e9, dt=1e-5, dimension=d, top=(0.0,) * d,
+                            current=tuple(cur), water_density=rho, water_drag_normal=cdn,
+                            water_drag_tangential=cdt))
+    s = np.linspace(0.0, length, ne + 1)
+    t.q[0::2] = s[:, None] * tangent
+    t.q[1::2] = tangent
+    t.v[0::2] = vel
+    t.v[1::2] = 0.0
+    f = np.zeros_like(t.q)
+    l = length / ne
+    if whole:
+        w = np.full((K.NW_ROWS, t.work.shape[1]), np.nan)
+        K._node_arrays(t.q, w, 0, ne + 1, d)
+        K._node_arrays(t.v, w, K.row_v(d), ne + 1, d)
+        power = K._drag(t.q, t.v, t.P, w, 0, ne, l, 0.0, 0, 0.0, rho, cdn, cdt,
+                        K.FLUID_WATER, f, True)
+    else:
+        power = sum(K._drag_segment(t.q, t.v, t.P, k, l, 0.0, 0, 0.0, 0.0, 1.0, rho, cdn, cdt,
+                                    K.FLUID_WATER, f, True) for k in range(ne))
+    u = vel - cur
+    ut = (u @ tangent) * tangent
+    un = u - ut
+    per_length = (-0.5 * rho * diam * cdn * np.linalg.norm(un) * un
+                  - 0.5 * rho * math.pi * diam * cdt * np.linalg.norm(ut) * ut)
+    total = per_length * length
+    assert np.linalg.norm(un) > 0.3 and np.linalg.norm(ut) > 0.3     # both parts matter
+    np.testing.assert_allclose(f[0::2].sum(axis=0), total, rtol=1e-12,
+                               atol=1e-12 * np.abs(total).max())
+    assert power == pytest.approx(total @ cur + total @ u, rel=1e-12)

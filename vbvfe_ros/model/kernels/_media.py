@@ -65,6 +65,52 @@ def _element_rates(q, v, i0, l, ld, c):
     return e, ed
 
 
+@njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy", inline="always")
+def _dot4(a, b):
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3]
+
+
+@njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy", inline="always")
+def _drag_point(ea, eda, eb, edb, ec, edc, sh, cm, ua, ub, uc, cn, ct, sg, three):
+    """The drag per unit length (fa, fb, fc) at one Gauss point (shapes sh = (S, S_ξ)) and its
+    power as _drag_segment_d counts it, per unit length: the law of both quadratures, the
+    element-by-element one (_drag_segment_d) and the vectorised loop of _drag_rows (inlined
+    in each; three a constant of the caller)."""
+    s, sd = sh
+    ta = _dot4(sd, ea)
+    tb = _dot4(sd, eb)
+    va = _dot4(s, eda) - cm * ta - ua
+    vb = _dot4(s, edb) - cm * tb - ub
+    tn2 = ta * ta + tb * tb
+    tc = vc = 0.0
+    if three:
+        tc = _dot4(sd, ec)
+        vc = _dot4(s, edc) - cm * tc - uc
+        tn2 += tc * tc
+    it = 1.0 / np.sqrt(tn2)
+    ta *= it
+    tb *= it
+    vt = va * ta + vb * tb
+    if three:
+        tc *= it
+        vt += vc * tc
+    na = va - vt * ta
+    nb = vb - vt * tb
+    vn2 = na * na + nb * nb
+    nc = 0.0
+    if three:
+        nc = vc - vt * tc
+        vn2 += nc * nc
+    tt = ct * abs(vt) * vt
+    cv = cn * np.sqrt(vn2)
+    fa = -cv * na - tt * ta
+    fb = -cv * nb - tt * tb
+    fc = -cv * nc - tt * tc
+    loss = -(cv * vn2 + tt * vt)                  # f · (ṙ − u)
+    pw = (fa * ua + fb * ub + (fc * uc if three else 0.0)) + sg * min(0.0, sg * loss)
+    return fa, fb, fc, pw
+
+
 @njit(cache=True, **_FAST, error_model="numpy")
 def _drag_segment(q, v, P, k, l, ld, joff, s0, xa, xb, rho, cdn, cdt, fluid, f, count):
     """_drag_segment_d for the dimension of q (its return: the drag's power as counted)."""
@@ -115,58 +161,26 @@ def _drag_segment_d(q, v, P, k, l, ld, joff, s0, xa, xb, rho, cdn, cdt, fluid, f
     span = xb - xa
     power = 0.0
     sg = 1.0 if rho >= 0.0 else -1.0             # −1: taking off a load applied before
+    if three:               # the third direction from q and v here: in the planar model
+        ec, edc = _element_rates(q, v, i0, l, ld, 2)     # nothing more is live
+    else:
+        ec, edc = ea, eda   # not read (_drag_point computes nothing of it unless three)
     for gp in range(3):
         x = xa + span * _GX[gp]
         s = _shape4(x)
         sd = _dshape4(x)
         cm = (s0 + ld * (k + joff + x)) / l
-        ta = sd[0] * ea[0] + sd[1] * ea[1] + sd[2] * ea[2] + sd[3] * ea[3]
-        tb = sd[0] * eb[0] + sd[1] * eb[1] + sd[2] * eb[2] + sd[3] * eb[3]
-        va = s[0] * eda[0] + s[1] * eda[1] + s[2] * eda[2] + s[3] * eda[3] - cm * ta
-        vb = s[0] * edb[0] + s[1] * edb[1] + s[2] * edb[2] + s[3] * edb[3] - cm * tb
-        tc = vc = 0.0
-        if three:           # the third direction from q and v here: in the planar model
-            ec, edc = _element_rates(q, v, i0, l, ld, 2)     # nothing more is live
-            tc = sd[0] * ec[0] + sd[1] * ec[1] + sd[2] * ec[2] + sd[3] * ec[3]
-            vc = s[0] * edc[0] + s[1] * edc[1] + s[2] * edc[2] + s[3] * edc[3] - cm * tc
         if table:
             zp = (s[0] * q[i0, zc] + s[1] * l * q[i0 + 1, zc] + s[2] * q[i0 + 2, zc]
                   + s[3] * l * q[i0 + 3, zc])
             ua = _fluid_at(P, fluid, zp, 0, nd)
             ub = _fluid_at(P, fluid, zp, 1, nd)
             uc = _fluid_at(P, fluid, zp, 2, nd) if three else 0.0
-        # (every term of the third direction under `three`: IEEE arithmetic keeps x + 0·y,
-        # so zeros carried through would cost the planar model their flops)
-        va -= ua
-        vb -= ub
-        tn2 = ta * ta + tb * tb
-        if three:
-            vc -= uc
-            tn2 += tc * tc
-        it = 1.0 / np.sqrt(tn2)
-        ta *= it
-        tb *= it
-        vt = va * ta + vb * tb
-        if three:
-            tc *= it
-            vt += vc * tc
-        na = va - vt * ta
-        nb = vb - vt * tb
-        vn2 = na * na + nb * nb
-        nc = 0.0
-        if three:
-            nc = vc - vt * tc
-            vn2 += nc * nc
-        tt = ct * abs(vt) * vt
-        cv = cn * np.sqrt(vn2)
-        fa = -cv * na - tt * ta
-        fb = -cv * nb - tt * tb
-        fc = -cv * nc - tt * tc
+        fa, fb, fc, pw = _drag_point(ea, eda, eb, edb, ec, edc, (s, sd), cm, ua, ub, uc, cn,
+                                     ct, sg, three)
         wl = _GW[gp] * span * l
         if count:
-            loss = -(cv * vn2 + tt * vt)                  # f · (ṙ − u)
-            power += wl * ((fa * ua + fb * ub + (fc * uc if three else 0.0))
-                           + sg * min(0.0, sg * loss))
+            power += wl * pw
         for r in range(4):
             sa = wl * s[r] * (l if (r & 1) else 1.0)          # Tᵀ: slope rows × l
             f[i0 + r, 0] += sa * fa
@@ -192,51 +206,6 @@ def _gauss_shapes():
 _GSH = _gauss_shapes()
 _GX0, _GX1, _GX2 = (float(x) for x in _GX)
 _GW0, _GW1, _GW2 = (float(x) for x in _GW)
-
-
-@njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy", inline="always")
-def _dot4(a, b):
-    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3]
-
-
-@njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy", inline="always")
-def _drag_point(ea, eda, eb, edb, ec, edc, sh, cm, ua, ub, uc, cn, ct, sg, three):
-    """The drag per unit length (fa, fb, fc) at one Gauss point (shapes sh = (S, S_ξ)) and its
-    power as _drag_segment_d counts it, per unit length: the same law, written for the
-    vectorised loop of _drag_rows."""
-    s, sd = sh
-    ta = _dot4(sd, ea)
-    tb = _dot4(sd, eb)
-    va = _dot4(s, eda) - cm * ta - ua
-    vb = _dot4(s, edb) - cm * tb - ub
-    tn2 = ta * ta + tb * tb
-    tc = vc = 0.0
-    if three:
-        tc = _dot4(sd, ec)
-        vc = _dot4(s, edc) - cm * tc - uc
-        tn2 += tc * tc
-    it = 1.0 / np.sqrt(tn2)
-    ta *= it
-    tb *= it
-    vt = va * ta + vb * tb
-    if three:
-        tc *= it
-        vt += vc * tc
-    na = va - vt * ta
-    nb = vb - vt * tb
-    vn2 = na * na + nb * nb
-    nc = 0.0
-    if three:
-        nc = vc - vt * tc
-        vn2 += nc * nc
-    tt = ct * abs(vt) * vt
-    cv = cn * np.sqrt(vn2)
-    fa = -cv * na - tt * ta
-    fb = -cv * nb - tt * tb
-    fc = -cv * nc - tt * tc
-    loss = -(cv * vn2 + tt * vt)                  # f · (ṙ − u)
-    pw = (fa * ua + fb * ub + (fc * uc if three else 0.0)) + sg * min(0.0, sg * loss)
-    return fa, fb, fc, pw
 
 
 @njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
