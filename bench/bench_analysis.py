@@ -1,6 +1,7 @@
 """vbvfe-analyze cost: writes bench/results_analysis.md.
 
-1. Analysis wall time per simulated minute of a scene (default: the README's default scene):
+1. Analysis wall time per simulated minute of a scene (default: drone_lowering, a mission
+   with bodies born, moved and absorbed):
    the runner records it, then analyse_recording re-simulates the reference and compares.
 2. The sweep's scaling with cores: the same grid with 1 and with 2 worker processes (this
    machine has 2 cores), side by side in one run.

@@ -109,7 +109,8 @@ def main():
     lines = [
         "# Model core benchmark",
         "",
-        f"`python bench/bench_core.py{' --quick' if args.quick else ''}` on {platform.processor() or platform.machine()},"
+        f"`python bench/bench_core.py{' --quick' if args.quick else ''}`, {time.strftime('%Y-%m-%d')},"
+        f" on {platform.processor() or platform.machine()},"
         f" Python {platform.python_version()}, one core, {run_s:g} s of model I per repeat,"
         " median of 5 (spread: lowest–highest of the 5). RTF = simulated seconds per wall"
         " second; µs per step = wall time per step at the median (a step, its samples"

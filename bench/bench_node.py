@@ -128,7 +128,8 @@ def main():
         "(VB-VFE [20, 20], N = 40, RK4, `dt: auto`, water-line tracking, 100 Hz output, "
         "markers 10 Hz). One client process on a private DDS domain, localhost only, that "
         "subscribes only what it measures (/clock; top force and top pose for the latency). "
-        f"Measured over {args.seconds:g} s of wall time each, on a shared 2-core machine.", "",
+        f"Measured over {args.seconds:g} s of wall time each, on a shared 2-core machine, "
+        f"{time.strftime('%Y-%m-%d')}.", "",
         "| quantity | value |", "|---|---|",
         f"| real-time factor at `real_time_factor: 0` | {fast:.1f} |",
         f"| same scene, SimCore stepped with no ROS, same run | {bare:.1f} |",

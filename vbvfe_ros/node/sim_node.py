@@ -610,7 +610,8 @@ def _exit_now_if_starting(code):
 def main(args=None):
     # SIGINT and SIGTERM only ask the spin loop to stop: rclpy's own handlers would raise
     # KeyboardInterrupt inside whatever callback runs, e.g. while the recorder writes a chunk.
-    # While the node starts (the first start compiles for a minute) they stop it at once.
+    # While the node starts (the first start compiles for two to three minutes) they stop it
+    # at once.
     stop = []
     starting = [True]
 
