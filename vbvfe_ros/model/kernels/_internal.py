@@ -9,7 +9,7 @@ from ._layout import (AXIAL_PAPER, BENDING_CURVATURE, BOTTOM_PAYLOAD, DAMP_CFL, 
     ROW_R3X, ROW_R3Z, ROW_X, ROW_XS, ROW_Z, ROW_ZS, TAUT, WATER_BODY_B, W_DAMP, W_LA, W_LB,
     W_LDA, W_LDB, W_LDDA, W_LDDB, W_LEN, W_PAY, W_PAYA, W_STEP, _BQ, _BU, _BW, _FAST, row_ale,
     row_el, row_grad, row_s, row_v)
-from ._vfe import (_ale_accel_rows, _ale_rows)
+from ._vfe import (_ale_accel_rows, _ale_coefficients, _ale_rows)
 
 __all__ = ['_chord_and_mean_sq', '_axial_lengths', '_row_factors', '_axial_rows', '_curvature_rows',
            '_curvature_energy', '_curvature_tangent', '_stretch_rate', '_row_sum',
@@ -618,10 +618,11 @@ def _line_forces(q, v, P, I, lens, f, tension, w, ale, vel, d):
         mb = P[P_RHOA_B] * lb
         lda = lens[W_LDA]
         ldb = lens[W_LDB]
-        _ale_rows(w, 0, na, ne, la, lb, lda, ldb, ua, ma, mb, d)
-        _ale_rows(w, 1, na, ne, la, lb, lda, ldb, ua, ma, mb, d)
+        _ale_coefficients(w, na, ne, la, lb, lda, ldb, ua, ma, mb)
+        _ale_rows(w, 0, na, ne, la, lb, lda, ldb, d)
+        _ale_rows(w, 1, na, ne, la, lb, lda, ldb, d)
         if d == 3:
-            _ale_rows(w, 2, na, ne, la, lb, lda, ldb, ua, ma, mb, d)
+            _ale_rows(w, 2, na, ne, la, lb, lda, ldb, d)
         if lens[W_PAYA] != 0.0:
             uaa = -lens[W_PAYA] / la
             for c in range(d):

@@ -28,7 +28,7 @@ __all__ = ['_without_refcounts', '_FAST', 'P_EA', 'P_EI', 'P_RHOA', 'P_G', 'P_L'
            'ROW_R3Z', 'ROW_R2Z', 'ROW_S', 'ROW_V', 'ROW_VX', 'ROW_VZ', 'ROW_VXS', 'ROW_VZS',
            'ROW_WET', 'ROW_WET_FROM', 'ROW_WET_TO', 'ROW_ALE', 'ROW_ALE_X', 'ROW_ALE_Z',
            'ROW_GRAD', 'ROW_G_R0X', 'ROW_G_AX', 'ROW_G_BX', 'ROW_G_R0Z', 'ROW_G_AZ',
-           'ROW_G_BZ', 'NW_ROWS', 'M_FAC', 'M_DINV', 'M_Z', 'M_W', 'M_BAND', 'M_COLS',
+           'ROW_G_BZ', 'ROW_ALEC', 'NW_ROWS', 'M_FAC', 'M_DINV', 'M_Z', 'M_W', 'M_BAND', 'M_COLS',
            'DAMP_CFL', 'DAMP_EVERY', 'FLUID_AIR', 'FLUID_WATER', 'WATER_NONE', 'WATER_BODY_B',
            'WATER_SPLIT', 'BENDING_LINEAR', 'BENDING_CURVATURE', 'row_el', 'row_s', 'row_v',
            'row_wet', 'row_ale', 'row_grad', '_M', '_GX', '_GW', '_G4X', '_G4W', '_BQ', '_BU',
@@ -222,7 +222,10 @@ ROW_ALE_X, ROW_ALE_Z = ROW_ALE, ROW_ALE + 4
 # direction c (∂s/∂r1 = −∂s/∂r0) (_length_gradients; read by _damping_mobility)
 ROW_GRAD = 30
 ROW_G_R0X, ROW_G_AX, ROW_G_BX, ROW_G_R0Z, ROW_G_AZ, ROW_G_BZ = range(ROW_GRAD, ROW_GRAD + 6)
-NW_ROWS = 46           # the rows of w (d = 3's layout; d = 2 uses the first 36)
+# w[ROW_ALEC:ROW_ALEC + 12]: each element's coefficients of the ALE rows, the same for every
+# direction (_ale_coefficients; read by _ale_rows), after d = 3's layout in either dimension
+ROW_ALEC = 46
+NW_ROWS = 58           # the rows of w (d = 3's layout, 46 rows; d = 2 uses the first 36; ROW_ALEC)
 # columns of the mass structures (n, M_COLS), set once by Tether's _mass_structures (M_BAND:
 # by _split_mass at every right-hand side across the water line):
 M_FAC = 0              # mass[:, M_FAC:M_FAC + 7]: each body's unit-length factors (_factor's band)

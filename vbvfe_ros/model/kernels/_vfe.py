@@ -2,10 +2,10 @@
 import numpy as np
 from numba import literally, njit
 
-from ._layout import (BOTTOM_PAYLOAD, I_BOTTOM, I_NA, I_NB, P_JB, P_MP, W_LB, _FAST, row_ale,
-    row_v)
+from ._layout import (BOTTOM_PAYLOAD, I_BOTTOM, I_NA, I_NB, P_JB, P_MP, ROW_ALEC, W_LB, _FAST,
+    row_ale, row_v)
 
-__all__ = ['_vfe_velocity_terms', '_ale_rows', '_ale_accel_rows']
+__all__ = ['_vfe_velocity_terms', '_ale_coefficients', '_ale_rows', '_ale_accel_rows']
 
 
 @njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
@@ -37,7 +37,49 @@ def _vfe_velocity_terms(q, v, P, I, lens, f, ra, rb):
 
 
 @njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
-def _ale_rows(w, c, na, ne, la, lb, lda, ldb, ua, ma, mb, d):
+def _ale_coefficients(w, na, ne, la, lb, lda, ldb, ua, ma, mb):
+    """The coefficients of the ALE rows (_ale_rows) of each element [0, ne) of the line, which
+    do not depend on the direction, into w[ROW_ALEC:ROW_ALEC + 12] (the same rows in either
+    dimension): those below na of body A (length la, rate lda, mass ma,
+    j = k, u = ua), the others of body B (lb, ldb, mb, j = k − ne, u = 0), each element's
+    body constants a select (see _axial_rows).  On each element c = p + r ξ with r = l̇/l and
+    p = u + r j, and the matrices (p CA0 + r CA1) (antisymmetric: 6 entries, a01 a02 a03 a12
+    a13 a23) and (p² CB0 + 2 p r CB1 + r² CB2) (b00 b01 b03 b11 b13 b33) are formed from their
+    integer entries (420 × the matrices of element.CONV_A, CONV_B: the equivalence test
+    checks them); rows 0 and 2 of the CB matrices are opposite, so their product depends on e
+    through (e0 − e2, e1, e3) only.  Once a right-hand side, not once a direction: with them
+    formed in each direction's loop the two planar directions cost 529 ns at 20+20, so
+    364 ns (AVX2, side by side)."""
+    rc = ROW_ALEC
+    r_a = lda / la
+    r_b = ldb / lb
+    k420a = ma / 420.0                    # the matrices below are 420 × CA, 420 × CB
+    k420b = mb / 420.0
+    for kk in range(ne):
+        k = np.uint64(kk)                 # unsigned: no wraparound select, the loop vectorises
+        a = kk < na
+        r = r_a if a else r_b
+        k420 = k420a if a else k420b
+        rr = r * r
+        p = ua + r * float(kk) if a else r * float(kk - ne)
+        pp = p * p
+        pr = p * r
+        w[rc, k] = k420 * (84.0 * p + 14.0 * r)                       # a01
+        w[rc + 1, k] = k420 * (420.0 * p + 210.0 * r)                 # a02
+        w[rc + 2, k] = k420 * (-84.0 * p - 35.0 * r)                  # a03
+        w[rc + 3, k] = k420 * (84.0 * p + 49.0 * r)                   # a12
+        w[rc + 4, k] = k420 * (-14.0 * p - 7.0 * r)                   # a13
+        w[rc + 5, k] = k420 * (84.0 * p + 70.0 * r)                   # a23
+        w[rc + 6, k] = k420 * (504.0 * pp + 504.0 * pr + 144.0 * rr)  # b00
+        w[rc + 7, k] = k420 * (42.0 * pp + 84.0 * pr + 30.0 * rr)     # b01
+        w[rc + 8, k] = k420 * (42.0 * pp - 12.0 * rr)                 # b03
+        w[rc + 9, k] = k420 * (56.0 * pp + 28.0 * pr + 8.0 * rr)      # b11
+        w[rc + 10, k] = k420 * (-14.0 * pp - 14.0 * pr - 6.0 * rr)    # b13
+        w[rc + 11, k] = k420 * (56.0 * pp + 84.0 * pr + 36.0 * rr)    # b33
+
+
+@njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy")
+def _ale_rows(w, c, na, ne, la, lb, lda, ldb, d):
     """The terms that the material's kinetic energy adds to Eq. (16) when the nodes slide
     along the material (vfe: ale): the material velocity is v = S ė − c(ξ) S_ξ e with
     c = u + (l̇/l)(j + ξ) (element lengths a second), j the element's index counted from the
@@ -48,48 +90,35 @@ def _ale_rows(w, c, na, ne, la, lb, lda, ldb, ua, ma, mb, d):
     constant speeds; _ale_accel_rows adds them otherwise).
     Here: the rows of direction c of the elements [0, ne) of the line into
     w[row_ale(d) + 4c:+4] (the slope rows already × l; gathered by _gather_rows_ale), from
-    the node arrays of q in w[0:2d] and of v in w[row_v(d):+2d] (d a literal): those below
-    na of body A (length la, rate lda, mass ma, j = k, u = ua), the others of body B (lb,
-    ldb, mb, j = k − ne, u = 0), in one loop, the body's constants a select (see
-    _axial_rows).  On each element c = p + r ξ with r = l̇/l and p = u + r j, and the
-    matrices (p CA0 + r CA1) (antisymmetric: 6 entries, a..) and (p² CB0 + 2 p r CB1 +
-    r² CB2) (b..) are formed from their integer entries (420 × the matrices of
-    element.CONV_A, CONV_B: the equivalence test checks them); rows 0 and 2 of the CB
-    matrices are opposite, so their product depends on e through (e0 − e2, e1, e3) only.
+    the node arrays of q in w[0:2d] and of v in w[row_v(d):+2d] (d a literal) and the
+    matrices' coefficients of _ale_coefficients in w[ROW_ALEC:+12]: those below na of
+    body A (length la, rate lda), the others of body B (lb, ldb), in one loop, the body's
+    constants a select (see _axial_rows).
     Unit-stride, branch-free: the loop is vectorised over the elements (one direction a call:
     with both in one loop the compiler gives up on the many runtime alias checks; 0.49 µs ->
     0.15 µs for 20+20)."""
     d = literally(d)
     rv = row_v(d)
     ra = row_ale(d) + 4 * c
-    r_a = lda / la
-    r_b = ldb / lb
-    k420a = ma / 420.0                    # the matrices below are 420 × CA, 420 × CB
-    k420b = mb / 420.0
+    rc = ROW_ALEC
     for kk in range(ne):
-        k = np.uint64(kk)                 # unsigned: no wraparound select, the loop vectorises
+        k = np.uint64(kk)
         k1u = k + np.uint64(1)
         a = kk < na
         l = la if a else lb
         ld = lda if a else ldb
-        r = r_a if a else r_b
-        k420 = k420a if a else k420b
-        rr = r * r
-        p = ua + r * float(kk) if a else r * float(kk - ne)
-        pp = p * p
-        pr = p * r
-        a01 = k420 * (84.0 * p + 14.0 * r)
-        a02 = k420 * (420.0 * p + 210.0 * r)
-        a03 = k420 * (-84.0 * p - 35.0 * r)
-        a12 = k420 * (84.0 * p + 49.0 * r)
-        a13 = k420 * (-14.0 * p - 7.0 * r)
-        a23 = k420 * (84.0 * p + 70.0 * r)
-        b00 = k420 * (504.0 * pp + 504.0 * pr + 144.0 * rr)
-        b01 = k420 * (42.0 * pp + 84.0 * pr + 30.0 * rr)
-        b03 = k420 * (42.0 * pp - 12.0 * rr)
-        b11 = k420 * (56.0 * pp + 28.0 * pr + 8.0 * rr)
-        b13 = k420 * (-14.0 * pp - 14.0 * pr - 6.0 * rr)
-        b33 = k420 * (56.0 * pp + 84.0 * pr + 36.0 * rr)
+        a01 = w[rc, k]
+        a02 = w[rc + 1, k]
+        a03 = w[rc + 2, k]
+        a12 = w[rc + 3, k]
+        a13 = w[rc + 4, k]
+        a23 = w[rc + 5, k]
+        b00 = w[rc + 6, k]
+        b01 = w[rc + 7, k]
+        b03 = w[rc + 8, k]
+        b11 = w[rc + 9, k]
+        b13 = w[rc + 10, k]
+        b33 = w[rc + 11, k]
         # e = (r_k, l r'_k, r_k+1, l r'_k+1), ė = (v_k, l̇ r'_k + l v'_k, …) of direction c
         e1 = l * w[d + c, k]
         e3 = l * w[d + c, k1u]
