@@ -322,7 +322,11 @@ def test_a_planar_run_lifted_to_the_spatial_model_goes_on_without_a_jump(integra
     lifted.set_top([[0.3, 1.0, 0.0, 0.5], [0.8, 1.0, 0.4, 0.5]])
     out = lifted.advance(0.3 + np.arange(1, 51) / 100.0)
     assert lifted.status == "ok", lifted.failure
-    assert out.positions[-1, 1, 1] > 0.01 and abs(out.top_force[-1, 1]) > 1e-3
+    # the line follows the top out of the plane and pulls on it along y.  Over the whole move,
+    # not at its last sample: the sudden turn bounces the line slack and taut (its least
+    # tension 0), a motion in which 1e-13 m on the state at the turn grows to 0.1 m in 0.5 s
+    # (the pull's y at the end -1.45 N or 4e-4 N; its largest 3.3 N or 3.8 N)
+    assert out.positions[-1, 1, 1] > 0.01 and np.abs(out.top_force[:, 1]).max() > 1e-3
 
 
 SCENARIOS = sorted(p.name for p in (Path(__file__).parent.parent / "config" / "scenarios")
