@@ -13,7 +13,8 @@ from ._internal import _row_sum
 from ._mass import _factor
 
 __all__ = ['_shape4', '_dshape4', '_fluid_at', '_element_rates', '_drag_segment',
-           '_drag_segment_d', '_dot4', '_drag_point', '_drag_rows', '_add_drag_rows', '_drag',
+           '_drag_segment_d', '_node_rates', '_drag_coefficients', '_dot4', '_drag_point',
+           '_drag_rows', '_add_drag_rows', '_drag',
            '_height_above', '_submerged_interval', '_crossing_xi',
            '_buoyancy_segment', '_split_element_loads', '_medium_by_position', '_split_loads',
            '_split_mass', 'submerged_fraction', '_payload_forces']
@@ -63,6 +64,24 @@ def _element_rates(q, v, i0, l, ld, c):
     ed = (v[i0, c], ld * q[i0 + 1, c] + l * v[i0 + 1, c], v[i0 + 2, c],
           ld * q[i0 + 3, c] + l * v[i0 + 3, c])
     return e, ed
+
+
+@njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy", inline="always")
+def _node_rates(w, k, k1u, l, ld, rv, d, c):
+    """_element_rates from the node arrays: (e, ė) of direction c of the element between
+    nodes k and k1u, from those of q in w[0:2d] and of v in w[rv:rv + 2d]."""
+    e = (w[c, k], l * w[d + c, k], w[c, k1u], l * w[d + c, k1u])
+    ed = (w[rv + c, k], ld * w[d + c, k] + l * w[rv + d + c, k], w[rv + c, k1u],
+          ld * w[d + c, k1u] + l * w[rv + d + c, k1u])
+    return e, ed
+
+
+@njit(cache=True, **_FAST, error_model="numpy", inline="always")
+def _drag_coefficients(rho, diameter, cdn, cdt):
+    """(c_n, c_t, sign) of the Morison drag per unit length: ½ρD C_dn, ½ρπD C_dt, and the
+    sign of rho (−1: a load taken off again)."""
+    return (0.5 * rho * diameter * cdn, 0.5 * rho * np.pi * diameter * cdt,
+            1.0 if rho >= 0.0 else -1.0)
 
 
 @njit(cache=True, **_FAST, fastmath={"contract"}, error_model="numpy", inline="always")
@@ -145,9 +164,8 @@ def _drag_segment_d(q, v, P, k, l, ld, joff, s0, xa, xb, rho, cdn, cdt, fluid, f
     d = literally(d)
     nd = d
     three = d == 3
-    diameter = P[P_DIAM]
-    cn = 0.5 * rho * diameter * cdn
-    ct = 0.5 * rho * np.pi * diameter * cdt
+    # (sg −1: taking off a load applied before)
+    cn, ct, sg = _drag_coefficients(rho, P[P_DIAM], cdn, cdt)
     table = fluid == FLUID_WATER and P[P_CUR_N] > 0.0
     i0 = 2 * k
     ea, eda = _element_rates(q, v, i0, l, ld, 0)
@@ -160,7 +178,6 @@ def _drag_segment_d(q, v, P, k, l, ld, joff, s0, xa, xb, rho, cdn, cdt, fluid, f
     zc = 2 if three else 1                       # the vertical's column (depth table)
     span = xb - xa
     power = 0.0
-    sg = 1.0 if rho >= 0.0 else -1.0             # −1: taking off a load applied before
     if three:               # the third direction from q and v here: in the planar model
         ec, edc = _element_rates(q, v, i0, l, ld, 2)     # nothing more is live
     else:
@@ -229,17 +246,11 @@ def _drag_rows(w, k0, k1, l, ld, joff, s0, cn, ct, sg, ua, ub, uc, gp, d):
     for kk in range(k0, k1):
         k = np.uint64(kk)
         k1u = k + np.uint64(1)
-        ea = (w[0, k], l * w[d, k], w[0, k1u], l * w[d, k1u])
-        eda = (w[rv, k], ld * w[d, k] + l * w[rv + d, k], w[rv, k1u],
-               ld * w[d, k1u] + l * w[rv + d, k1u])
-        eb = (w[1, k], l * w[d + 1, k], w[1, k1u], l * w[d + 1, k1u])
-        edb = (w[rv + 1, k], ld * w[d + 1, k] + l * w[rv + d + 1, k], w[rv + 1, k1u],
-               ld * w[d + 1, k1u] + l * w[rv + d + 1, k1u])
+        ea, eda = _node_rates(w, k, k1u, l, ld, rv, d, 0)
+        eb, edb = _node_rates(w, k, k1u, l, ld, rv, d, 1)
         ec = edc = (0.0, 0.0, 0.0, 0.0)
         if three:
-            ec = (w[2, k], l * w[d + 2, k], w[2, k1u], l * w[d + 2, k1u])
-            edc = (w[rv + 2, k], ld * w[d + 2, k] + l * w[rv + d + 2, k], w[rv + 2, k1u],
-                   ld * w[d + 2, k1u] + l * w[rv + d + 2, k1u])
+            ec, edc = _node_rates(w, k, k1u, l, ld, rv, d, 2)
         cm = (s0 + ld * (float(kk + joff) + x)) / l
         fa, fb, fc, pw = _drag_point(ea, eda, eb, edb, ec, edc, sh, cm, ua, ub, uc, cn, ct,
                                      sg, three)
@@ -299,10 +310,7 @@ def _drag(q, v, P, w, k0, k1, l, ld, joff, s0, rho, cdn, cdt, fluid, f, count):
                                    fluid, f, count)
         return power
     base = P_WIND if fluid == FLUID_AIR else P_CUR
-    diameter = P[P_DIAM]
-    cn = 0.5 * rho * diameter * cdn
-    ct = 0.5 * rho * np.pi * diameter * cdt
-    sg = 1.0 if rho >= 0.0 else -1.0
+    cn, ct, sg = _drag_coefficients(rho, P[P_DIAM], cdn, cdt)
     if d == 2:
         for gp in range(3):
             _drag_rows(w, k0, k1, l, ld, joff, s0, cn, ct, sg, P[base], P[base + 1], 0.0, gp,
